@@ -1,0 +1,39 @@
+# hydrodamp: the two set-up commands are `make demo` (main job) and `make test` (tests).
+# Both create .venv/ and install the pinned dependencies and the packages on a fresh machine.
+
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+PACKAGES := hydrodamp_plant hydrodamp_estimator hydrodamp_controller hydrodamp_tuner hydrodamp_can_bridge
+STAMP := $(VENV)/.installed
+
+# DDS stays on loopback: this workplace allows no multicast (see README, "Loopback rule").
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+export PYTHONDONTWRITEBYTECODE :=
+
+.PHONY: venv test demo bench colcon clean
+
+venv: $(STAMP)
+
+$(STAMP): requirements.txt $(foreach p,$(PACKAGES),src/$(p)/setup.py)
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -r requirements.txt
+	$(PY) -m pip install -q --no-deps $(foreach p,$(PACKAGES),-e src/$(p))
+	touch $(STAMP)
+
+test: $(STAMP)
+	$(PY) -m pytest $(PYTEST_ARGS)
+
+demo: $(STAMP)
+	$(PY) -m hydrodamp_plant.demo --out out/demo
+
+bench: $(STAMP)
+	$(PY) bench/sim_speed.py
+	$(PY) bench/plant_node_rate.py --seconds 60
+
+colcon: $(STAMP)
+	cd ros2_ws && ../$(PY) -m colcon build --symlink-install
+
+clean:
+	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log out

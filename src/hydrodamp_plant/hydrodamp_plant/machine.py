@@ -1,0 +1,550 @@
+"""Machine description: schema, units and validated loading of `config/<machine>.yaml`.
+
+One place for the numbers that the simulator, the estimator, the controller and the tuner all need
+(geometry, areas, valve maps). Importing this module pulls in numpy and PyYAML only, never the
+simulator or numba.
+
+YAML keys carry their unit as a suffix (``bore_mm``, ``relief_pressure_bar``, ``flow_lpm``); the
+dataclasses hold SI values (m, Pa, m^3/s, rad). A bad file is refused at load with a
+:class:`ConfigError` that names the key path, the value and the reason.
+
+A file may start with ``extends: other.yaml``: the other file is loaded first and this one's keys
+override it (mappings merge key by key, ``sections`` merge by ``name``), so a variant such as the
+energy-efficient counterbalance setting is a few lines, not a copy.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, get_args, get_origin, get_type_hints
+
+import numpy as np
+import yaml
+
+
+class ConfigError(ValueError):
+    """A machine description that cannot be used: says which key, which value, and why."""
+
+    def __init__(self, key: str, value: Any, reason: str, source: str | None = None):
+        self.key, self.value, self.reason, self.source = key, value, reason, source
+        where = f"{source}: " if source else ""
+        super().__init__(f"{where}{key}: {value!r}: {reason}")
+
+
+# unit suffix -> factor to SI
+UNITS: dict[str, float] = {
+    "": 1.0, "m": 1.0, "mm": 1e-3, "mm2": 1e-6, "l": 1e-3, "kg": 1.0, "kg_m2": 1.0, "kg_m3": 1.0,
+    "bar": 1e5, "pa": 1.0, "pa_s": 1.0, "lpm": 1.0 / 60000.0, "lpm_per_bar": 1.0 / 60000.0 / 1e5,
+    "deg": math.pi / 180.0, "hz": 1.0, "rad_s": 1.0, "s": 1.0, "n_s_m": 1.0, "n_m": 1.0,
+    "m_s2": 1.0,
+}
+
+
+def num(unit: str = "", lo: float | None = None, hi: float | None = None, doc: str = "",
+        default: Any = dataclasses.MISSING, lo_open: bool = False) -> Any:
+    """A numeric field: YAML key is ``<name>_<unit>``, range [lo, hi] in the YAML unit."""
+    meta = {"unit": unit, "lo": lo, "hi": hi, "doc": doc, "lo_open": lo_open}
+    if default is dataclasses.MISSING:
+        return field(metadata=meta)
+    if isinstance(default, list):
+        return field(default_factory=lambda d=default: list(d), metadata=meta)
+    return field(default=default, metadata=meta)
+
+
+def yaml_key(f: dataclasses.Field) -> str:
+    unit = f.metadata.get("unit", "")
+    return f"{f.name}_{unit}" if unit else f.name
+
+
+# ---------------------------------------------------------------------------------------------
+# Schema
+# ---------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True, kw_only=True)
+class Fluid:
+    """Mineral oil. Bulk modulus is linear in pressure, seed Eq. 6.39: beta = K_beta p + beta_{p=0}."""
+    density: float = num("kg_m3", 700, 1100, "rho")
+    bulk_modulus_p0: float = num("pa", 1e8, 3e9, "beta_{p=0}, at 0 bar gauge")
+    bulk_modulus_slope: float = num("", 0, 20, "K_beta = d beta / d p")
+    viscosity: float = num("pa_s", 1e-3, 1.0, "mu, dynamic viscosity")
+    discharge_coefficient: float = num("", 0.3, 1.0, "c_d of the orifice law, Eq. 3.16")
+    vapour_pressure: float = num("bar", -1.0, 0.0, "gauge pressure below which the oil cavitates")
+    laminar_transition: float = num("bar", 0.01, 10, "pressure drop below which orifice flow is laminar")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Supply:
+    """Constant-flow supply (flow-control valve, seed 5.1) with the inlet-section relief valve (6.12)."""
+    flow: float = num("lpm", 1, 500, "Q_P delivered by the pressure-compensated flow control")
+    relief_pressure: float = num("bar", 10, 450, "p_RVs")
+    relief_gain: float = num("lpm_per_bar", 0.01, 1000, "K_PF, Eq. 6.14")
+    volume: float = num("l", 0.01, 50, "oil volume between flow control and valve inlet")
+    tank_pressure: float = num("bar", 0, 20, "p_T")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Link:
+    """A rigid body of the planar chain, pivoted at the previous link's tip (or on the stand)."""
+    length: float = num("m", 0.1, 30, "pivot to the next pivot (or to the tip)")
+    mass: float = num("kg", 1, 1e5)
+    com: list = num("m", -30, 30, "centre of mass [along, across] in the link frame from its pivot")
+    inertia: float = num("kg_m2", 0, 1e6, "moment of inertia about the centre of mass")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Joint:
+    angle_name: str = field(default="q", metadata={"doc": "name published on joint_states"})
+    angle_offset: float = num("deg", -360, 360, "published angle = joint angle + offset", 0.0)
+    initial: float = num("deg", -360, 360, "initial published angle")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Cylinder:
+    """Differential cylinder; the bore side raises. Length L(q) from the two pin points."""
+    base: list = num("m", -30, 30, "pin on the parent link (or stand), parent frame, from this joint's pivot")
+    rod_end: list = num("m", -30, 30, "pin on this link, link frame, from this joint's pivot")
+    bore: float = num("mm", 10, 600)
+    rod: float = num("mm", 5, 500)
+    stroke: float = num("m", 0.05, 10)
+    retracted_length: float = num("m", 0.1, 20, "pin-to-pin length at full retraction (x = 0)")
+    dead_volume_bore: float = num("l", 0.0, 100, "chamber volume at the bore-side end stop")
+    dead_volume_rod: float = num("l", 0.0, 100, "chamber volume at the rod-side end stop")
+    viscous_friction: float = num("n_s_m", 0, 1e7, "c_PC, Eq. 3.2 / 6.15")
+    leakage: float = num("lpm_per_bar", 0, 10, "piston leakage, laminar (Eq. 6.9 lumped)")
+    end_stop_stiffness: float = num("n_m", 1e5, 1e11, "contact stiffness of F_C, Eq. 6.15")
+    end_stop_damping: float = num("n_s_m", 0, 1e9)
+
+
+@dataclass(frozen=True, kw_only=True)
+class MeteringEdge:
+    """Normalised metering area against normalised spool position |y| (seed 7.5.1, Fig. 60).
+
+    Zero below ``start`` (overlap dead band), ``max_area * shape(u)`` with
+    u = (|y| - start) / (end - start) and shape(u) = c1 u + c2 u^2 + c3 u^3 + c4 u^4 in between,
+    ``max_area`` above ``end`` (saturation). For the open-centre edge the area *closes*:
+    ``max_area * (1 - shape(u))``.
+    """
+    max_area: float = num("mm2", 0.0, 5000)
+    start: float = num("", 0.0, 1.0, "dead band limit, normalised current")
+    end: float = num("", 0.0, 1.0, "saturation limit, normalised current")
+    shape: list = num("", -10, 10, "[c1, c2, c3, c4], shape(1) = 1", [1.0, 0.0, 0.0, 0.0])
+
+
+@dataclass(frozen=True, kw_only=True)
+class Valve:
+    """Open-centre 6-port 3-position proportional valve with pilot stage (seed 6.1-6.3, 6.20)."""
+    pilot_frequency: float = num("rad_s", 10, 5000, "omega_pn of H_p(s), Eq. 6.3")
+    pilot_damping: float = num("", 0.05, 5, "zeta_p")
+    spool_frequency: float = num("hz", 0.5, 200, "main spool natural frequency (reduced form, 7.5.1)")
+    spool_damping: float = num("", 0.05, 5)
+    supply_to_workport: MeteringEdge = None  # P->R and P->L
+    workport_to_tank: MeteringEdge = None    # R->T and L->T
+    open_centre: MeteringEdge = None         # P->T, closing
+    workport_leakage: float = num("lpm_per_bar", 0, 1, "spool clearance leakage workport -> tank")
+    anti_cavitation_area: float = num("mm2", 0, 1000, "check from tank to workport")
+    anti_cavitation_cracking: float = num("bar", 0, 10)
+    port_relief_pressure: float = num("bar", 10, 500)
+    port_relief_gain: float = num("lpm_per_bar", 0.01, 1000)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Line:
+    """Hose between the valve workport and the cylinder (or its counterbalance valve)."""
+    volume: float = num("l", 0.001, 100, "oil volume on the workport side, measured by p_W")
+    area: float = num("mm2", 0.1, 5000, "equivalent orifice of the line (used without a counterbalance valve)")
+
+
+@dataclass(frozen=True, kw_only=True)
+class CounterbalanceValve:
+    """Check valve in parallel with a pilot-opened relief, seed Fig. 41, Eq. 6.18-6.19.
+
+    Opening force balance (normalised areas): dp = A_in p_in + A_p p_pilot - p_s - A_out p_out.
+    The valve opens linearly with dp until fully open at ``full_open_overpressure``; its area
+    follows that target with a first-order lag ``time_constant``.
+    """
+    spring_setting: float = num("bar", 10, 600, "p_OVCs")
+    pilot_ratio: float = num("", 0.5, 50, "A_OVCp")
+    inlet_area_ratio: float = num("", 0.1, 5, "A_OVCin")
+    outlet_area_ratio: float = num("", 0, 5, "A_OVCout")
+    full_open_overpressure: float = num("bar", 1, 200)
+    max_area: float = num("mm2", 0.1, 5000)
+    time_constant: float = num("s", 1e-4, 1.0)
+    check_area: float = num("mm2", 0.1, 5000, "check valve and line, lumped (R_CBV of Eq. 6.25)")
+    check_cracking: float = num("bar", 0, 20)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Section:
+    """One actuated section: a link, its joint, its cylinder, its valve section, lines, counterbalance."""
+    name: str = field(metadata={"doc": "topic name of the section"})
+    link: Link = None
+    joint: Joint = None
+    cylinder: Cylinder = None
+    valve: Valve = None
+    line_raise: Line = None
+    line_lower: Line = None
+    counterbalance: CounterbalanceValve | None = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class PressureSensor:
+    """Pressure transducer, seed Table 5 (IQAN SP500, 0-500 bar, 5 ms)."""
+    range_min: float = num("bar", -10, 0)
+    range_max: float = num("bar", 1, 2000)
+    noise: float = num("bar", 0, 50, "standard deviation of white noise")
+    offset: float = num("bar", -50, 50)
+    resolution: float = num("bar", 0, 50, "quantisation step, 0 = none")
+    time_constant: float = num("s", 1e-5, 1.0, "first-order response lag")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Accelerometer:
+    """Accelerometer on a link (seed Table 5: +/-20 m/s^2); measures specific force in the link frame."""
+    name: str = field(default="tip", metadata={"doc": "body name: topic /hydrodamp/<name>/imu"})
+    link: str = field(default="", metadata={"doc": "section whose link carries it"})
+    position: list = num("m", -30, 30, "[along, across] in the link frame from its pivot")
+    range: float = num("m_s2", 1, 1000)
+    noise: float = num("m_s2", 0, 10)
+    resolution: float = num("m_s2", 0, 10)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Sensors:
+    pressure: PressureSensor = None
+    accelerometers: list[Accelerometer] = field(default_factory=list)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Load:
+    mass: float = num("kg", 0, 1e5, "load at the tip of the last link")
+    max_mass: float = num("kg", 0, 1e5, "largest load the machine is rated for")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Integration:
+    """Fixed-step RK4; the step is justified by the convergence test (test_convergence.py)."""
+    step: float = num("s", 1e-6, 1e-2)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Machine:
+    name: str = field(metadata={"doc": "machine identifier"})
+    gravity: float = num("m_s2", 0, 20)
+    stand_pivot: list = num("m", -30, 30, "first joint's pivot [x, y] on the stand")
+    fluid: Fluid = None
+    supply: Supply = None
+    load: Load = None
+    sections: list[Section] = field(default_factory=list)
+    sensors: Sensors = None
+    integration: Integration = None
+
+    # -- convenience, SI ------------------------------------------------------------------------
+    @property
+    def section_names(self) -> list[str]:
+        return [s.name for s in self.sections]
+
+    def section(self, name: str) -> Section:
+        for s in self.sections:
+            if s.name == name:
+                return s
+        raise KeyError(name)
+
+    def with_load(self, mass: float) -> "Machine":
+        if not 0.0 <= mass <= max(self.load.max_mass, 0.0):
+            raise ConfigError("load.mass_kg", mass, f"outside 0..{self.load.max_mass} kg")
+        return dataclasses.replace(self, load=dataclasses.replace(self.load, mass=float(mass)))
+
+
+# ---------------------------------------------------------------------------------------------
+# Derived geometry shared by plant, estimator and controller (pure numpy)
+# ---------------------------------------------------------------------------------------------
+
+def piston_areas(c: Cylinder) -> tuple[float, float]:
+    """(A_R, A_L): bore-side (raise) and annulus (lower) areas in m^2."""
+    a_bore = math.pi * c.bore ** 2 / 4.0
+    return a_bore, a_bore - math.pi * c.rod ** 2 / 4.0
+
+
+def cylinder_length(c: Cylinder, q: float) -> float:
+    """Pin-to-pin length L(q) = |R(q) b - a|, q the joint angle (rad) of the link against its parent."""
+    cq, sq = math.cos(q), math.sin(q)
+    dx = cq * c.rod_end[0] - sq * c.rod_end[1] - c.base[0]
+    dy = sq * c.rod_end[0] + cq * c.rod_end[1] - c.base[1]
+    return math.hypot(dx, dy)
+
+
+def cylinder_lever(c: Cylinder, q: float) -> float:
+    """dL/dq (m/rad): the moment arm of the cylinder force about the joint."""
+    cq, sq = math.cos(q), math.sin(q)
+    bx, by = cq * c.rod_end[0] - sq * c.rod_end[1], sq * c.rod_end[0] + cq * c.rod_end[1]
+    dx, dy = bx - c.base[0], by - c.base[1]
+    return (-by * dx + bx * dy) / math.hypot(dx, dy)
+
+
+def joint_range(c: Cylinder) -> tuple[float, float, float]:
+    """(q at full retraction, q at full extension, retracted length L_min) for a monotone L(q).
+
+    L_min is the shortest pin distance that the end stop allows: we take it as the length at the
+    smallest angle of the monotone branch that reaches L_min + stroke. Solved by bisection on the
+    branch where dL/dq > 0 (raising extends the cylinder).
+    """
+    # The branch with dL/dq > 0 runs from the angle of minimum length to the angle of maximum length.
+    qs = np.linspace(-math.pi, math.pi, 3601)
+    lengths = np.array([cylinder_length(c, q) for q in qs])
+    i_min = int(np.argmin(lengths))
+    q_lo = qs[i_min]
+    q_hi = q_lo + math.pi  # L(q) is extremal half a turn apart
+    return q_lo, q_hi, float(lengths[i_min])
+
+
+def angle_for_length(c: Cylinder, length: float) -> float:
+    """Joint angle q on the extending branch at which the pin distance equals ``length``."""
+    q_lo, q_hi, _ = joint_range(c)
+    lo, hi = q_lo, q_hi
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if cylinder_length(c, mid) < length:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+@dataclass(frozen=True)
+class SectionGeometry:
+    """Stroke <-> angle relation of one section, from its cylinder pins and end stops."""
+    retracted_length: float   # L_min, m (pin to pin at x = 0)
+    stroke: float             # m
+    q_min: float              # joint angle at x = 0, rad
+    q_max: float              # joint angle at x = stroke, rad
+    angle_offset: float       # published = q + offset
+
+    def stroke_at(self, c: Cylinder, q: float) -> float:
+        return cylinder_length(c, q) - self.retracted_length
+
+
+def section_geometry(s: Section) -> SectionGeometry:
+    """End-stop angles of a section from its cylinder's pins, retracted length and stroke."""
+    c = s.cylinder
+    q_lo, q_hi, l_short = joint_range(c)
+    l_long = cylinder_length(c, q_hi)
+    key = f"sections[{s.name}].cylinder"
+    if c.retracted_length < l_short:
+        raise ConfigError(f"{key}.retracted_length_m", c.retracted_length,
+                          f"shorter than the pins' closest approach ({l_short:.3f} m)")
+    if c.retracted_length + c.stroke > l_long:
+        raise ConfigError(f"{key}.stroke_m", c.stroke,
+                          f"retracted length + stroke exceeds the pins' widest spread ({l_long:.3f} m)")
+    q_min = angle_for_length(c, c.retracted_length)
+    q_max = angle_for_length(c, c.retracted_length + c.stroke)
+    # angles are defined modulo a turn: take the branch that holds the configured initial angle
+    q0 = s.joint.initial - s.joint.angle_offset
+    shift = 2 * math.pi * round((q0 - 0.5 * (q_min + q_max)) / (2 * math.pi))
+    return SectionGeometry(c.retracted_length, c.stroke, q_min + shift, q_max + shift, s.joint.angle_offset)
+
+
+def wrap_into(q: float, lo: float, hi: float) -> float:
+    """Shift q by whole turns into [lo, hi] when that is possible."""
+    for k in (0, -1, 1):
+        cand = q + 2 * math.pi * k
+        if lo - 1e-9 <= cand <= hi + 1e-9:
+            return cand
+    return q
+
+
+# ---------------------------------------------------------------------------------------------
+# Loading and validation
+# ---------------------------------------------------------------------------------------------
+
+def _deep_merge(base: Any, over: Any, key: str = "") -> Any:
+    if isinstance(base, dict) and isinstance(over, dict):
+        out = dict(base)
+        for k, v in over.items():
+            out[k] = _deep_merge(base[k], v, f"{key}.{k}" if key else k) if k in base else v
+        return out
+    if key == "sections" and isinstance(base, list) and isinstance(over, list):
+        by_name = {s.get("name"): i for i, s in enumerate(base) if isinstance(s, dict)}
+        out = list(base)
+        for s in over:
+            name = s.get("name") if isinstance(s, dict) else None
+            if name not in by_name:
+                raise ConfigError("sections", name, "an overriding section must name a section of the base file")
+            out[by_name[name]] = _deep_merge(base[by_name[name]], s, "section")
+        return out
+    return over
+
+
+def _read_yaml(path: Path, seen: tuple = ()) -> dict:
+    if path in seen:
+        raise ConfigError("extends", str(path), "circular extends")
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ConfigError("file", str(path), f"cannot be read ({e.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
+        raise ConfigError("file", str(path), f"is not valid YAML ({where}: {getattr(e, 'problem', e)})") from None
+    if not isinstance(data, dict):
+        raise ConfigError("file", str(path), "top level must be a mapping")
+    parent = data.pop("extends", None)
+    if parent is not None:
+        base = _read_yaml((path.parent / str(parent)).resolve(), seen + (path,))
+        data = _deep_merge(base, data)
+    return data
+
+
+def _convert(tp: Any, value: Any, key: str, f: dataclasses.Field | None) -> Any:
+    origin = get_origin(tp)
+    if origin is not None and type(None) in get_args(tp):  # Optional[...]
+        if value is None:
+            return None
+        tp = next(a for a in get_args(tp) if a is not type(None))
+        origin = get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        return _build(tp, value, key)
+    if origin is list and get_args(tp) and dataclasses.is_dataclass(get_args(tp)[0]):
+        if not isinstance(value, list):
+            raise ConfigError(key, value, "must be a list")
+        return [_build(get_args(tp)[0], v, f"{key}[{i}]") for i, v in enumerate(value)]
+    if tp is str:
+        if not isinstance(value, str) or not value:
+            raise ConfigError(key, value, "must be a non-empty string")
+        return value
+    meta = f.metadata if f is not None else {}
+    scale = UNITS[meta.get("unit", "")]
+    if tp is list or origin is list:
+        if not isinstance(value, list) or not value:
+            raise ConfigError(key, value, "must be a non-empty list of numbers")
+        return [_number(v, f"{key}[{i}]", meta) * scale for i, v in enumerate(value)]
+    return _number(value, key, meta) * scale
+
+
+def _number(value: Any, key: str, meta: dict) -> float:
+    if isinstance(value, str):
+        # PyYAML (YAML 1.1) reads 1.5e9 without a sign or dot as a string; accept what float() reads
+        try:
+            value = float(value)
+        except ValueError:
+            pass
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(key, value, "must be a number")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ConfigError(key, value, "must be finite")
+    lo, hi = meta.get("lo"), meta.get("hi")
+    if lo is not None and (v < lo or (meta.get("lo_open") and v == lo)):
+        raise ConfigError(key, value, f"below the allowed range [{lo}, {hi}]")
+    if hi is not None and v > hi:
+        raise ConfigError(key, value, f"above the allowed range [{lo}, {hi}]")
+    return v
+
+
+def _build(cls: type, data: Any, key: str) -> Any:
+    if not isinstance(data, dict):
+        raise ConfigError(key or "(top)", data, f"must be a mapping ({cls.__name__})")
+    hints = get_type_hints(cls)
+    fields = {yaml_key(f): f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        k = f"{key}.{unknown[0]}" if key else unknown[0]
+        raise ConfigError(k, data[unknown[0]], f"unknown key; allowed here: {', '.join(sorted(fields))}")
+    kwargs = {}
+    for yk, f in fields.items():
+        k = f"{key}.{yk}" if key else yk
+        if yk not in data:
+            if f.default is not dataclasses.MISSING or f.default_factory is not dataclasses.MISSING:
+                if f.default is None and dataclasses.is_dataclass(hints[f.name]):
+                    raise ConfigError(k, None, "missing")
+                continue
+            raise ConfigError(k, None, "missing")
+        kwargs[f.name] = _convert(hints[f.name], data[yk], k, f)
+    return cls(**kwargs)
+
+
+def _check_edge(e: MeteringEdge, key: str) -> None:
+    if not e.start < e.end:
+        raise ConfigError(f"{key}.start", e.start, f"must be below end ({e.end})")
+    if len(e.shape) != 4:
+        raise ConfigError(f"{key}.shape", e.shape, "needs 4 coefficients [c1, c2, c3, c4]")
+    if abs(sum(e.shape) - 1.0) > 1e-6:
+        raise ConfigError(f"{key}.shape", e.shape, "coefficients must sum to 1 (shape(1) = 1)")
+    u = np.linspace(0.0, 1.0, 201)
+    a = np.polyval([e.shape[3], e.shape[2], e.shape[1], e.shape[0], 0.0], u)
+    if np.any(np.diff(a) < -1e-9):
+        raise ConfigError(f"{key}.shape", e.shape, "area must not decrease as the spool opens")
+
+
+def _validate(m: Machine, source: str) -> None:
+    if not m.sections:
+        raise ConfigError("sections", [], "at least one section is needed")
+    names = m.section_names
+    if len(set(names)) != len(names):
+        raise ConfigError("sections", names, "section names must be unique")
+    if len(m.stand_pivot) != 2:
+        raise ConfigError("stand_pivot_m", m.stand_pivot, "needs [x, y]")
+    if m.load.mass > m.load.max_mass:
+        raise ConfigError("load.mass_kg", m.load.mass, f"above load.max_mass_kg ({m.load.max_mass})")
+    for i, s in enumerate(m.sections):
+        k = f"sections[{i}]"
+        if len(s.link.com) != 2:
+            raise ConfigError(f"{k}.link.com_m", s.link.com, "needs [along, across]")
+        c = s.cylinder
+        for nm in ("base", "rod_end"):
+            if len(getattr(c, nm)) != 2:
+                raise ConfigError(f"{k}.cylinder.{nm}_m", getattr(c, nm), "needs [x, y]")
+        if c.rod >= c.bore:
+            raise ConfigError(f"{k}.cylinder.rod_mm", c.rod * 1e3, f"must be smaller than the bore ({c.bore * 1e3} mm)")
+        for e in ("supply_to_workport", "workport_to_tank", "open_centre"):
+            _check_edge(getattr(s.valve, e), f"{k}.valve.{e}")
+        g = section_geometry(s)
+        lo, hi = math.degrees(g.q_min + g.angle_offset), math.degrees(g.q_max + g.angle_offset)
+        if not lo - 1e-6 <= math.degrees(s.joint.initial) <= hi + 1e-6:
+            raise ConfigError(f"{k}.joint.initial_deg", math.degrees(s.joint.initial),
+                              f"outside the end stops [{lo:.1f}, {hi:.1f}] deg")
+    for i, a in enumerate(m.sensors.accelerometers):
+        if a.link not in names:
+            raise ConfigError(f"sensors.accelerometers[{i}].link", a.link, f"not a section ({', '.join(names)})")
+        if len(a.position) != 2:
+            raise ConfigError(f"sensors.accelerometers[{i}].position_m", a.position, "needs [along, across]")
+    pr = m.sensors.pressure
+    if pr.range_min >= pr.range_max:
+        raise ConfigError("sensors.pressure.range_min_bar", pr.range_min / 1e5, "must be below range_max_bar")
+
+
+def load_machine(path: str | Path) -> Machine:
+    """Load and validate a machine description; raises ConfigError naming key, value and reason."""
+    path = Path(path).resolve()
+    data = _read_yaml(path)
+    try:
+        m = _build(Machine, data, "")
+        _validate(m, str(path))
+    except ConfigError as e:
+        raise ConfigError(e.key, e.value, e.reason, str(path)) from None
+    return m
+
+
+def config_dir() -> Path:
+    """The repository's config/ (source checkout), or share/hydrodamp_plant/config when installed."""
+    here = Path(__file__).resolve()
+    for parent in here.parents:
+        cand = parent / "config"
+        if (cand / "crane.yaml").is_file():
+            return cand
+    try:  # installed by colcon on a full ROS install
+        from ament_index_python.packages import get_package_share_directory
+        return Path(get_package_share_directory("hydrodamp_plant")) / "config"
+    except Exception:  # noqa: BLE001 - fall through to a clear error
+        raise FileNotFoundError("config/ not found next to the sources nor in the package share") from None
+
+
+def resolve_config(name_or_path: str) -> Path:
+    """``crane`` -> config/crane.yaml; a path is returned as is."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") or p.exists():
+        return p
+    return config_dir() / f"{name_or_path}.yaml"
