@@ -7,9 +7,10 @@
 # - beta(p) = beta0 + K_beta p (6.39) with beta0 = 1.45 GPa, K_beta = 10: 1.6 GPa (Table 6) at 150 bar,
 #   +10 % between 0 and 150 bar as observed in 7.5.4;
 # - geometry and masses: chosen for a mid-size knuckle crane with the telescopic boom retracted and
-#   lumped into the outer boom: main boom 3.4 m / 600 kg, outer boom 4.5 m / 900 kg, 1000 kg rated
+#   lumped into the outer boom: main boom 3.4 m / 600 kg, outer boom 4.5 m / 1100 kg (telescopic boom and its five stages retracted and lumped in), 1000 kg rated
 #   load at the outer-boom tip (about 9.5 t.m at full outreach, inside the 12 t.m class); cylinder
-#   bores 140/80 and 125/70 mm give 60-160 bar holding pressures, typical for such cranes;
+#   bores 140/80 and 125/70 mm give 40-160 bar holding pressures, typical for such cranes; the
+#   counterbalance blocks sit on the cylinders (0.4-0.7 l dead volume per chamber with their pipes);
 # - metering areas: sized so that 45 l/min passes a fully open edge at about 5 bar;
 # - outer-boom knuckle angle psi (seed Fig. 1): 180 deg = outer boom in line with the main boom;
 #   psi_min (cylinder retracted) = 57 deg, psi_max = 159 deg; main-boom elevation theta from horizontal.
@@ -56,7 +57,7 @@ sections:
       dead_volume_bore_l: 0.4
       dead_volume_rod_l: 0.4
       viscous_friction_n_s_m: 4.0e5
-      leakage_lpm_per_bar: 0.001
+      leakage_lpm_per_bar: 2.0e-6
       end_stop_stiffness_n_m: 1.0e9
       end_stop_damping_n_s_m: 5.0e6
     valve: &valve
@@ -86,7 +87,7 @@ sections:
       check_cracking_bar: 2
 
   - name: outer_boom
-    link: {length_m: 4.5, mass_kg: 900, com_m: [2.2, 0.0], inertia_kg_m2: 1520}
+    link: {length_m: 4.5, mass_kg: 1100, com_m: [2.4, 0.0], inertia_kg_m2: 1860}
     joint: {angle_name: psi, angle_offset_deg: 180, initial_deg: 90}
     cylinder:
       base_m: [-1.60, 0.35]
@@ -95,10 +96,10 @@ sections:
       rod_mm: 70
       stroke_m: 0.48
       retracted_length_m: 1.36
-      dead_volume_bore_l: 0.3
-      dead_volume_rod_l: 0.3
+      dead_volume_bore_l: 0.7
+      dead_volume_rod_l: 0.7
       viscous_friction_n_s_m: 3.0e5
-      leakage_lpm_per_bar: 0.001
+      leakage_lpm_per_bar: 2.0e-6
       end_stop_stiffness_n_m: 1.0e9
       end_stop_damping_n_s_m: 5.0e6
     valve: *valve

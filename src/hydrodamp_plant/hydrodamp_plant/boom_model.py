@@ -245,9 +245,9 @@ def advance(x: np.ndarray, u: np.ndarray, g: np.ndarray, sp: np.ndarray, dt: flo
 
 
 # --- truth outputs --------------------------------------------------------------------------------
-# per section: q, qd, qdd, stroke, stroke rate, p_WR, p_WL, p_CR, p_CL, cylinder force
-O_Q, O_QD, O_QDD, O_X, O_XD, O_PWR, O_PWL, O_PCR, O_PCL, O_F = range(10)
-NO = 10
+# per section: q, qd, qdd, stroke, stroke rate, p_WR, p_WL, p_CR, p_CL, cylinder force, joint torque
+O_Q, O_QD, O_QDD, O_X, O_XD, O_PWR, O_PWL, O_PCR, O_PCL, O_F, O_TAU = range(11)
+NO = 11
 
 
 @njit(cache=True)
@@ -272,6 +272,7 @@ def outputs(x: np.ndarray, u: np.ndarray, g: np.ndarray, sp: np.ndarray, acc: np
         sec_out[k, O_X], sec_out[k, O_XD] = length - r[C_LMIN], lever * qd[k]
         sec_out[k, O_PWR], sec_out[k, O_PWL] = x[j + P_WR], x[j + P_WL]
         sec_out[k, O_PCR], sec_out[k, O_PCL], sec_out[k, O_F] = x[j + P_CR], x[j + P_CL], force[k]
+        sec_out[k, O_TAU] = force[k] * lever
     base = np.array((g[BASE_X], g[BASE_Y]))
     pv, th = pivots(q, sp, base)
     for a in range(acc.shape[0]):

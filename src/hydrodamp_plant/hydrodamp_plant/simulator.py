@@ -32,6 +32,7 @@ class SectionTruth:
     p_cr: float           # Pa, raise (bore) chamber
     p_cl: float
     force: float          # N, net cylinder force incl. friction and end stop
+    torque: float         # N m, cylinder torque about the joint
 
 
 @dataclass
@@ -89,7 +90,7 @@ class Simulator:
         o = self._sec_out
         secs = [SectionTruth(o[k, bm.O_Q] + self.geometry[k].angle_offset, o[k, bm.O_QD], o[k, bm.O_QDD],
                              o[k, bm.O_X], o[k, bm.O_XD], o[k, bm.O_PWR], o[k, bm.O_PWL],
-                             o[k, bm.O_PCR], o[k, bm.O_PCL], o[k, bm.O_F]) for k in range(self.n)]
+                             o[k, bm.O_PCR], o[k, bm.O_PCL], o[k, bm.O_F], o[k, bm.O_TAU]) for k in range(self.n)]
         g = self.n * bm.NS
         pp = self.state[g + bm.G_PP]
         return Truth(self.time, secs, pp, self.machine.supply.tank_pressure,

@@ -1,0 +1,61 @@
+"""Operator stand-in: publishes a test cycle's lever commands C_n as sensor_msgs/Joy.
+
+``ros2 run hydrodamp_plant operator --ros-args -p profile:=seed_7_1`` plays the profile once (or in a
+loop) on /hydrodamp/operator/joy, axes in the machine's section order.
+"""
+from __future__ import annotations
+
+import time
+
+from .machine import config_dir, load_machine, resolve_config
+from .operator_profile import load_profiles
+from .plant_node import describe, spin_node
+
+import rclpy  # noqa: E402  (plant_node set the loopback default before rclpy is imported)
+from rclpy.node import Node  # noqa: E402
+from sensor_msgs.msg import Joy  # noqa: E402
+
+
+class OperatorNode(Node):
+    def __init__(self) -> None:
+        super().__init__("hydrodamp_operator")
+        p = self.declare_parameter
+        p("machine", "crane", describe("machine description (for the section order)"))
+        p("cycles", "", describe("cycles YAML; empty = config/cycles.yaml"))
+        p("profile", "seed_7_1", describe("profile name in the cycles file"))
+        p("rate_hz", 100.0, describe("Joy publish rate", 1.0, 1000.0))
+        p("start_delay_s", 0.5, describe("wait before the profile's t = 0", 0.0, 60.0))
+        p("loop", False, describe("repeat the profile"))
+        p("exit_when_done", True, describe("shut the process down after the profile (when not looping)"))
+        gp = self.get_parameter
+        self.sections = load_machine(resolve_config(gp("machine").value)).section_names
+        cycles = gp("cycles").value or str(config_dir() / "cycles.yaml")
+        self.profile = load_profiles(cycles)[gp("profile").value]
+        self.pub = self.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
+        self.t0 = time.monotonic() + gp("start_delay_s").value
+        self.loop, self.exit_when_done = gp("loop").value, gp("exit_when_done").value
+        self.create_timer(1.0 / gp("rate_hz").value, self.tick)
+        self.get_logger().info(f"playing {self.profile.name} ({self.profile.duration:g} s) on {self.sections}")
+
+    def tick(self) -> None:
+        t = time.monotonic() - self.t0
+        if t > self.profile.duration:
+            if self.loop:
+                self.t0 += self.profile.duration
+                t -= self.profile.duration
+            elif self.exit_when_done:
+                self.get_logger().info("profile done")
+                rclpy.try_shutdown()
+                return
+        msg = Joy()
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.axes = [float(v) for v in self.profile.command(max(t, -1.0), self.sections)]
+        self.pub.publish(msg)
+
+
+def main(args=None) -> None:
+    raise SystemExit(spin_node(OperatorNode, args))
+
+
+if __name__ == "__main__":
+    main()

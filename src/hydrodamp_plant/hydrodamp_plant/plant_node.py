@@ -1,0 +1,258 @@
+"""ROS 2 node around the simulator: publishes what the machine's sensors would, takes valve currents.
+
+Topic contract (namespace /hydrodamp, SI): see README "Topics". Parameters are declared with
+descriptions and ranges; ``ros2 run hydrodamp_plant plant_node --ros-args -p machine:=crane``.
+"""
+from __future__ import annotations
+
+import math
+import os
+import time
+
+import numpy as np
+
+from .machine import ConfigError, load_machine, resolve_config
+from .simulator import Simulator
+
+# DDS stays on loopback unless the caller decides otherwise (workplace rule, see README).
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+import rclpy  # noqa: E402
+from builtin_interfaces.msg import Time as TimeMsg  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
+
+SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+
+
+def describe(text: str, lo: float | None = None, hi: float | None = None, step: float = 0.0,
+             integer: bool = False) -> ParameterDescriptor:
+    d = ParameterDescriptor(description=text)
+    if lo is not None:
+        if integer:
+            d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=int(step))]
+        else:
+            d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=step)]
+    return d
+
+
+def stamp_of(seconds: float) -> TimeMsg:
+    sec = math.floor(seconds)
+    return TimeMsg(sec=int(sec), nanosec=int(round((seconds - sec) * 1e9)) % 1_000_000_000)
+
+
+class PlantNode(Node):
+    def __init__(self) -> None:
+        super().__init__("hydrodamp_plant")
+        p = self.declare_parameter
+        p("machine", "crane", describe("machine description: a name in config/ or a YAML path"))
+        p("rate_hz", 500.0, describe("sensor sample and publish rate", 10.0, 2000.0))
+        p("clock", "wall", describe("'wall': real time, stamps from the node clock; "
+                                    "'sim': publish /clock with simulated time (use_sim_time for the others)"))
+        p("time_scale", 1.0, describe("clock=sim only: simulated seconds per wall second", 0.1, 100.0))
+        p("operator_passthrough", False, describe("drive the valves with /hydrodamp/operator/joy (open loop, no controller)"))
+        p("command_timeout_s", 0.1, describe("valve returns to neutral when no command came for this long", 0.005, 10.0))
+        p("sensor_noise", True, describe("add the sensor model's noise and quantisation"))
+        p("seed", 0, describe("random seed of the sensor noise", 0, 2**31 - 1, 1, integer=True))
+        p("load_kg", -1.0, describe("load at the tip; -1 keeps the machine description's", -1.0, 1e5))
+        p("initial_deg", [0.0], describe("initial published joint angles per section (deg); [0] keeps the description's"))
+
+        gp = self.get_parameter
+        path = resolve_config(gp("machine").value)
+        try:
+            machine = load_machine(path)
+            load = gp("load_kg").value
+            if load >= 0:
+                machine = machine.with_load(load)
+        except ConfigError as e:
+            self.get_logger().fatal(str(e))
+            raise
+        self.machine = machine
+        self.names = machine.section_names
+        init = list(gp("initial_deg").value)
+        angles = None
+        if len(init) == len(self.names):
+            angles = {n: math.radians(a) for n, a in zip(self.names, init)}
+        self.sim = Simulator(machine, seed=gp("seed").value, noise=gp("sensor_noise").value, initial_angles=angles)
+        self.rate = gp("rate_hz").value
+        self.period = 1.0 / self.rate
+        self.sim_clock = gp("clock").value == "sim"
+        if gp("clock").value not in ("wall", "sim"):
+            raise ValueError(f"parameter clock: {gp('clock').value!r}: must be 'wall' or 'sim'")
+        self.passthrough = gp("operator_passthrough").value
+        self.timeout = gp("command_timeout_s").value
+
+        ns = "/hydrodamp"
+        self.pub_raise = [self.create_publisher(FluidPressure, f"{ns}/{n}/pressure/raise", SENSOR_QOS) for n in self.names]
+        self.pub_lower = [self.create_publisher(FluidPressure, f"{ns}/{n}/pressure/lower", SENSOR_QOS) for n in self.names]
+        self.pub_supply = self.create_publisher(FluidPressure, f"{ns}/supply/pressure", SENSOR_QOS)
+        self.pub_tank = self.create_publisher(FluidPressure, f"{ns}/tank/pressure", SENSOR_QOS)
+        self.pub_imu = [self.create_publisher(Imu, f"{ns}/{a.name}/imu", SENSOR_QOS) for a in machine.sensors.accelerometers]
+        self.pub_truth = self.create_publisher(JointState, f"{ns}/sim/joint_states", SENSOR_QOS)
+        self.pub_power = self.create_publisher(Float64MultiArray, f"{ns}/sim/supply_power", SENSOR_QOS)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.pub_clock = self.create_publisher(Clock, "/clock", 10) if self.sim_clock else None
+        self.create_subscription(Float64MultiArray, f"{ns}/valve/command", self.on_command, SENSOR_QOS)
+        if self.passthrough:
+            self.create_subscription(Joy, f"{ns}/operator/joy", self.on_joy, SENSOR_QOS)
+        self.create_service(Trigger, f"{ns}/sim/reset", self.on_reset)
+
+        self.command = np.zeros(len(self.names))
+        self.last_command_wall = -math.inf
+        self.counts = {"clamped": 0, "nan": 0, "wrong_length": 0, "timeouts": 0, "overruns": 0}
+        self.timed_out = True
+        self.last_tick_wall = None
+        pr = machine.sensors.pressure
+        self.p_var = pr.noise ** 2
+        self._pr_frames = [(f"{n}/raise", f"{n}/lower") for n in self.names]
+        self.timer = self.create_timer(self.period / (gp("time_scale").value if self.sim_clock else 1.0), self.tick)
+        self.create_timer(1.0, self.publish_diagnostics)
+        self.get_logger().info(f"simulating {machine.name} ({', '.join(self.names)}) from {path} at {self.rate:g} Hz, "
+                               f"clock={'sim' if self.sim_clock else 'wall'}, passthrough={self.passthrough}")
+
+    # -- inputs ----------------------------------------------------------------------------------
+    def _accept(self, values) -> None:
+        v = np.asarray(values, float)
+        if v.shape != (len(self.names),):
+            self.counts["wrong_length"] += 1
+            return
+        if not np.all(np.isfinite(v)):
+            self.counts["nan"] += 1  # ignored: the previous command stays until the timeout
+            return
+        if np.any(np.abs(v) > 1.0):
+            self.counts["clamped"] += 1
+            v = np.clip(v, -1.0, 1.0)
+        self.command = v
+        self.last_command_wall = time.monotonic()
+
+    def on_command(self, msg: Float64MultiArray) -> None:
+        if not self.passthrough:
+            self._accept(msg.data)
+
+    def on_joy(self, msg: Joy) -> None:
+        axes = list(msg.axes)[:len(self.names)]
+        self._accept(axes + [0.0] * (len(self.names) - len(axes)))
+
+    def on_reset(self, request, response):
+        self.sim.reset()
+        self.command[:] = 0.0
+        response.success = True
+        response.message = "simulator reset to the configured initial state"
+        self.get_logger().info(response.message)
+        return response
+
+    # -- the sample loop -------------------------------------------------------------------------
+    def tick(self) -> None:
+        now_wall = time.monotonic()
+        if self.last_tick_wall is not None and now_wall - self.last_tick_wall > 2.0 * self.timer.timer_period_ns * 1e-9:
+            self.counts["overruns"] += 1
+        self.last_tick_wall = now_wall
+        stale = now_wall - self.last_command_wall > self.timeout
+        if stale and not self.timed_out:
+            self.counts["timeouts"] += 1
+        self.timed_out = stale
+        self.sim.step(np.zeros(len(self.names)) if stale else self.command, self.period)
+
+        if self.sim_clock:
+            stamp = stamp_of(self.sim.time)
+            self.pub_clock.publish(Clock(clock=stamp))
+        else:
+            stamp = self.get_clock().now().to_msg()
+        reading = self.sim.read_sensors()
+        for k in range(len(self.names)):
+            self._pressure(self.pub_raise[k], stamp, self._pr_frames[k][0], reading.p_wr[k])
+            self._pressure(self.pub_lower[k], stamp, self._pr_frames[k][1], reading.p_wl[k])
+        self._pressure(self.pub_supply, stamp, "supply", reading.p_supply)
+        self._pressure(self.pub_tank, stamp, "tank", reading.p_tank)
+        for pub, a, cfg in zip(self.pub_imu, reading.accelerometers, self.machine.sensors.accelerometers):
+            m = Imu()
+            m.header.stamp, m.header.frame_id = stamp, cfg.name
+            m.orientation_covariance[0] = -1.0  # no orientation estimate
+            m.linear_acceleration.x, m.linear_acceleration.y = float(a[0]), float(a[1])
+            m.angular_velocity.z = float(a[2])
+            var = cfg.noise ** 2
+            m.linear_acceleration_covariance[0] = m.linear_acceleration_covariance[4] = var
+            pub.publish(m)
+        truth = self.sim.truth()
+        js = JointState()
+        js.header.stamp = stamp
+        js.name = ([s.joint.angle_name for s in self.machine.sections]
+                   + [f"{n}_cylinder" for n in self.names])
+        js.position = [s.angle for s in truth.sections] + [s.stroke for s in truth.sections]
+        js.velocity = [s.rate for s in truth.sections] + [s.stroke_rate for s in truth.sections]
+        js.effort = [s.torque for s in truth.sections] + [s.force for s in truth.sections]
+        self.pub_truth.publish(js)
+        pw = Float64MultiArray()
+        pw.layout.dim = [MultiArrayDimension(label="supply_power_W,supply_energy_J,p_supply_Pa", size=3, stride=3)]
+        pw.data = [float(truth.supply_power), float(truth.supply_energy), float(truth.p_supply)]
+        self.pub_power.publish(pw)
+
+    def _pressure(self, pub, stamp, frame: str, value: float) -> None:
+        m = FluidPressure()
+        m.header.stamp, m.header.frame_id = stamp, frame
+        m.fluid_pressure, m.variance = float(value), self.p_var
+        pub.publish(m)
+
+    def publish_diagnostics(self) -> None:
+        st = DiagnosticStatus(name="hydrodamp_plant: simulator", hardware_id=self.machine.name)
+        problems = []
+        if self.timed_out:
+            problems.append("no valve command: valves in neutral")
+        if self.counts["nan"]:
+            problems.append(f"{self.counts['nan']} NaN commands ignored")
+        if self.counts["clamped"]:
+            problems.append(f"{self.counts['clamped']} commands outside [-1, 1] clamped")
+        if self.counts["wrong_length"]:
+            problems.append(f"{self.counts['wrong_length']} commands of wrong length ignored")
+        st.level = DiagnosticStatus.WARN if problems else DiagnosticStatus.OK
+        st.message = "; ".join(problems) if problems else "running"
+        st.values = [KeyValue(key="sim_time_s", value=f"{self.sim.time:.3f}")]
+        st.values += [KeyValue(key=k, value=str(v)) for k, v in self.counts.items()]
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = stamp_of(self.sim.time) if self.sim_clock else self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
+
+
+def make_executor():
+    """EventsExecutor where this rclpy has it: lower period jitter at 500 Hz (ENVIRONMENT.md)."""
+    try:
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor()
+    except ImportError:  # pragma: no cover - older rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        return SingleThreadedExecutor()
+
+
+def spin_node(factory, args=None) -> int:
+    """Init, spin until SIGINT/SIGTERM or external shutdown, clean up. Returns a process exit code."""
+    from rclpy.executors import ExternalShutdownException
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = factory()
+        ex = make_executor()
+        ex.add_node(node)
+        ex.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ConfigError:
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def main(args=None) -> None:
+    raise SystemExit(spin_node(PlantNode, args))
+
+
+if __name__ == "__main__":
+    main()
