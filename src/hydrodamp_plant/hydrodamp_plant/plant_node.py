@@ -108,9 +108,7 @@ class PlantNode(Node):
         self.counts = {"clamped": 0, "nan": 0, "wrong_length": 0, "timeouts": 0, "overruns": 0}
         self.timed_out = True
         self.last_tick_wall = None
-        pr = machine.sensors.pressure
-        self.p_var = pr.noise ** 2
-        self._pr_frames = [(f"{n}/raise", f"{n}/lower") for n in self.names]
+        self._make_messages()
         self.timer = self.create_timer(self.period / (gp("time_scale").value if self.sim_clock else 1.0), self.tick)
         self.create_timer(1.0, self.publish_diagnostics)
         self.get_logger().info(f"simulating {machine.name} ({', '.join(self.names)}) from {path} at {self.rate:g} Hz, "
@@ -166,38 +164,54 @@ class PlantNode(Node):
             stamp = self.get_clock().now().to_msg()
         reading = self.sim.read_sensors()
         for k in range(len(self.names)):
-            self._pressure(self.pub_raise[k], stamp, self._pr_frames[k][0], reading.p_wr[k])
-            self._pressure(self.pub_lower[k], stamp, self._pr_frames[k][1], reading.p_wl[k])
-        self._pressure(self.pub_supply, stamp, "supply", reading.p_supply)
-        self._pressure(self.pub_tank, stamp, "tank", reading.p_tank)
-        for pub, a, cfg in zip(self.pub_imu, reading.accelerometers, self.machine.sensors.accelerometers):
-            m = Imu()
-            m.header.stamp, m.header.frame_id = stamp, cfg.name
-            m.orientation_covariance[0] = -1.0  # no orientation estimate
+            self._pressure(self.pub_raise[k], self.msg_raise[k], stamp, reading.p_wr[k])
+            self._pressure(self.pub_lower[k], self.msg_lower[k], stamp, reading.p_wl[k])
+        self._pressure(self.pub_supply, self.msg_supply, stamp, reading.p_supply)
+        self._pressure(self.pub_tank, self.msg_tank, stamp, reading.p_tank)
+        for pub, m, a in zip(self.pub_imu, self.msg_imu, reading.accelerometers):
+            m.header.stamp = stamp
             m.linear_acceleration.x, m.linear_acceleration.y = float(a[0]), float(a[1])
             m.angular_velocity.z = float(a[2])
-            var = cfg.noise ** 2
-            m.linear_acceleration_covariance[0] = m.linear_acceleration_covariance[4] = var
             pub.publish(m)
         truth = self.sim.truth()
-        js = JointState()
+        js = self.msg_truth
         js.header.stamp = stamp
-        js.name = ([s.joint.angle_name for s in self.machine.sections]
-                   + [f"{n}_cylinder" for n in self.names])
         js.position = [s.angle for s in truth.sections] + [s.stroke for s in truth.sections]
         js.velocity = [s.rate for s in truth.sections] + [s.stroke_rate for s in truth.sections]
         js.effort = [s.torque for s in truth.sections] + [s.force for s in truth.sections]
         self.pub_truth.publish(js)
-        pw = Float64MultiArray()
-        pw.layout.dim = [MultiArrayDimension(label="supply_power_W,supply_energy_J,p_supply_Pa", size=3, stride=3)]
-        pw.data = [float(truth.supply_power), float(truth.supply_energy), float(truth.p_supply)]
-        self.pub_power.publish(pw)
+        self.msg_power.data = [float(truth.supply_power), float(truth.supply_energy), float(truth.p_supply)]
+        self.pub_power.publish(self.msg_power)
 
-    def _pressure(self, pub, stamp, frame: str, value: float) -> None:
-        m = FluidPressure()
-        m.header.stamp, m.header.frame_id = stamp, frame
-        m.fluid_pressure, m.variance = float(value), self.p_var
+    @staticmethod
+    def _pressure(pub, m: FluidPressure, stamp, value: float) -> None:
+        m.header.stamp = stamp
+        m.fluid_pressure = float(value)
         pub.publish(m)
+
+    def _make_messages(self) -> None:
+        """One message object per publisher, filled in place each sample: rclpy serialises at publish,
+        and constructing ~10 messages per 2 ms sample cost more than the simulation itself."""
+        var = self.machine.sensors.pressure.noise ** 2
+
+        def fp(frame):
+            m = FluidPressure()
+            m.header.frame_id, m.variance = frame, var
+            return m
+        self.msg_raise = [fp(f"{n}/raise") for n in self.names]
+        self.msg_lower = [fp(f"{n}/lower") for n in self.names]
+        self.msg_supply, self.msg_tank = fp("supply"), fp("tank")
+        self.msg_imu = []
+        for cfg in self.machine.sensors.accelerometers:
+            m = Imu()
+            m.header.frame_id = cfg.name
+            m.orientation_covariance[0] = -1.0  # no orientation estimate
+            m.linear_acceleration_covariance[0] = m.linear_acceleration_covariance[4] = cfg.noise ** 2
+            self.msg_imu.append(m)
+        self.msg_truth = JointState()
+        self.msg_truth.name = [s.joint.angle_name for s in self.machine.sections] + [f"{n}_cylinder" for n in self.names]
+        self.msg_power = Float64MultiArray()
+        self.msg_power.layout.dim = [MultiArrayDimension(label="supply_power_W,supply_energy_J,p_supply_Pa", size=3, stride=3)]
 
     def publish_diagnostics(self) -> None:
         st = DiagnosticStatus(name="hydrodamp_plant: simulator", hardware_id=self.machine.name)
@@ -220,13 +234,10 @@ class PlantNode(Node):
 
 
 def make_executor():
-    """EventsExecutor where this rclpy has it: lower period jitter at 500 Hz (ENVIRONMENT.md)."""
-    try:
-        from rclpy.experimental import EventsExecutor
-        return EventsExecutor()
-    except ImportError:  # pragma: no cover - older rclpy
-        from rclpy.executors import SingleThreadedExecutor
-        return SingleThreadedExecutor()
+    """SingleThreadedExecutor: rclpy 7.1's EventsExecutor.spin() stalled after a few 500 Hz timer
+    ticks on this machine (its spin_once did not), so it is not used until that is understood."""
+    from rclpy.executors import SingleThreadedExecutor
+    return SingleThreadedExecutor()
 
 
 def spin_node(factory, args=None) -> int:

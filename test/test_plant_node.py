@@ -1,0 +1,138 @@
+"""The plant node in its own process: topic contract, rates, reset service, bad commands, timeout."""
+import math
+import time
+
+import numpy as np
+import pytest
+
+from conftest import spin_until
+
+rclpy = pytest.importorskip("rclpy")
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
+from std_msgs.msg import Float64MultiArray  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
+
+
+class Inbox:
+    def __init__(self):
+        self.msgs = []
+        self.times = []
+
+    def __call__(self, msg):
+        self.msgs.append(msg)
+        self.times.append(time.monotonic())
+
+
+def subscribe(node, typ, topic):
+    box = Inbox()
+    node.create_subscription(typ, topic, box, 50)
+    return box
+
+
+def test_plant_node_publishes_the_contract_and_takes_commands(processes, ros_node):
+    proc = processes.node("hydrodamp_plant.plant_node", "plant", {"load_kg": 500.0})
+    raise_ = subscribe(ros_node, FluidPressure, "/hydrodamp/outer_boom/pressure/raise")
+    lower = subscribe(ros_node, FluidPressure, "/hydrodamp/outer_boom/pressure/lower")
+    supply = subscribe(ros_node, FluidPressure, "/hydrodamp/supply/pressure")
+    tank = subscribe(ros_node, FluidPressure, "/hydrodamp/tank/pressure")
+    main_r = subscribe(ros_node, FluidPressure, "/hydrodamp/main_boom/pressure/raise")
+    imu = subscribe(ros_node, Imu, "/hydrodamp/outer_boom_tip/imu")
+    truth = subscribe(ros_node, JointState, "/hydrodamp/sim/joint_states")
+    diag = subscribe(ros_node, DiagnosticArray, "/diagnostics")
+    assert spin_until(ros_node, lambda: len(truth.msgs) > 0 and len(raise_.msgs) > 0, 30.0), processes.log(proc)
+
+    # rate: one 2 ms step per tick, so simulated time keeps pace with the node's wall clock
+    def sim_time(d):
+        return float({kv.key: kv.value for kv in d.status[0].values}["sim_time_s"])
+
+    def wall(d):
+        return d.header.stamp.sec + d.header.stamp.nanosec * 1e-9
+    assert spin_until(ros_node, lambda: len(diag.msgs) >= 4, 10.0)
+    d0, d1 = diag.msgs[1], diag.msgs[-1]
+    ratio = (sim_time(d1) - sim_time(d0)) / (wall(d1) - wall(d0))
+    assert 0.8 < ratio < 1.05, ratio
+    for box in (lower, supply, tank, main_r, imu):
+        assert box.msgs, "a contract topic is silent"
+
+    # one sample's pressures share one stamp; values in Pa inside the 0-500 bar sensor range
+    stamps_r = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in raise_.msgs[-50:]}
+    stamps_l = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in lower.msgs[-50:]}
+    assert len(stamps_r & stamps_l) > 40
+    # valve in neutral: the counterbalance valves isolate the hoses (seed case 3B), which sit near tank
+    # pressure, while the open centre passes the supply flow to tank at a few bar
+    for box in (raise_, lower, main_r, tank):
+        assert all(-1e3 <= m.fluid_pressure < 5e5 for m in box.msgs[-20:])
+    assert all(2e5 < m.fluid_pressure < 30e5 for m in supply.msgs[-20:])
+    js = truth.msgs[-1]
+    assert js.name[:2] == ["theta", "psi"]
+    assert js.position[1] == pytest.approx(math.radians(90), abs=math.radians(1))
+    a = imu.msgs[-1].linear_acceleration
+    assert math.hypot(a.x, a.y) == pytest.approx(9.81, abs=0.5)  # at rest it reads gravity
+
+    # a valve command raises the outer boom
+    cmd_pub = ros_node.create_publisher(Float64MultiArray, "/hydrodamp/valve/command", 10)
+    psi0 = truth.msgs[-1].position[1]
+    t0 = time.monotonic()
+
+    def push(values, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            cmd_pub.publish(Float64MultiArray(data=values))
+            rclpy.spin_once(ros_node, timeout_sec=0.01)
+    push([0.0, 1.0], 1.5)
+    assert truth.msgs[-1].position[1] > psi0 + math.radians(5)
+
+    # out of range: clamped and reported; NaN: ignored and reported
+    push([0.0, 3.0], 0.3)
+    push([float("nan"), 0.0], 0.3)
+    push([0.0, 0.0], 0.2)
+    n_diag = len(diag.msgs)
+    assert spin_until(ros_node, lambda: len(diag.msgs) > n_diag, 3.0)
+    st = diag.msgs[-1].status[0]
+    assert "clamped" in st.message and "NaN" in st.message
+    values = {kv.key: kv.value for kv in st.values}
+    assert int(values["clamped"]) > 0 and int(values["nan"]) > 0
+
+    # command timeout: without commands the valve returns to neutral and the boom stops
+    psi_a = truth.msgs[-1].position[1]
+    spin_until(ros_node, lambda: False, 1.0)
+    psi_b = truth.msgs[-1].position[1]
+    assert abs(psi_b - psi_a) < math.radians(0.5)
+    n_diag = len(diag.msgs)
+    assert spin_until(ros_node, lambda: len(diag.msgs) > n_diag, 3.0)
+    assert "no valve command" in diag.msgs[-1].status[0].message
+
+    # reset restores the configured initial state
+    cli = ros_node.create_client(Trigger, "/hydrodamp/sim/reset")
+    assert cli.wait_for_service(timeout_sec=5.0)
+    fut = cli.call_async(Trigger.Request())
+    rclpy.spin_until_future_complete(ros_node, fut, timeout_sec=5.0)
+    assert fut.result().success
+    spin_until(ros_node, lambda: False, 1.0)  # drain what was queued before the reset
+    assert truth.msgs[-1].position[1] == pytest.approx(math.radians(90), abs=math.radians(0.5))
+
+    assert processes.stop(proc) == 0
+
+
+def test_operator_passthrough_runs_the_open_loop_machine(processes, ros_node):
+    plant = processes.node("hydrodamp_plant.plant_node", "plant", {"operator_passthrough": True})
+    truth = subscribe(ros_node, JointState, "/hydrodamp/sim/joint_states")
+    assert spin_until(ros_node, lambda: truth.msgs, 30.0), processes.log(plant)
+    joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
+    psi0 = truth.msgs[-1].position[1]
+    end = time.monotonic() + 1.0
+    while time.monotonic() < end:
+        joy.publish(Joy(axes=[0.0, -1.0]))
+        rclpy.spin_once(ros_node, timeout_sec=0.01)
+    assert truth.msgs[-1].position[1] < psi0 - math.radians(5)
+    assert processes.stop(plant) == 0
+
+
+def test_bad_machine_file_is_refused_at_start(processes, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("extends: " + str((__import__("conftest").CONFIG / "crane.yaml")) + "\nsupply: {flow_lpm: -3}\n")
+    proc = processes.node("hydrodamp_plant.plant_node", "plant_bad", {"machine": str(bad)})
+    assert proc.wait(60) == 2
+    log = processes.log(proc)
+    assert "supply.flow_lpm" in log and "below the allowed range" in log
