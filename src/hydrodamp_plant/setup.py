@@ -1,3 +1,5 @@
+from glob import glob
+
 from setuptools import find_packages, setup
 
 package_name = 'hydrodamp_plant'
@@ -9,6 +11,8 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
+        # machine descriptions and cycles, for installs without the source tree (config_dir())
+        ('share/' + package_name + '/config', glob('../../config/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

@@ -60,7 +60,7 @@ class StopOscillation:
     frequency_hz: float
 
 
-def oscillation_after(t: np.ndarray, angle: np.ndarray, t_stop: float, settle: float = 0.15,
+def oscillation_after(t: np.ndarray, angle: np.ndarray, t_stop: float, settle: float = 0.25,
                       window: float = 2.5) -> StopOscillation:
     """Oscillation of ``angle`` (rad) in [t_stop + settle, t_stop + settle + window].
 

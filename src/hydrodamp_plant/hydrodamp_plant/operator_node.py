@@ -27,17 +27,26 @@ class OperatorNode(Node):
         p("start_delay_s", 0.5, describe("wait before the profile's t = 0", 0.0, 60.0))
         p("loop", False, describe("repeat the profile"))
         p("exit_when_done", True, describe("shut the process down after the profile (when not looping)"))
+        p("min_subscribers", 1, describe("start the profile only once this many subscribers matched the Joy topic",
+                                         0, 100, 1, integer=True))
         gp = self.get_parameter
         self.sections = load_machine(resolve_config(gp("machine").value)).section_names
         cycles = gp("cycles").value or str(config_dir() / "cycles.yaml")
         self.profile = load_profiles(cycles)[gp("profile").value]
         self.pub = self.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
-        self.t0 = time.monotonic() + gp("start_delay_s").value
+        self.start_delay = gp("start_delay_s").value
+        self.min_subscribers = gp("min_subscribers").value
+        self.t0 = None  # set once the subscribers have matched: commands sent before are lost
         self.loop, self.exit_when_done = gp("loop").value, gp("exit_when_done").value
         self.create_timer(1.0 / gp("rate_hz").value, self.tick)
         self.get_logger().info(f"playing {self.profile.name} ({self.profile.duration:g} s) on {self.sections}")
 
     def tick(self) -> None:
+        if self.t0 is None:
+            if self.pub.get_subscription_count() < self.min_subscribers:
+                self.pub.publish(Joy(axes=[0.0] * len(self.sections)))
+                return
+            self.t0 = time.monotonic() + self.start_delay
         t = time.monotonic() - self.t0
         if t > self.profile.duration:
             if self.loop:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 import time
 
 import numpy as np
@@ -107,9 +108,11 @@ class PlantNode(Node):
         self.last_command_wall = -math.inf
         self.counts = {"clamped": 0, "nan": 0, "wrong_length": 0, "timeouts": 0, "overruns": 0}
         self.timed_out = True
-        self.last_tick_wall = None
         self._make_messages()
-        self.timer = self.create_timer(self.period / (gp("time_scale").value if self.sim_clock else 1.0), self.tick)
+        self.tick_period = self.period / (gp("time_scale").value if self.sim_clock else 1.0)
+        self.tick_lock = threading.Lock()
+        self.stopping = threading.Event()
+        self.loop = threading.Thread(target=self.run_loop, name="plant_loop", daemon=True)
         self.create_timer(1.0, self.publish_diagnostics)
         self.get_logger().info(f"simulating {machine.name} ({', '.join(self.names)}) from {path} at {self.rate:g} Hz, "
                                f"clock={'sim' if self.sim_clock else 'wall'}, passthrough={self.passthrough}")
@@ -138,19 +141,51 @@ class PlantNode(Node):
         self._accept(axes + [0.0] * (len(self.names) - len(axes)))
 
     def on_reset(self, request, response):
-        self.sim.reset()
-        self.command[:] = 0.0
+        with self.tick_lock:
+            self.sim.reset()
+            self.command[:] = 0.0
         response.success = True
         response.message = "simulator reset to the configured initial state"
         self.get_logger().info(response.message)
         return response
 
     # -- the sample loop -------------------------------------------------------------------------
+    def start(self) -> None:
+        self.loop.start()
+
+    def run_loop(self) -> None:
+        """Sample loop on its own thread, paced by absolute deadlines.
+
+        An rclpy timer drops the periods it wakes up late for (rcl re-aligns to its period grid)
+        and the Python executor wakes late often enough at 500 Hz that the simulated machine ran at
+        half speed. Here a late sample is still taken (sim time stays locked to the wall clock);
+        only a lag of more than 10 periods is given up on and counted as an overrun.
+        """
+        next_t = time.monotonic()
+        while not self.stopping.is_set() and rclpy.ok():
+            next_t += self.tick_period
+            delay = next_t - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+            elif delay < -10 * self.tick_period:
+                self.counts["overruns"] += 1
+                next_t = time.monotonic()
+            try:
+                with self.tick_lock:
+                    self.tick()
+            except Exception as e:  # noqa: BLE001 - a publish racing shutdown must not kill the thread noisily
+                if rclpy.ok():
+                    self.get_logger().error(f"sample loop: {e!r}")
+                    raise
+                return
+
+    def stop(self) -> None:
+        self.stopping.set()
+        if self.loop.is_alive():
+            self.loop.join(timeout=2.0)
+
     def tick(self) -> None:
         now_wall = time.monotonic()
-        if self.last_tick_wall is not None and now_wall - self.last_tick_wall > 2.0 * self.timer.timer_period_ns * 1e-9:
-            self.counts["overruns"] += 1
-        self.last_tick_wall = now_wall
         stale = now_wall - self.last_command_wall > self.timeout
         if stale and not self.timed_out:
             self.counts["timeouts"] += 1
@@ -180,7 +215,8 @@ class PlantNode(Node):
         js.velocity = [s.rate for s in truth.sections] + [s.stroke_rate for s in truth.sections]
         js.effort = [s.torque for s in truth.sections] + [s.force for s in truth.sections]
         self.pub_truth.publish(js)
-        self.msg_power.data = [float(truth.supply_power), float(truth.supply_energy), float(truth.p_supply)]
+        self.msg_power.data = [stamp.sec + 1e-9 * stamp.nanosec, float(truth.supply_power),
+                               float(truth.supply_energy), float(truth.p_supply)]
         self.pub_power.publish(self.msg_power)
 
     @staticmethod
@@ -211,7 +247,7 @@ class PlantNode(Node):
         self.msg_truth = JointState()
         self.msg_truth.name = [s.joint.angle_name for s in self.machine.sections] + [f"{n}_cylinder" for n in self.names]
         self.msg_power = Float64MultiArray()
-        self.msg_power.layout.dim = [MultiArrayDimension(label="supply_power_W,supply_energy_J,p_supply_Pa", size=3, stride=3)]
+        self.msg_power.layout.dim = [MultiArrayDimension(label="stamp_s,supply_power_W,supply_energy_J,p_supply_Pa", size=4, stride=4)]
 
     def publish_diagnostics(self) -> None:
         st = DiagnosticStatus(name="hydrodamp_plant: simulator", hardware_id=self.machine.name)
@@ -249,6 +285,8 @@ def spin_node(factory, args=None) -> int:
         node = factory()
         ex = make_executor()
         ex.add_node(node)
+        if hasattr(node, "start"):
+            node.start()
         ex.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -256,6 +294,8 @@ def spin_node(factory, args=None) -> int:
         return 2
     finally:
         if node is not None:
+            if hasattr(node, "stop"):
+                node.stop()
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
