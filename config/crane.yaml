@@ -41,7 +41,7 @@ load:
   max_mass_kg: 1000
 
 integration:
-  step_s: 1.0e-4
+  step_s: 1.25e-4
 
 sections:
   - name: main_boom

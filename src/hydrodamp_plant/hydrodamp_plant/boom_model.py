@@ -22,7 +22,7 @@ from .counterbalance_valve import opening_target
 from .fluid import bulk_modulus
 from .machine import Machine, piston_areas, section_geometry, wrap_into
 from .orifice import check_valve_flow, orifice_flow, relief_flow
-from .planar_chain import joint_accelerations, pivots, point_kinematics, point_on_link, potential_energy
+from .planar_chain import joint_accelerations_into, pivots, point_kinematics, point_on_link, potential_energy
 from .valve_characteristic import edge_area, open_centre_area
 
 # --- state layout, per section ------------------------------------------------------------------
@@ -109,10 +109,20 @@ def _edge(r, i0, y_abs):
 
 
 @njit(cache=True)
+def make_work(n: int):
+    """Work arrays of rhs() for n sections: tau, pivots, link rates, mass matrix, joint accelerations."""
+    return np.empty(n), np.empty((n + 1, 2)), np.empty(n), np.empty((n, n)), np.empty(n)
+
+
+@njit(cache=True)
 def rhs(x: np.ndarray, u: np.ndarray, g: np.ndarray, sp: np.ndarray, dx: np.ndarray,
-        force: np.ndarray) -> None:
-    """dx/dt for state x under normalised valve currents u; ``force`` receives cylinder forces."""
+        force: np.ndarray, work) -> None:
+    """dx/dt for state x under normalised valve currents u; ``force`` receives cylinder forces.
+
+    ``work`` comes from make_work(): rhs allocates nothing, it runs ~10^6 times per episode.
+    """
     n = sp.shape[0]
+    tau, w_pv, w_thd, w_mm, qdd = work
     rho, cd, dptr = g[RHO], g[CD], g[DPTR]
     b0, kb, pvap, pt = g[BETA0], g[KBETA], g[PVAP], g[PT]
     band = g[CHECK_BAND]
@@ -120,7 +130,6 @@ def rhs(x: np.ndarray, u: np.ndarray, g: np.ndarray, sp: np.ndarray, dx: np.ndar
     pp = x[o + G_PP]
     q = x[Q:n * NS:NS]    # views, no copies: the chain reads link rows straight from sp
     qd = x[QD:n * NS:NS]
-    tau = np.empty(n)
     q_supply_out = 0.0
     inv_a2 = 0.0
     centre_closed = False
@@ -212,7 +221,7 @@ def rhs(x: np.ndarray, u: np.ndarray, g: np.ndarray, sp: np.ndarray, dx: np.ndar
     dx[o + G_SP] = (pp - x[o + G_SP]) / g[TAU_SENS]
     dx[o + G_ENERGY] = pp * g[QPUMP]
 
-    qdd = joint_accelerations(q, qd, tau, sp, g[BASE_X], g[BASE_Y], g[MLOAD], g[GRAV])
+    joint_accelerations_into(q, qd, tau, sp, g[BASE_X], g[BASE_Y], g[MLOAD], g[GRAV], w_pv, w_thd, w_mm, qdd)
     for k in range(n):
         dx[k * NS + Q] = qd[k]
         dx[k * NS + QD] = qdd[k]
@@ -229,17 +238,18 @@ def advance(x: np.ndarray, u: np.ndarray, g: np.ndarray, sp: np.ndarray, dt: flo
     k4 = np.empty(m)
     xt = np.empty(m)
     force = np.empty(n)
+    work = make_work(n)
     for _ in range(steps):
-        rhs(x, u, g, sp, k1, force)
+        rhs(x, u, g, sp, k1, force, work)
         for i in range(m):
             xt[i] = x[i] + 0.5 * dt * k1[i]
-        rhs(xt, u, g, sp, k2, force)
+        rhs(xt, u, g, sp, k2, force, work)
         for i in range(m):
             xt[i] = x[i] + 0.5 * dt * k2[i]
-        rhs(xt, u, g, sp, k3, force)
+        rhs(xt, u, g, sp, k3, force, work)
         for i in range(m):
             xt[i] = x[i] + dt * k3[i]
-        rhs(xt, u, g, sp, k4, force)
+        rhs(xt, u, g, sp, k4, force, work)
         for i in range(m):
             x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
@@ -261,7 +271,7 @@ def outputs(x: np.ndarray, u: np.ndarray, g: np.ndarray, sp: np.ndarray, acc: np
     n = sp.shape[0]
     dx = np.empty(x.shape[0])
     force = np.empty(n)
-    rhs(x, u, g, sp, dx, force)
+    rhs(x, u, g, sp, dx, force, make_work(n))
     q = x[Q:n * NS:NS]
     qd = x[QD:n * NS:NS]
     for k in range(n):

@@ -61,13 +61,14 @@ class StopOscillation:
 
 
 def oscillation_after(t: np.ndarray, angle: np.ndarray, t_stop: float, settle: float = 0.25,
-                      window: float = 2.5) -> StopOscillation:
-    """Oscillation of ``angle`` (rad) in [t_stop + settle, t_stop + settle + window].
+                      window: float = 2.5, t_next: float = float("inf")) -> StopOscillation:
+    """Oscillation of ``angle`` (rad) in [t_stop + settle, min(t_stop + settle + window, t_next)].
 
+    ``t_next`` is the operator's next lever step: what follows it is commanded motion, not the stop.
     The slow drift is removed by a linear fit; the frequency is that of the largest FFT peak of the
     Hann-windowed residual (0.5-20 Hz).
     """
-    sel = (t >= t_stop + settle) & (t <= t_stop + settle + window)
+    sel = (t >= t_stop + settle) & (t <= min(t_stop + settle + window, t_next))
     if sel.sum() < 16:
         return StopOscillation(t_stop, float("nan"), float("nan"))
     tt, a = t[sel], np.degrees(angle[sel])
@@ -81,5 +82,12 @@ def oscillation_after(t: np.ndarray, angle: np.ndarray, t_stop: float, settle: f
     return StopOscillation(t_stop, float(np.ptp(a)), f_peak)
 
 
+def next_step_times(t: np.ndarray, lever: np.ndarray, stops) -> list[float]:
+    """For each stop, the time of the next lever step (|C_n| > 0.5), or +inf."""
+    moving = t[np.abs(lever) > 0.5]
+    return [float(moving[moving > ts][0]) if np.any(moving > ts) else float("inf") for ts in stops]
+
+
 def stop_oscillations(run: Run, stops, section: int) -> list[StopOscillation]:
-    return [oscillation_after(run.time, run.angles[:, section], ts) for ts in stops]
+    nxt = next_step_times(run.time, run.commands[:, section], stops)
+    return [oscillation_after(run.time, run.angles[:, section], ts, t_next=tn) for ts, tn in zip(stops, nxt)]

@@ -23,7 +23,7 @@ import numpy as np
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"   # the loopback rule, whatever the shell says
 os.environ.setdefault("ROS_DOMAIN_ID", "77")
 
-from .cycle_metrics import oscillation_after  # noqa: E402
+from .cycle_metrics import next_step_times, oscillation_after  # noqa: E402
 from .machine import config_dir  # noqa: E402
 from .operator_profile import load_profiles  # noqa: E402
 
@@ -113,7 +113,8 @@ def run_cycle(rec: Recorder, load: float, out: Path, profile: str) -> dict:
     lever = joy[:, 1]
     stops = joy[1:, 0][(np.abs(lever[:-1]) > 0.5) & (np.abs(lever[1:]) < 1e-6)]
     t_start = joy[np.argmax(np.abs(lever) > 0.5), 0] if np.any(np.abs(lever) > 0.5) else truth[0, 0]
-    osc = [oscillation_after(truth[:, 0], truth[:, 1], float(ts)) for ts in stops]
+    nxt = next_step_times(joy[:, 0], lever, stops)
+    osc = [oscillation_after(truth[:, 0], truth[:, 1], float(ts), t_next=tn) for ts, tn in zip(stops, nxt)]
     # cycle energy: from the first lever step to the end of the profile (the operator's t = 0 is
     # one profile lead-in before the first step)
     prof = load_profiles(config_dir() / "cycles.yaml")[profile]

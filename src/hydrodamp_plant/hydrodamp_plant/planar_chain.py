@@ -90,14 +90,22 @@ def solve_in_place(m: np.ndarray, x: np.ndarray) -> None:
 
 @njit(cache=True)
 def joint_accelerations(q, qd, tau, links, base_x, base_y, tip_mass, gravity):
-    """qdd from M(q) qdd = tau + gravity - velocity-product terms; ``tip_mass`` sits at the last tip.
+    """qdd from M(q) qdd = tau + gravity - velocity-product terms; ``tip_mass`` sits at the last tip."""
+    n = q.shape[0]
+    qdd = np.empty(n)
+    joint_accelerations_into(q, qd, tau, links, base_x, base_y, tip_mass, gravity,
+                             np.empty((n + 1, 2)), np.empty(n), np.empty((n, n)), qdd)
+    return qdd
 
-    Jacobian columns are formed on the fly (z x (P - pivot_k)) instead of as arrays: this runs
-    four times per RK4 step and small-array allocation would dominate its cost.
+
+@njit(cache=True)
+def joint_accelerations_into(q, qd, tau, links, base_x, base_y, tip_mass, gravity, pv, thd, mm, qdd):
+    """joint_accelerations writing into caller-owned work arrays (pv (N+1)x2, thd N, mm NxN, qdd N).
+
+    Jacobian columns are formed on the fly (z x (P - pivot_k)) and nothing is allocated: this runs
+    four times per RK4 step, where small-array allocation used to cost more than the arithmetic.
     """
     n = q.shape[0]
-    pv = np.empty((n + 1, 2))
-    thd = np.empty(n)
     th = 0.0
     w = 0.0
     pv[0, 0], pv[0, 1] = base_x, base_y
@@ -107,8 +115,8 @@ def joint_accelerations(q, qd, tau, links, base_x, base_y, tip_mass, gravity):
         thd[i] = w
         pv[i + 1, 0] = pv[i, 0] + links[i, LENGTH] * math.cos(th)
         pv[i + 1, 1] = pv[i, 1] + links[i, LENGTH] * math.sin(th)
-    mm = np.zeros((n, n))
-    qdd = tau.copy()
+    mm[:, :] = 0.0
+    qdd[:] = tau
     th = 0.0
     for b in range(n + 1):
         if b < n:
@@ -140,7 +148,6 @@ def joint_accelerations(q, qd, tau, links, base_x, base_y, tip_mass, gravity):
                 jxk, jyk = -(py - pv[k, 1]), px - pv[k, 0]
                 mm[r, k] += m * (jxr * jxk + jyr * jyk) + inertia
     solve_in_place(mm, qdd)
-    return qdd
 
 
 def potential_energy(q: np.ndarray, links: np.ndarray, base: np.ndarray, tip_mass: float,

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 import threading
 import time
 
@@ -28,6 +29,10 @@ from rosgraph_msgs.msg import Clock  # noqa: E402
 from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
+
+# sleep until this long before a sample is due, then poll: costs ~15 % of a core at 500 Hz and
+# takes the sample period's p99 from ~2.5 to ~2.1 ms on this machine (bench/plant_node_rate.py)
+SPIN_MARGIN_S = 3e-4
 
 SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 
@@ -161,13 +166,17 @@ class PlantNode(Node):
         half speed. Here a late sample is still taken (sim time stays locked to the wall clock);
         only a lag of more than 10 periods is given up on and counted as an overrun.
         """
+        # the executor thread must hand the GIL back promptly when a sample is due (default 5 ms)
+        sys.setswitchinterval(2e-4)
         next_t = time.monotonic()
         while not self.stopping.is_set() and rclpy.ok():
             next_t += self.tick_period
             delay = next_t - time.monotonic()
-            if delay > 0:
-                time.sleep(delay)
-            elif delay < -10 * self.tick_period:
+            if delay > SPIN_MARGIN_S:
+                time.sleep(delay - SPIN_MARGIN_S)
+            while time.monotonic() < next_t:
+                pass  # the last few hundred us: sleep() wakes up late by up to a scheduler tick
+            if delay < -10 * self.tick_period:
                 self.counts["overruns"] += 1
                 next_t = time.monotonic()
             try:
