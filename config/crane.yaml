@@ -68,7 +68,7 @@ sections:
       supply_to_workport: {max_area_mm2: 28, start: 0.42, end: 0.87, shape: [0.4, 0.6, 0.0, 0.0]}
       workport_to_tank: {max_area_mm2: 30, start: 0.42, end: 0.87, shape: [0.4, 0.6, 0.0, 0.0]}
       open_centre: {max_area_mm2: 30, start: 0.30, end: 0.80, shape: [0.3, 0.7, 0.0, 0.0]}
-      workport_leakage_lpm_per_bar: 0.002
+      workport_leakage_lpm_per_bar: 0.0002
       anti_cavitation_area_mm2: 20
       anti_cavitation_cracking_bar: 0.5
       port_relief_pressure_bar: 280

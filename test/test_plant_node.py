@@ -136,3 +136,20 @@ def test_bad_machine_file_is_refused_at_start(processes, tmp_path):
     assert proc.wait(60) == 2
     log = processes.log(proc)
     assert "supply.flow_lpm" in log and "below the allowed range" in log
+
+
+def test_sim_clock_mode_publishes_clock(processes, ros_node):
+    from rosgraph_msgs.msg import Clock
+    plant = processes.node("hydrodamp_plant.plant_node", "plant_sim", {"clock": "sim", "time_scale": 2.0})
+    clocks = subscribe(ros_node, Clock, "/clock")
+    raise_ = subscribe(ros_node, FluidPressure, "/hydrodamp/outer_boom/pressure/raise")
+    assert spin_until(ros_node, lambda: len(clocks.msgs) > 10 and raise_.msgs, 30.0), processes.log(plant)
+    t_wall0 = time.monotonic()
+    c0 = clocks.msgs[-1].clock
+    spin_until(ros_node, lambda: time.monotonic() - t_wall0 > 2.0, 3.0)
+    c1 = clocks.msgs[-1].clock
+    sim_dt = (c1.sec - c0.sec) + 1e-9 * (c1.nanosec - c0.nanosec)
+    assert 2.0 * 0.7 < sim_dt / (time.monotonic() - t_wall0) < 2.0 * 1.1   # time_scale 2
+    # stamps are simulated time, starting near zero, not the wall clock
+    assert raise_.msgs[-1].header.stamp.sec < 1000
+    assert processes.stop(plant) == 0
