@@ -14,16 +14,24 @@ def closed_chamber_pressure(p0, v0, v):
     return ((BETA0 + KB * p0) * (v0 / v) ** KB - BETA0) / KB
 
 
-def test_closed_bore_chamber_gives_back_the_motion():
+@pytest.mark.parametrize("side", ["bore", "rod"])
+def test_closed_chamber_gives_back_the_motion(side):
+    """A 3 Hz, 2 mm oscillation of a closed chamber: the exact pressures in, the motion back out."""
     dt = 1 / 500
     t = np.arange(0, 2, dt)
-    x_true = 0.2 + 2e-3 * np.sin(2 * np.pi * 3 * t)           # 3 Hz oscillation, 2 mm
-    p = closed_chamber_pressure(100e5, V_E_MIN + A_E * x_true[0], V_E_MIN + A_E * x_true)
+    x_true = 0.2 + 2e-3 * np.sin(2 * np.pi * 3 * t)
+    if side == "bore":
+        step, area, vol, p0 = stroke_extension_side, A_E, V_E_MIN + A_E * x_true, 100e5
+        v_param = V_E_MIN
+    else:
+        step, area, vol, p0 = stroke_retraction_side, A_R, V_R_MAX - A_R * x_true, 50e5
+        v_param = V_R_MAX
+    p = closed_chamber_pressure(p0, vol[0], vol)
     assert np.ptp(p) > 50e5                                     # a stiff chamber: tens of bar
     x = x_true[0]
     est = [x]
     for k in range(1, len(t)):
-        x, ok = stroke_extension_side(x, 0.0, p[k], p[k - 1], dt, A_E, V_E_MIN, BETA0 + KB * p[k])
+        x, ok = step(x, 0.0, p[k], p[k - 1], dt, area, v_param, BETA0 + KB * p[k])
         assert ok
         est.append(x)
     # Eq. 6.37 evaluates beta at the new pressure: first order, it drifts by ~1e-5 m per cycle at a
@@ -31,20 +39,6 @@ def test_closed_bore_chamber_gives_back_the_motion():
     err = np.abs(np.array(est) - x_true)
     assert err.max() < 1e-4
     assert err[: len(t) // 6].max() < 2e-5
-
-
-def test_closed_rod_chamber_gives_back_the_motion():
-    dt = 1 / 500
-    t = np.arange(0, 2, dt)
-    x_true = 0.2 + 2e-3 * np.sin(2 * np.pi * 3 * t)
-    p = closed_chamber_pressure(50e5, V_R_MAX - A_R * x_true[0], V_R_MAX - A_R * x_true)
-    x = x_true[0]
-    est = [x]
-    for k in range(1, len(t)):
-        x, ok = stroke_retraction_side(x, 0.0, p[k], p[k - 1], dt, A_R, V_R_MAX, BETA0 + KB * p[k])
-        assert ok
-        est.append(x)
-    assert np.max(np.abs(np.array(est) - x_true)) < 1e-4
 
 
 def test_flow_at_constant_pressure_moves_the_piston_by_q_over_a():

@@ -71,14 +71,10 @@ class PlantNode(Node):
 
         gp = self.get_parameter
         path = resolve_config(gp("machine").value)
-        try:
-            machine = load_machine(path)
-            load = gp("load_kg").value
-            if load >= 0:
-                machine = machine.with_load(load)
-        except ConfigError as e:
-            self.get_logger().fatal(str(e))
-            raise
+        machine = load_machine(path)         # ConfigError: refused at start, spin_node says why
+        load = gp("load_kg").value
+        if load >= 0:
+            machine = machine.with_load(load)
         self.machine = machine
         self.names = machine.section_names
         init = list(gp("initial_deg").value)
@@ -88,9 +84,9 @@ class PlantNode(Node):
         self.sim = Simulator(machine, seed=gp("seed").value, noise=gp("sensor_noise").value, initial_angles=angles)
         self.rate = gp("rate_hz").value
         self.period = 1.0 / self.rate
-        self.sim_clock = gp("clock").value == "sim"
         if gp("clock").value not in ("wall", "sim"):
-            raise ValueError(f"parameter clock: {gp('clock').value!r}: must be 'wall' or 'sim'")
+            raise ConfigError("clock", gp("clock").value, "must be 'wall' or 'sim'")
+        self.sim_clock = gp("clock").value == "sim"
         self.passthrough = gp("operator_passthrough").value
         self.timeout = gp("command_timeout_s").value
 
@@ -117,6 +113,7 @@ class PlantNode(Node):
         self.tick_period = self.period / (gp("time_scale").value if self.sim_clock else 1.0)
         self.tick_lock = threading.Lock()
         self.stopping = threading.Event()
+        self.failed = False
         self.loop = threading.Thread(target=self.run_loop, name="plant_loop", daemon=True)
         self.create_timer(1.0, self.publish_diagnostics)
         self.get_logger().info(f"simulating {machine.name} ({', '.join(self.names)}) from {path} at {self.rate:g} Hz, "
@@ -182,10 +179,12 @@ class PlantNode(Node):
             try:
                 with self.tick_lock:
                     self.tick()
-            except Exception as e:  # noqa: BLE001 - a publish racing shutdown must not kill the thread noisily
+            except Exception as e:  # noqa: BLE001 - a publish racing shutdown is not a failure
                 if rclpy.ok():
-                    self.get_logger().error(f"sample loop: {e!r}")
-                    raise
+                    # a silent plant is worse than a dead one: say why and end the process (exit 1)
+                    self.get_logger().fatal(f"sample loop failed: {e!r}")
+                    self.failed = True
+                    rclpy.try_shutdown()
                 return
 
     def stop(self) -> None:
@@ -299,7 +298,9 @@ def spin_node(factory, args=None) -> int:
         ex.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except ConfigError:
+    except ConfigError as e:
+        if node is None:
+            print(f"configuration refused: {e}", file=sys.stderr)
         return 2
     finally:
         if node is not None:
@@ -307,7 +308,7 @@ def spin_node(factory, args=None) -> int:
                 node.stop()
             node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+    return 1 if getattr(node, "failed", False) else 0
 
 
 def main(args=None) -> None:
