@@ -1,0 +1,53 @@
+"""Kinematics from cylinder strokes to boom angles and accelerometer readings (seed 6.4.4, Fig. 63).
+
+The same machine description and the same chain functions as the plant: the stroke -> angle map is a
+lookup table (seed 4.10's spirit) built once from the cylinder pins, and the accelerometer reading
+is the specific force at its point in the link frame, from the joint angles, rates and accelerations.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hydrodamp_plant.machine import Machine, angle_for_length, cylinder_lever, section_geometry
+from hydrodamp_plant.planar_chain import pivots, point_kinematics, point_on_link
+
+
+class StrokeAngleMap:
+    """Joint angle q (rad, the chain's, not the published one) and moment arm from stroke, per section."""
+
+    def __init__(self, machine: Machine, points: int = 2001):
+        self.x, self.q, self.lever = [], [], []
+        for s in machine.sections:
+            g = section_geometry(s)
+            xs = np.linspace(0.0, g.stroke, points)
+            qs = np.array([angle_for_length(s.cylinder, g.retracted_length + x) for x in xs])
+            shift = 2 * math.pi * round((g.q_min - qs[0]) / (2 * math.pi))
+            qs += shift                                    # the branch of the published angles
+            self.x.append(xs)
+            self.q.append(qs)
+            self.lever.append(np.array([cylinder_lever(s.cylinder, q) for q in qs]))
+        self.offsets = np.array([s.joint.angle_offset for s in machine.sections])
+
+    def angle(self, k: int, stroke: float) -> float:
+        return float(np.interp(stroke, self.x[k], self.q[k]))
+
+    def moment_arm(self, k: int, stroke: float) -> float:
+        return float(np.interp(stroke, self.x[k], self.lever[k]))
+
+
+def specific_force(machine: Machine, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
+                   link: int, along: float, across: float) -> tuple[float, float, float]:
+    """What an accelerometer at (along, across) on ``link`` reads: [f_along, f_across, omega]."""
+    from hydrodamp_plant.boom_model import pack
+    _, sp = pack(machine)
+    base = np.array(machine.stand_pivot)
+    pv, th = pivots(np.asarray(q, float), sp, base)
+    px, py = point_on_link(pv, th, link, along, across)
+    jac, ax, ay = point_kinematics(np.asarray(q, float), np.asarray(qd, float), pv, th, link, px, py)
+    ax += float(jac[0] @ qdd)
+    ay += float(jac[1] @ qdd)
+    fx, fy = ax, ay + machine.gravity
+    c, s = math.cos(th[link]), math.sin(th[link])
+    return c * fx + s * fy, -s * fx + c * fy, float(np.sum(qd[:link + 1]))
