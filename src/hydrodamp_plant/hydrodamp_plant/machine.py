@@ -284,19 +284,13 @@ def cylinder_lever(c: Cylinder, q: float) -> float:
 
 
 def joint_range(c: Cylinder) -> tuple[float, float, float]:
-    """(q at full retraction, q at full extension, retracted length L_min) for a monotone L(q).
+    """(q of the shortest pin distance, q of the longest, shortest distance): the extending branch.
 
-    L_min is the shortest pin distance that the end stop allows: we take it as the length at the
-    smallest angle of the monotone branch that reaches L_min + stroke. Solved by bisection on the
-    branch where dL/dq > 0 (raising extends the cylinder).
+    L(q)^2 = |a|^2 + |b|^2 - 2 |a| |b| cos(q + angle(b) - angle(a)) is shortest when R(q) b points
+    along a, and longest half a turn later; raising extends the cylinder on that branch.
     """
-    # The branch with dL/dq > 0 runs from the angle of minimum length to the angle of maximum length.
-    qs = np.linspace(-math.pi, math.pi, 3601)
-    lengths = np.array([cylinder_length(c, q) for q in qs])
-    i_min = int(np.argmin(lengths))
-    q_lo = qs[i_min]
-    q_hi = q_lo + math.pi  # L(q) is extremal half a turn apart
-    return q_lo, q_hi, float(lengths[i_min])
+    q_lo = math.atan2(c.base[1], c.base[0]) - math.atan2(c.rod_end[1], c.rod_end[0])
+    return q_lo, q_lo + math.pi, cylinder_length(c, q_lo)
 
 
 def angle_for_length(c: Cylinder, length: float) -> float:

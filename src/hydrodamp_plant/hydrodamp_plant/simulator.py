@@ -9,7 +9,6 @@ This is the core that the plant node, the tuner's in-process backend and the ben
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -75,6 +74,7 @@ class Simulator:
         self.time = 0.0
         self.command[:] = 0.0
         self.sensors.reset()
+        self._outputs_fresh = False
 
     def step(self, command, duration: float) -> None:
         """Advance by ``duration`` seconds with the given normalised currents (clamped to [-1, 1])."""
@@ -82,11 +82,18 @@ class Simulator:
         steps = max(1, int(round(duration / self.dt)))
         bm.advance(self.state, self.command, self.params, self.section_params, duration / steps, steps)
         self.time += duration
+        self._outputs_fresh = False
+
+    def _outputs(self) -> None:
+        """Truth outputs of the current state, evaluated once however many readers ask."""
+        if not self._outputs_fresh:
+            bm.outputs(self.state, self.command, self.params, self.section_params, self._acc,
+                       self._sec_out, self._acc_out)
+            self._outputs_fresh = True
 
     # -- observation -------------------------------------------------------------------------
     def truth(self) -> Truth:
-        bm.outputs(self.state, self.command, self.params, self.section_params, self._acc,
-                   self._sec_out, self._acc_out)
+        self._outputs()
         o = self._sec_out
         secs = [SectionTruth(o[k, bm.O_Q] + self.geometry[k].angle_offset, o[k, bm.O_QD], o[k, bm.O_QDD],
                              o[k, bm.O_X], o[k, bm.O_XD], o[k, bm.O_PWR], o[k, bm.O_PWL],
@@ -101,7 +108,7 @@ class Simulator:
         x = self.state
         idx = np.arange(self.n) * bm.NS
         g = self.n * bm.NS
-        bm.outputs(x, self.command, self.params, self.section_params, self._acc, self._sec_out, self._acc_out)
+        self._outputs()
         return self.sensors.read(x[idx + bm.S_WR], x[idx + bm.S_WL], x[g + bm.G_SP],
                                  self.machine.supply.tank_pressure, self._acc_out)
 
@@ -110,6 +117,3 @@ class Simulator:
         idx = np.arange(self.n) * bm.NS
         return self.state[idx + bm.Q] + np.array([geo.angle_offset for geo in self.geometry])
 
-
-def degrees(a: float) -> float:
-    return math.degrees(a)
