@@ -1,0 +1,95 @@
+"""Block H9 (seed 4.2.7, Fig. 18 and 45): load mass and actuator motion from p_W and i_n.
+
+Per sample: workport flows (block 1) -> chamber pressures and strokes per section (H8, blocks 2-3)
+-> load mass (H7) from quasi-static stretches -> filtered stroke, rate, acceleration (7.5.3) -> boom
+angles and the accelerometer reading at the tip (block 4, 6.4.4). H7 and H8 feed each other as in
+Fig. 18: H8's hidden bore chamber is held by H7's load, H7 reads H8's strokes and pressures.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydrodamp_plant.machine import Machine, piston_areas, section_geometry
+
+from .actuator_position import ActuatorEstimator
+from .chamber_pressure import MotionCase
+from .kinematics import StrokeAngleMap, specific_force
+from .load_mass import LoadMassEstimator
+from .motion_filter import MotionFilter
+from .valve_flow import WorkportFlowModel
+
+
+@dataclass
+class Estimate:
+    stroke: np.ndarray          # m, per section (filtered)
+    stroke_rate: np.ndarray     # m/s
+    stroke_acc: np.ndarray      # m/s^2
+    force: np.ndarray           # N, hydraulic force p_Ce A_e - p_Cr A_r
+    angle: np.ndarray           # rad, published joint angles
+    angle_rate: np.ndarray      # rad/s
+    load_mass: float            # kg
+    load_settled: bool
+    cases: list[MotionCase]
+    accelerometers: np.ndarray  # rows [f_along, f_across, omega] at the machine's accelerometer points
+    valid: bool                 # False while an input is unusable (the caller holds the last estimate)
+
+
+class H9Estimator:
+    def __init__(self, machine: Machine, dt: float, sensors: str = "workport",
+                 initial_angles: dict[str, float] | None = None, cutoff_hz: float = 12.0):
+        self.machine, self.dt = machine, dt
+        self.flows = WorkportFlowModel(machine, dt, sensors)
+        self.kin = StrokeAngleMap(machine)
+        self.load = LoadMassEstimator(machine, dt)
+        self.filter = MotionFilter(cutoff_hz, dt, n=len(machine.sections))
+        self.areas = [piston_areas(s.cylinder) for s in machine.sections]
+        self.friction = [s.cylinder.viscous_friction for s in machine.sections]
+        names = machine.section_names
+        self.acc_points = [(names.index(a.link), a.position[0], a.position[1]) for a in machine.sensors.accelerometers]
+        self.sections = []
+        for s in machine.sections:
+            g = section_geometry(s)
+            ang = (initial_angles or {}).get(s.name, s.joint.initial)
+            self.sections.append(ActuatorEstimator(machine, s, g.stroke_at(s.cylinder, ang - s.joint.angle_offset)))
+        self._q_prev = None
+        self._qd_prev = None
+
+    def _q(self, strokes: np.ndarray) -> np.ndarray:
+        return np.array([self.kin.angle(k, x) for k, x in enumerate(strokes)])
+
+    def step(self, p_wr, p_wl, current, p_supply: float | None = None, p_tank: float | None = None) -> Estimate:
+        p_wr, p_wl, current = (np.asarray(v, float) for v in (p_wr, p_wl, current))
+        q_r, q_l = self.flows.step(current, p_wr, p_wl, p_supply, p_tank)
+        strokes = np.array([a.state.x for a in self.sections])
+        q = self._q(strokes)
+        t0, t1 = self.load.gravity.torques(q)
+        forces = np.zeros(len(self.sections))
+        eligible = None
+        for k, act in enumerate(self.sections):
+            a_e, a_r = self.areas[k]
+            lever = self.kin.moment_arm(k, act.state.x)
+            p_cr = act.state.p_cr if act.state.p_cr == act.state.p_cr else p_wr[k]
+            p_static = (-(t0[k] + self.load.mass * t1[k]) / lever + p_cr * a_r) / a_e
+            st = act.step(q_r[k], q_l[k], p_wr[k], p_wl[k], self.flows.spool[k], self.dt, p_static)
+            forces[k] = st.p_ce * a_e - st.p_cr * a_r
+            if st.both_known and abs(t1[k]) > 1.0 and (eligible is None or abs(t1[k]) > abs(t1[eligible[0]])):
+                xd = (st.x - strokes[k]) / self.dt
+                eligible = (k, (forces[k] - self.friction[k] * xd) * self.kin.moment_arm(k, st.x))
+        strokes = np.array([a.state.x for a in self.sections])
+        q = self._q(strokes)
+        if eligible is None:
+            self.load.update(q, 0, None)
+        else:
+            self.load.update(q, eligible[0], eligible[1])
+        xf, v, a = self.filter.step(strokes)
+        qf = self._q(xf)
+        qd = np.array([v[k] / self.kin.moment_arm(k, xf[k]) for k in range(len(xf))])
+        qdd = np.zeros_like(qd)
+        if self._qd_prev is not None:
+            qdd = np.array([a[k] / self.kin.moment_arm(k, xf[k]) for k in range(len(xf))])
+        self._qd_prev = qd
+        acc = np.array([specific_force(self.machine, qf, qd, qdd, *pt) for pt in self.acc_points]).reshape(-1, 3)
+        return Estimate(xf, v, a, forces, qf + self.kin.offsets, qd, self.load.mass, self.load.settled,
+                        [s.state.case for s in self.sections], acc, True)
