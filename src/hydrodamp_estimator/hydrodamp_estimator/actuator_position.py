@@ -107,20 +107,25 @@ class ActuatorEstimator:
                               cb.outlet_area_ratio, cb.full_open_overpressure)
 
     def _regulating_pressure(self, q_out: float, p_out: float, p_pilot: float) -> float:
-        """Chamber pressure behind a counterbalance valve passing q_out while regulating: the opening
-        o that satisfies both Eq. 6.19 (p_in = (p_s + A_out p_out - A_p p_pilot + o dp_full) / A_in)
-        and the orifice law through o A_max, by bisection on o."""
+        """Chamber pressure p_in behind a counterbalance valve that passes q_out to its outlet.
+
+        The opening follows Eq. 6.19, o(p_in) = clip((A_in p_in + A_p p_pilot - p_s - A_out p_out) /
+        dp_full, 0, 1), and the flow the orifice law through o A_max: q(p_in) grows with p_in in both
+        regimes (regulating, and held fully open by a high pilot), so bisect on p_in above p_out.
+        """
+        if q_out <= 0.0:
+            return p_out
         cb = self.cbv
-        base = (cb.spring_setting + cb.outlet_area_ratio * p_out - cb.pilot_ratio * p_pilot)
-        lo, hi = 1e-4, 1.0
-        for _ in range(30):
-            o = 0.5 * (lo + hi)
-            p_in = (base + o * cb.full_open_overpressure) / cb.inlet_area_ratio
+        lo, hi = p_out, p_out + 600e5
+        for _ in range(40):
+            p_in = 0.5 * (lo + hi)
+            o = opening_target(p_in, p_pilot, p_out, cb.spring_setting, cb.pilot_ratio, cb.inlet_area_ratio,
+                               cb.outlet_area_ratio, cb.full_open_overpressure)
             if orifice_flow(cb.max_area * o, p_in - p_out, self.cd, self.rho, self.dp_tr) < q_out:
-                lo = o
+                lo = p_in
             else:
-                hi = o
-        return (base + 0.5 * (lo + hi) * cb.full_open_overpressure) / cb.inlet_area_ratio
+                hi = p_in
+        return 0.5 * (lo + hi)
 
     def step(self, q_e: float, q_r: float, p_we: float, p_wr: float, spool: float, dt: float,
              p_ce_static: float) -> ActuatorState:

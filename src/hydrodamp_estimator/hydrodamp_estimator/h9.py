@@ -15,7 +15,7 @@ from hydrodamp_plant.machine import Machine, piston_areas, section_geometry
 
 from .actuator_position import ActuatorEstimator
 from .chamber_pressure import MotionCase
-from .kinematics import StrokeAngleMap, specific_force
+from .kinematics import AccelerometerModel, StrokeAngleMap
 from .load_mass import LoadMassEstimator
 from .motion_filter import MotionFilter
 from .valve_flow import WorkportFlowModel
@@ -38,10 +38,12 @@ class Estimate:
 
 class H9Estimator:
     def __init__(self, machine: Machine, dt: float, sensors: str = "workport",
-                 initial_angles: dict[str, float] | None = None, cutoff_hz: float = 12.0):
+                 initial_angles: dict[str, float] | None = None, cutoff_hz: float = 12.0,
+                 quasi_static_accel: float = 0.05):
         self.machine, self.dt = machine, dt
         self.flows = WorkportFlowModel(machine, dt, sensors)
         self.kin = StrokeAngleMap(machine)
+        self.accel = AccelerometerModel(machine)
         self.load = LoadMassEstimator(machine, dt)
         self.filter = MotionFilter(cutoff_hz, dt, n=len(machine.sections))
         self.areas = [piston_areas(s.cylinder) for s in machine.sections]
@@ -53,8 +55,11 @@ class H9Estimator:
             g = section_geometry(s)
             ang = (initial_angles or {}).get(s.name, s.joint.initial)
             self.sections.append(ActuatorEstimator(machine, s, g.stroke_at(s.cylinder, ang - s.joint.angle_offset)))
-        self._q_prev = None
         self._qd_prev = None
+        # Eq. 4.4 without its inertia term holds where the stroke does not accelerate (m/s^2)
+        self.quasi_static_accel = quasi_static_accel
+        self._v = np.zeros(len(machine.sections))
+        self._a = np.zeros(len(machine.sections))
 
     def _q(self, strokes: np.ndarray) -> np.ndarray:
         return np.array([self.kin.angle(k, x) for k, x in enumerate(strokes)])
@@ -75,21 +80,22 @@ class H9Estimator:
             st = act.step(q_r[k], q_l[k], p_wr[k], p_wl[k], self.flows.spool[k], self.dt, p_static)
             forces[k] = st.p_ce * a_e - st.p_cr * a_r
             if st.both_known and abs(t1[k]) > 1.0 and (eligible is None or abs(t1[k]) > abs(t1[eligible[0]])):
-                xd = (st.x - strokes[k]) / self.dt
-                eligible = (k, (forces[k] - self.friction[k] * xd) * self.kin.moment_arm(k, st.x))
+                eligible = (k, (forces[k] - self.friction[k] * self._v[k]) * self.kin.moment_arm(k, st.x),
+                            abs(self._a[k]) < self.quasi_static_accel)
         strokes = np.array([a.state.x for a in self.sections])
         q = self._q(strokes)
         if eligible is None:
-            self.load.update(q, 0, None)
+            self.load.update(q, 0, None, False)
         else:
-            self.load.update(q, eligible[0], eligible[1])
+            self.load.update(q, *eligible)
         xf, v, a = self.filter.step(strokes)
+        self._v, self._a = v, a
         qf = self._q(xf)
         qd = np.array([v[k] / self.kin.moment_arm(k, xf[k]) for k in range(len(xf))])
         qdd = np.zeros_like(qd)
         if self._qd_prev is not None:
             qdd = np.array([a[k] / self.kin.moment_arm(k, xf[k]) for k in range(len(xf))])
         self._qd_prev = qd
-        acc = np.array([specific_force(self.machine, qf, qd, qdd, *pt) for pt in self.acc_points]).reshape(-1, 3)
+        acc = np.array([self.accel.read(qf, qd, qdd, *pt) for pt in self.acc_points]).reshape(-1, 3)
         return Estimate(xf, v, a, forces, qf + self.kin.offsets, qd, self.load.mass, self.load.settled,
                         [s.state.case for s in self.sections], acc, True)

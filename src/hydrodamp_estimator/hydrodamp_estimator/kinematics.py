@@ -37,17 +37,24 @@ class StrokeAngleMap:
         return float(np.interp(stroke, self.x[k], self.lever[k]))
 
 
-def specific_force(machine: Machine, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
-                   link: int, along: float, across: float) -> tuple[float, float, float]:
-    """What an accelerometer at (along, across) on ``link`` reads: [f_along, f_across, omega]."""
-    from hydrodamp_plant.boom_model import pack
-    _, sp = pack(machine)
-    base = np.array(machine.stand_pivot)
-    pv, th = pivots(np.asarray(q, float), sp, base)
-    px, py = point_on_link(pv, th, link, along, across)
-    jac, ax, ay = point_kinematics(np.asarray(q, float), np.asarray(qd, float), pv, th, link, px, py)
-    ax += float(jac[0] @ qdd)
-    ay += float(jac[1] @ qdd)
-    fx, fy = ax, ay + machine.gravity
-    c, s = math.cos(th[link]), math.sin(th[link])
-    return c * fx + s * fy, -s * fx + c * fy, float(np.sum(qd[:link + 1]))
+class AccelerometerModel:
+    """What an accelerometer at (along, across) on a link reads: [f_along, f_across, omega]."""
+
+    def __init__(self, machine: Machine):
+        from hydrodamp_plant.boom_model import pack
+        _, sp = pack(machine)
+        self.links = np.ascontiguousarray(sp[:, :5])
+        self.base = np.array(machine.stand_pivot)
+        self.g = machine.gravity
+
+    def read(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, link: int, along: float,
+             across: float) -> tuple[float, float, float]:
+        q, qd = np.asarray(q, float), np.asarray(qd, float)
+        pv, th = pivots(q, self.links, self.base)
+        px, py = point_on_link(pv, th, link, along, across)
+        jac, ax, ay = point_kinematics(q, qd, pv, th, link, px, py)
+        ax += float(jac[0] @ qdd)
+        ay += float(jac[1] @ qdd)
+        fx, fy = ax, ay + self.g
+        c, s = math.cos(th[link]), math.sin(th[link])
+        return c * fx + s * fy, -s * fx + c * fy, float(np.sum(qd[:link + 1]))

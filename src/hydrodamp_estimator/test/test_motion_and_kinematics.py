@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.signal import sosfilt
 
-from hydrodamp_estimator.kinematics import StrokeAngleMap, specific_force
+from hydrodamp_estimator.kinematics import AccelerometerModel, StrokeAngleMap
 from hydrodamp_estimator.motion_filter import MotionFilter
 from hydrodamp_plant.machine import load_machine
 from hydrodamp_plant.simulator import Simulator
@@ -61,5 +61,5 @@ def test_stroke_angle_map_and_accelerometer_match_the_plant():
         qd = np.array([s.rate for s in tr.sections])
         qdd = np.array([s.acceleration for s in tr.sections])
         a = CRANE.sensors.accelerometers[0]
-        f = specific_force(CRANE, q, qd, qdd, 1, *a.position)
+        f = AccelerometerModel(CRANE).read(q, qd, qdd, 1, *a.position)
         assert f == pytest.approx(tuple(tr.accelerometers[0]), abs=1e-6)

@@ -159,3 +159,30 @@ def potential_energy(q: np.ndarray, links: np.ndarray, base: np.ndarray, tip_mas
         _, y = point_on_link(pv, th, i, links[i, COM_X], links[i, COM_Y])
         v += links[i, MASS] * gravity * y
     return v + tip_mass * gravity * pv[len(q), 1]
+
+
+@njit(cache=True)
+def gravity_torques(q: np.ndarray, links: np.ndarray, base_x: float, base_y: float, gravity: float) -> tuple:
+    """(tau_g0, tau_g1): gravity torques of the chain alone and per kg of tip load, per joint.
+
+    With g = (0, -g) and the Jacobian column z x (P - pivot_k), the torque of a mass m at P about
+    joint k is -g m (P_x - pivot_k,x); the chain's gravity torque is linear in the tip load.
+    """
+    n = q.shape[0]
+    pv = np.empty((n + 1, 2))
+    pv[0, 0], pv[0, 1] = base_x, base_y
+    cx = np.empty(n)
+    th = 0.0
+    for i in range(n):
+        th += q[i]
+        c, s = math.cos(th), math.sin(th)
+        cx[i] = pv[i, 0] + c * links[i, COM_X] - s * links[i, COM_Y]
+        pv[i + 1, 0] = pv[i, 0] + links[i, LENGTH] * c
+        pv[i + 1, 1] = pv[i, 1] + links[i, LENGTH] * s
+    t0 = np.zeros(n)
+    t1 = np.zeros(n)
+    for k in range(n):
+        for i in range(k, n):
+            t0[k] -= gravity * links[i, MASS] * (cx[i] - pv[k, 0])
+        t1[k] = -gravity * (pv[n, 0] - pv[k, 0])
+    return t0, t1

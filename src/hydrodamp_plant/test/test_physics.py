@@ -42,6 +42,13 @@ def test_chain_is_at_rest_when_torques_cancel_gravity(q):
     assert np.max(np.abs(qdd)) < 1e-6
 
 
+@pytest.mark.parametrize("q", [(0.8, -1.5), (0.3, -0.5)])
+def test_closed_form_gravity_torques_match_the_potential(q):
+    from hydrodamp_plant.planar_chain import gravity_torques
+    t0, t1 = gravity_torques(np.array(q), LINKS, BASE[0], BASE[1], 9.81)
+    assert t0 + 700.0 * t1 == pytest.approx(gravity_torque(np.array(q), 700.0), rel=1e-6)
+
+
 def kinetic_energy(q, qd, tip_mass):
     """Sum 1/2 m v^2 + 1/2 I w^2 with point velocities by finite differences of positions."""
     h = 1e-7
