@@ -19,7 +19,7 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
-
+            'estimator_node = hydrodamp_estimator.estimator_node:main',
         ],
     },
 )

@@ -180,7 +180,8 @@ class PlantNode(Node):
                 with self.tick_lock:
                     self.tick()
             except Exception as e:  # noqa: BLE001 - a publish racing shutdown is not a failure
-                if rclpy.ok():
+                time.sleep(0.05)   # SIGINT shuts the context down a moment after publishing starts failing
+                if rclpy.ok() and not self.stopping.is_set():
                     # a silent plant is worse than a dead one: say why and end the process (exit 1)
                     self.get_logger().fatal(f"sample loop failed: {e!r}")
                     self.failed = True
@@ -298,6 +299,12 @@ def spin_node(factory, args=None) -> int:
         ex.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # Under load, SIGINT can tear the context down while the executor is inside take_message,
+        # which then fails to build the message (the same as ros/joint_state_publisher#117). That is
+        # the shutdown we asked for, not a failure; any other RuntimeError is re-raised.
+        if rclpy.ok():
+            raise
     except ConfigError as e:
         if node is None:
             print(f"configuration refused: {e}", file=sys.stderr)

@@ -1,0 +1,112 @@
+"""The estimator node in its own process: synthetic samples, bad input, staleness, and the plant graph."""
+import math
+import time
+
+import numpy as np
+import pytest
+
+from conftest import spin_until
+
+rclpy = pytest.importorskip("rclpy")
+from builtin_interfaces.msg import Time  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
+
+SECTIONS = ("main_boom", "outer_boom")
+TOPICS = [f"/hydrodamp/{s}/pressure/{side}" for side in ("raise", "lower") for s in SECTIONS]
+
+
+class Inbox(list):
+    def __call__(self, m):
+        self.append(m)
+
+
+def est_diag(diag):
+    return [d.status[0] for d in diag if d.status and d.status[0].name.startswith("hydrodamp_estimator")]
+
+
+def test_bad_input_marks_the_estimate_invalid_and_recovers(processes, ros_node):
+    proc = processes.node("hydrodamp_estimator.estimator_node", "estimator", {"stale_timeout_s": 0.2})
+    pubs = [ros_node.create_publisher(FluidPressure, t, 10) for t in TOPICS]
+    js, imu, diag = Inbox(), Inbox(), Inbox()
+    ros_node.create_subscription(JointState, "/hydrodamp/estimator/joint_states", js, 100)
+    ros_node.create_subscription(Imu, "/hydrodamp/estimator/outer_boom_tip/imu", imu, 100)
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    k = [0]
+
+    def send(values, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            k[0] += 1
+            stamp = Time(sec=k[0] // 500, nanosec=(k[0] % 500) * 2_000_000)
+            for pub, v in zip(pubs, values):
+                m = FluidPressure(fluid_pressure=float(v))
+                m.header.stamp = stamp
+                pub.publish(m)
+            rclpy.spin_once(ros_node, timeout_sec=0.005)
+
+    ok = [2e4, 1e4, 3e4, 1e4]
+    deadline = time.monotonic() + 30
+    while not js and time.monotonic() < deadline:
+        send(ok, 0.2)
+    assert js, processes.log(proc)
+    send(ok, 1.5)
+    assert est_diag(diag) and est_diag(diag)[-1].message == "valid"
+    held = list(js[-1].position)
+    assert all(math.isfinite(x) for x in held)
+
+    n_js = len(js)
+    send([2e4, float("nan"), 3e4, 1e4], 1.2)                     # a NaN on one sensor
+    msgs = [s.message for s in est_diag(diag)]
+    assert any("invalid pressure" in m and TOPICS[1] in m for m in msgs[-2:]), msgs
+    assert len(js) > n_js and all(math.isfinite(x) for m in js[n_js:] for x in m.position)
+    assert imu[-1].linear_acceleration_covariance[0] == -1.0   # flagged invalid in the message
+    assert js[-1].position[0] == pytest.approx(held[0], abs=1e-3)  # last valid state held
+
+    send([2e4, 1e4, 600e5, 1e4], 1.2)                           # out of the 0-500 bar range
+    assert "invalid pressure" in est_diag(diag)[-1].message and TOPICS[2] in est_diag(diag)[-1].message
+
+    send(ok, 1.3)                                                # recovers by itself
+    assert est_diag(diag)[-1].message == "valid"
+    assert imu[-1].linear_acceleration_covariance[0] == 0.0
+
+    spin_until(ros_node, lambda: est_diag(diag) and "stale" in est_diag(diag)[-1].message, 3.0)
+    assert "stale" in est_diag(diag)[-1].message
+    assert processes.stop(proc) == 0
+
+
+def test_estimator_follows_the_simulated_crane(processes, ros_node):
+    """Plant and estimator as separate processes. The estimator node does not yet keep up with every
+    500 Hz sample (about a third are missed and stepped over; it reports them), which makes its
+    accuracy in a live graph vary from run to run: this checks that the estimate follows the boom's
+    travel (within a factor of three), the 2 % figure is the in-process test's (test_h9_stroke.py)."""
+    plant = processes.node("hydrodamp_plant.plant_node", "plant", {"operator_passthrough": True})
+    est = processes.node("hydrodamp_estimator.estimator_node", "estimator", {"command_source": "joy"})
+    truth, js, diag = Inbox(), Inbox(), Inbox()
+    ros_node.create_subscription(JointState, "/hydrodamp/sim/joint_states", truth, 10)
+    ros_node.create_subscription(JointState, "/hydrodamp/estimator/joint_states", js, 10)
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 50)
+    joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
+    assert spin_until(ros_node, lambda: truth and js, 40.0), processes.log(plant) + processes.log(est)
+    assert spin_until(ros_node, lambda: joy.get_subscription_count() >= 2, 10.0)
+
+    def push(value, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            m = Joy(axes=[0.0, value])
+            m.header.stamp = ros_node.get_clock().now().to_msg()   # as the operator node stamps it
+            joy.publish(m)
+            rclpy.spin_once(ros_node, timeout_sec=0.01)
+    push(0.0, 1.0)                      # the first messages of a new pair can be lost: warm up on zeros
+    x0_true, x0_est = truth[-1].position[3], js[-1].position[1]
+    push(1.0, 1.5)
+    push(0.0, 1.5)
+    travel_true = truth[-1].position[3] - x0_true
+    travel_est = js[-1].position[1] - x0_est
+    assert travel_true > 0.05                               # the boom really rose
+    assert travel_true / 3 < travel_est < 3 * travel_true
+    assert js[-1].name[1] == "outer_boom_cylinder"
+    stats = [{kv.key: kv.value for kv in d.status[0].values} for d in diag
+             if d.status and d.status[0].name.startswith("hydrodamp_estimator")]
+    assert stats and int(stats[-1]["samples"]) > 500 and "missed" in stats[-1]
+    assert processes.stop(est) == 0 and processes.stop(plant) == 0
