@@ -30,6 +30,7 @@ demo: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) bench/sim_speed.py
+	$(PY) bench/estimator_step.py
 	$(PY) bench/plant_node_rate.py --seconds 60
 
 colcon: $(STAMP)

@@ -1,0 +1,59 @@
+#!/usr/bin/env python3
+"""One H9 estimator step in-process (issue 3, 'Speed'): median and p99 over the seed 7.1 cycle.
+
+Inputs are recorded first from the simulator (sensor noise on), so only the estimator is timed.
+Baseline measured in the same run: the workport-flow block alone (block 1 of seed Fig. 45), the part
+every estimator needs. Prints `name: value` lines, headline last.
+"""
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+for pkg in ("hydrodamp_plant", "hydrodamp_estimator"):
+    sys.path.insert(0, str(REPO / "src" / pkg))
+
+from hydrodamp_estimator.h9 import H9Estimator  # noqa: E402
+from hydrodamp_estimator.valve_flow import WorkportFlowModel  # noqa: E402
+from hydrodamp_plant.machine import load_machine  # noqa: E402
+from hydrodamp_plant.operator_profile import load_profiles  # noqa: E402
+from hydrodamp_plant.simulator import Simulator  # noqa: E402
+
+
+def main() -> None:
+    m = load_machine(REPO / "config" / "crane.yaml")
+    cycle = load_profiles(REPO / "config" / "cycles.yaml")["seed_7_1"]
+    sim = Simulator(m.with_load(500.0), noise=True)
+    samples = []
+    for i in range(int(cycle.duration / 0.002)):
+        cmd = cycle.command(i * 0.002, m.section_names)
+        sim.step(cmd, 0.002)
+        rd = sim.read_sensors()
+        samples.append((rd.p_wr.copy(), rd.p_wl.copy(), cmd))
+    for sensors in ("workport",):
+        h9 = H9Estimator(m, 0.002, sensors)
+        flows = WorkportFlowModel(m, 0.002, sensors)
+        for s in samples[:200]:      # warm-up: numba's cached code loads on first use
+            h9.step(*s)
+            flows.step(s[2], s[0], s[1])
+        t_h9, t_fl = [], []
+        for s in samples:
+            t0 = time.perf_counter()
+            h9.step(*s)
+            t1 = time.perf_counter()
+            flows.step(s[2], s[0], s[1])
+            t2 = time.perf_counter()
+            t_h9.append(t1 - t0)
+            t_fl.append(t2 - t1)
+        t_h9, t_fl = np.array(t_h9) * 1e6, np.array(t_fl) * 1e6
+        print(f"steps: {len(t_h9)}")
+        print(f"flow_block_step_us_median: {np.median(t_fl):.1f}")
+        print(f"step_us_p99: {np.percentile(t_h9, 99):.1f}")
+        print(f"step_ratio_vs_flow_block: {np.median(t_h9) / np.median(t_fl):.1f}")
+        print(f"step_us_median: {np.median(t_h9):.1f}")
+
+
+if __name__ == "__main__":
+    main()
