@@ -153,3 +153,21 @@ def test_sim_clock_mode_publishes_clock(processes, ros_node):
     # stamps are simulated time, starting near zero, not the wall clock
     assert raise_.msgs[-1].header.stamp.sec < 1000
     assert processes.stop(plant) == 0
+
+
+def test_parameters_load_from_a_yaml_file(processes, ros_node, tmp_path):
+    """Parameters come from --params-file like on a full ROS install: initial angles and load applied."""
+    import yaml
+    from conftest import CONFIG
+    params = yaml.safe_load((CONFIG / "plant_node.yaml").read_text())
+    params["hydrodamp_plant"]["ros__parameters"].update(initial_deg=[40.0, 120.0], load_kg=500.0)
+    f = tmp_path / "plant_params.yaml"
+    f.write_text(yaml.safe_dump(params))
+    import sys
+    plant = processes.start([sys.executable, "-m", "hydrodamp_plant.plant_node", "--ros-args", "--params-file", str(f)],
+                            "plant_params")
+    truth = subscribe(ros_node, JointState, "/hydrodamp/sim/joint_states")
+    assert spin_until(ros_node, lambda: truth.msgs, 30.0), processes.log(plant)
+    assert truth.msgs[-1].position[0] == pytest.approx(math.radians(40), abs=math.radians(0.5))
+    assert truth.msgs[-1].position[1] == pytest.approx(math.radians(120), abs=math.radians(0.5))
+    assert processes.stop(plant) == 0
