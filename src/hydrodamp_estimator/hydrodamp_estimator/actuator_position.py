@@ -16,6 +16,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from numba import njit
+
 from hydrodamp_plant.counterbalance_valve import opening_target
 from hydrodamp_plant.machine import Machine, Section, piston_areas
 from hydrodamp_plant.orifice import orifice_flow
@@ -39,6 +41,28 @@ def stroke_retraction_side(x_prev: float, q_r: float, p_k: float, p_prev: float,
     if d <= 0.0:
         return x_prev, False
     return -beta * dt / d * (q_r - a_r * x_prev / dt) + (p_k - p_prev) * v_r_max / d, True
+
+
+@njit(cache=True)
+def regulating_pressure(q_out, p_out, p_pilot, spring, pilot_ratio, in_ratio, out_ratio, full_open, max_area,
+                        cd, rho, dp_tr):
+    """Chamber pressure p_in behind a counterbalance valve that passes q_out to its outlet.
+
+    The opening follows Eq. 6.19, o(p_in) = clip((A_in p_in + A_p p_pilot - p_s - A_out p_out) /
+    dp_full, 0, 1), and the flow the orifice law through o A_max: q(p_in) grows with p_in in both
+    regimes (regulating, and held fully open by a high pilot), so bisect on p_in above p_out.
+    """
+    if q_out <= 0.0:
+        return p_out
+    lo, hi = p_out, p_out + 600e5
+    for _ in range(40):
+        p_in = 0.5 * (lo + hi)
+        o = opening_target(p_in, p_pilot, p_out, spring, pilot_ratio, in_ratio, out_ratio, full_open)
+        if orifice_flow(max_area * o, p_in - p_out, cd, rho, dp_tr) < q_out:
+            lo = p_in
+        else:
+            hi = p_in
+    return 0.5 * (lo + hi)
 
 
 @dataclass
@@ -107,25 +131,10 @@ class ActuatorEstimator:
                               cb.outlet_area_ratio, cb.full_open_overpressure)
 
     def _regulating_pressure(self, q_out: float, p_out: float, p_pilot: float) -> float:
-        """Chamber pressure p_in behind a counterbalance valve that passes q_out to its outlet.
-
-        The opening follows Eq. 6.19, o(p_in) = clip((A_in p_in + A_p p_pilot - p_s - A_out p_out) /
-        dp_full, 0, 1), and the flow the orifice law through o A_max: q(p_in) grows with p_in in both
-        regimes (regulating, and held fully open by a high pilot), so bisect on p_in above p_out.
-        """
-        if q_out <= 0.0:
-            return p_out
         cb = self.cbv
-        lo, hi = p_out, p_out + 600e5
-        for _ in range(40):
-            p_in = 0.5 * (lo + hi)
-            o = opening_target(p_in, p_pilot, p_out, cb.spring_setting, cb.pilot_ratio, cb.inlet_area_ratio,
-                               cb.outlet_area_ratio, cb.full_open_overpressure)
-            if orifice_flow(cb.max_area * o, p_in - p_out, self.cd, self.rho, self.dp_tr) < q_out:
-                lo = p_in
-            else:
-                hi = p_in
-        return 0.5 * (lo + hi)
+        return regulating_pressure(q_out, p_out, p_pilot, cb.spring_setting, cb.pilot_ratio, cb.inlet_area_ratio,
+                                   cb.outlet_area_ratio, cb.full_open_overpressure, cb.max_area,
+                                   self.cd, self.rho, self.dp_tr)
 
     def step(self, q_e: float, q_r: float, p_we: float, p_wr: float, spool: float, dt: float,
              p_ce_static: float) -> ActuatorState:

@@ -55,47 +55,48 @@ class H9Estimator:
             g = section_geometry(s)
             ang = (initial_angles or {}).get(s.name, s.joint.initial)
             self.sections.append(ActuatorEstimator(machine, s, g.stroke_at(s.cylinder, ang - s.joint.angle_offset)))
-        self._qd_prev = None
+        self._q_cache = None
+        self._lever_cache = None
         # Eq. 4.4 without its inertia term holds where the stroke does not accelerate (m/s^2)
         self.quasi_static_accel = quasi_static_accel
         self._v = np.zeros(len(machine.sections))
         self._a = np.zeros(len(machine.sections))
 
-    def _q(self, strokes: np.ndarray) -> np.ndarray:
-        return np.array([self.kin.angle(k, x) for k, x in enumerate(strokes)])
-
     def step(self, p_wr, p_wl, current, p_supply: float | None = None, p_tank: float | None = None) -> Estimate:
         p_wr, p_wl, current = (np.asarray(v, float) for v in (p_wr, p_wl, current))
         q_r, q_l = self.flows.step(current, p_wr, p_wl, p_supply, p_tank)
-        strokes = np.array([a.state.x for a in self.sections])
-        q = self._q(strokes)
+        n = len(self.sections)
+        if self._q_cache is None:           # angles and moment arms of the previous step's strokes
+            self._cache([a.state.x for a in self.sections])
+        q, levers = self._q_cache, self._lever_cache
         t0, t1 = self.load.gravity.torques(q)
-        forces = np.zeros(len(self.sections))
+        forces = np.zeros(n)
         eligible = None
         for k, act in enumerate(self.sections):
             a_e, a_r = self.areas[k]
-            lever = self.kin.moment_arm(k, act.state.x)
             p_cr = act.state.p_cr if act.state.p_cr == act.state.p_cr else p_wr[k]
-            p_static = (-(t0[k] + self.load.mass * t1[k]) / lever + p_cr * a_r) / a_e
+            p_static = (-(t0[k] + self.load.mass * t1[k]) / levers[k] + p_cr * a_r) / a_e
             st = act.step(q_r[k], q_l[k], p_wr[k], p_wl[k], self.flows.spool[k], self.dt, p_static)
             forces[k] = st.p_ce * a_e - st.p_cr * a_r
             if st.both_known and abs(t1[k]) > 1.0 and (eligible is None or abs(t1[k]) > abs(t1[eligible[0]])):
-                eligible = (k, (forces[k] - self.friction[k] * self._v[k]) * self.kin.moment_arm(k, st.x),
+                eligible = (k, (forces[k] - self.friction[k] * self._v[k]) * levers[k],
                             abs(self._a[k]) < self.quasi_static_accel)
-        strokes = np.array([a.state.x for a in self.sections])
-        q = self._q(strokes)
+        strokes = [a.state.x for a in self.sections]
+        self._cache(strokes)
         if eligible is None:
             self.load.update(q, 0, None, False)
-        else:
-            self.load.update(q, *eligible)
-        xf, v, a = self.filter.step(strokes)
+        else:                                # torques of the step's start: the stroke moved < 0.2 mm
+            self.load.update(q, *eligible, torques=(t0, t1))
+        xf, v, a = self.filter.step(np.array(strokes))
         self._v, self._a = v, a
-        qf = self._q(xf)
-        qd = np.array([v[k] / self.kin.moment_arm(k, xf[k]) for k in range(len(xf))])
-        qdd = np.zeros_like(qd)
-        if self._qd_prev is not None:
-            qdd = np.array([a[k] / self.kin.moment_arm(k, xf[k]) for k in range(len(xf))])
-        self._qd_prev = qd
+        qf = np.array([self.kin.angle(k, xf[k]) for k in range(n)])
+        lf = [self.kin.moment_arm(k, xf[k]) for k in range(n)]
+        qd = np.array([v[k] / lf[k] for k in range(n)])
+        qdd = np.array([a[k] / lf[k] for k in range(n)])
         acc = np.array([self.accel.read(qf, qd, qdd, *pt) for pt in self.acc_points]).reshape(-1, 3)
         return Estimate(xf, v, a, forces, qf + self.kin.offsets, qd, self.load.mass, self.load.settled,
                         [s.state.case for s in self.sections], acc, True)
+
+    def _cache(self, strokes) -> None:
+        self._q_cache = np.array([self.kin.angle(k, x) for k, x in enumerate(strokes)])
+        self._lever_cache = [self.kin.moment_arm(k, x) for k, x in enumerate(strokes)]

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from hydrodamp_plant.machine import Machine, angle_for_length, cylinder_lever, section_geometry
 from hydrodamp_plant.planar_chain import pivots, point_kinematics, point_on_link
@@ -26,15 +27,23 @@ class StrokeAngleMap:
             shift = 2 * math.pi * round((g.q_min - qs[0]) / (2 * math.pi))
             qs += shift                                    # the branch of the published angles
             self.x.append(xs)
-            self.q.append(qs)
-            self.lever.append(np.array([cylinder_lever(s.cylinder, q) for q in qs]))
+            self.q.append(qs.tolist())
+            self.lever.append([cylinder_lever(s.cylinder, q) for q in qs])
         self.offsets = np.array([s.joint.angle_offset for s in machine.sections])
 
+    def _lookup(self, table: list, k: int, stroke: float) -> float:
+        # uniform grid: index arithmetic instead of np.interp's search (called ~12 times a step)
+        xs = self.x[k]
+        u = min(max(stroke, 0.0), xs[-1]) / (xs[1] - xs[0])
+        i = min(int(u), len(xs) - 2)
+        f = u - i
+        return float(table[i] + f * (table[i + 1] - table[i]))
+
     def angle(self, k: int, stroke: float) -> float:
-        return float(np.interp(stroke, self.x[k], self.q[k]))
+        return self._lookup(self.q[k], k, stroke)
 
     def moment_arm(self, k: int, stroke: float) -> float:
-        return float(np.interp(stroke, self.x[k], self.lever[k]))
+        return self._lookup(self.lever[k], k, stroke)
 
 
 class AccelerometerModel:
@@ -49,12 +58,21 @@ class AccelerometerModel:
 
     def read(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, link: int, along: float,
              across: float) -> tuple[float, float, float]:
-        q, qd = np.asarray(q, float), np.asarray(qd, float)
-        pv, th = pivots(q, self.links, self.base)
-        px, py = point_on_link(pv, th, link, along, across)
-        jac, ax, ay = point_kinematics(q, qd, pv, th, link, px, py)
-        ax += float(jac[0] @ qdd)
-        ay += float(jac[1] @ qdd)
-        fx, fy = ax, ay + self.g
-        c, s = math.cos(th[link]), math.sin(th[link])
-        return c * fx + s * fy, -s * fx + c * fy, float(np.sum(qd[:link + 1]))
+        return specific_force(np.asarray(q, float), np.asarray(qd, float), np.asarray(qdd, float),
+                              self.links, self.base, self.g, link, along, across)
+
+
+@njit(cache=True)
+def specific_force(q, qd, qdd, links, base, gravity, link, along, across):
+    """Specific force in the link frame and the link's rate, from the plant's chain functions."""
+    pv, th = pivots(q, links, base)
+    px, py = point_on_link(pv, th, link, along, across)
+    jac, ax, ay = point_kinematics(q, qd, pv, th, link, px, py)
+    w = 0.0
+    for k in range(link + 1):
+        ax += jac[0, k] * qdd[k]
+        ay += jac[1, k] * qdd[k]
+        w += qd[k]
+    fx, fy = ax, ay + gravity
+    c, s = math.cos(th[link]), math.sin(th[link])
+    return c * fx + s * fy, -s * fx + c * fy, w

@@ -62,16 +62,18 @@ class LoadMassEstimator:
         self.mass, self.settled = 0.0, False
         self._acc, self._n, self._age = 0.0, 0, 0.0
 
-    def update(self, q: np.ndarray, k: int, tau_cyl: float | None, quasi_static: bool) -> float:
+    def update(self, q: np.ndarray, k: int, tau_cyl: float | None, quasi_static: bool,
+               torques: tuple[np.ndarray, np.ndarray] | None = None) -> float:
         """One sample. ``tau_cyl``: section k's cylinder torque (hydraulic force less friction, times
-        the moment arm) when both its chamber pressures are known, else None (the stretch ends)."""
+        the moment arm) when both its chamber pressures are known, else None (the stretch ends).
+        ``torques``: the gravity torques (tau_g0, tau_g1) at q if the caller has them already."""
         if tau_cyl is None:
             self._acc, self._n, self._age = 0.0, 0, 0.0
             return self.mass
         self._age += self.dt
         if self._age < self.settle or not quasi_static:
             return self.mass
-        t0, t1 = self.gravity.torques(q)
+        t0, t1 = self.gravity.torques(q) if torques is None else torques
         if abs(t1[k]) < 1.0:                 # the load does not load this joint: no information
             return self.mass
         m = mass_from_equilibrium(tau_cyl, t0[k], t1[k])

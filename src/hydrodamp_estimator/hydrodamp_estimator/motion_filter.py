@@ -1,8 +1,8 @@
 """Velocity and acceleration of the estimated stroke (seed 7.5.3): Butterworth low-pass, then differences.
 
 The low-pass is designed by scipy (``butter(..., output='sos')``) and run here as a per-sample biquad
-cascade (transposed direct form II): scipy's ``sosfilt`` called for one sample costs tens of
-microseconds, the recursion a few, and the estimator has 50 us per step. The differences are
+cascade (transposed direct form II, compiled with numba): scipy's ``sosfilt`` called for one sample
+costs tens of microseconds, the compiled recursion about one, and the estimator has 50 us per step. The differences are
 backward (velocity: one sample, acceleration: second difference), adding half a sample and one
 sample of delay. :meth:`MotionFilter.phase_lag_deg` reports the whole lag at a frequency, which the
 seed observed as the estimate lagging the accelerometer (Fig. 64-65).
@@ -10,7 +10,25 @@ seed observed as the estimate lagging the accelerometer (Fig. 64-65).
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from scipy.signal import butter, sosfreqz
+
+
+@njit(cache=True)
+def cascade_step(sos, z, hist, x, dt, out):
+    """One sample through the biquads (transposed direct form II), then the backward differences;
+    ``out`` rows get [filtered, rate, acceleration] per channel."""
+    for c in range(x.shape[0]):
+        u = x[c]
+        for i in range(sos.shape[0]):
+            y = sos[i, 0] * u + z[i, c, 0]
+            z[i, c, 0] = sos[i, 1] * u - sos[i, 4] * y + z[i, c, 1]
+            z[i, c, 1] = sos[i, 2] * u - sos[i, 5] * y
+            u = y
+        hist[2, c], hist[1, c], hist[0, c] = hist[1, c], hist[0, c], u
+        out[0, c] = u
+        out[1, c] = (hist[0, c] - hist[1, c]) / dt
+        out[2, c] = (hist[0, c] - 2.0 * hist[1, c] + hist[2, c]) / (dt * dt)
 
 
 class MotionFilter:
@@ -48,18 +66,9 @@ class MotionFilter:
         x = np.broadcast_to(np.asarray(x, float), (self.n,)).copy()
         if not self.primed:
             self._prime(x)
-        u = x
-        for i, (b0, b1, b2, _, a1, a2) in enumerate(self.sos):
-            z = self.z[i]
-            y = b0 * u + z[:, 0]
-            z[:, 0] = b1 * u - a1 * y + z[:, 1]
-            z[:, 1] = b2 * u - a2 * y
-            u = y
-        h = self.hist
-        h[2], h[1], h[0] = h[1], h[0], u
-        v = (h[0] - h[1]) / self.dt
-        a = (h[0] - 2 * h[1] + h[2]) / self.dt ** 2
-        return u.copy(), v, a
+        out = np.empty((3, self.n))
+        cascade_step(self.sos, self.z, self.hist, x, self.dt, out)
+        return out[0], out[1], out[2]
 
     def phase_lag_deg(self, f_hz: float) -> float:
         """Lag of the acceleration estimate behind the true acceleration at f (filter + differences)."""

@@ -34,6 +34,7 @@ class SpoolLag:
         b = np.array([[0.0], [w * w]])
         ad, bd, *_ = cont2discrete((a, b, np.array([[1.0, 0.0]]), np.zeros((1, 1))), dt, method="zoh")
         self.ad, self.bd = ad, bd[:, 0]
+        self._c = (*ad.ravel().tolist(), *bd[:, 0].tolist())   # scalars: numpy's overhead dominates at 2x2
         self.x = np.zeros((n, 2))
 
     def reset(self) -> None:
@@ -41,9 +42,14 @@ class SpoolLag:
 
     def step(self, current: np.ndarray) -> np.ndarray:
         """Advance one sample with the current held (ZOH); returns the spool positions y (normalised)."""
-        u = np.clip(current, -1.0, 1.0)
-        self.x = self.x @ self.ad.T + np.outer(u, self.bd)
-        return self.x[:, 0]
+        a00, a01, a10, a11, b0, b1 = self._c
+        x = self.x
+        for k in range(x.shape[0]):
+            u = min(1.0, max(-1.0, float(current[k])))
+            y, yd = float(x[k, 0]), float(x[k, 1])
+            x[k, 0] = a00 * y + a01 * yd + b0 * u
+            x[k, 1] = a10 * y + a11 * yd + b1 * u
+        return x[:, 0].copy()
 
 
 def _edge_args(valve: Valve, name: str) -> tuple:
