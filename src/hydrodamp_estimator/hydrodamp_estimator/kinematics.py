@@ -50,10 +50,8 @@ class AccelerometerModel:
     """What an accelerometer at (along, across) on a link reads: [f_along, f_across, omega]."""
 
     def __init__(self, machine: Machine):
-        from hydrodamp_plant.boom_model import pack
-        _, sp = pack(machine)
-        self.links = np.ascontiguousarray(sp[:, :5])
-        self.base = np.array(machine.stand_pivot)
+        from hydrodamp_plant.boom_model import chain_arrays
+        self.links, self.base = chain_arrays(machine)
         self.g = machine.gravity
 
     def read(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, link: int, along: float,

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hydrodamp_plant.boom_model import pack
+from hydrodamp_plant.boom_model import chain_arrays
 from hydrodamp_plant.machine import Machine
 from hydrodamp_plant.planar_chain import gravity_torques
 
@@ -19,9 +19,7 @@ class GravityModel:
     """tau_g0(q), tau_g1(q) per joint (planar_chain.gravity_torques; tested against -dV/dq)."""
 
     def __init__(self, machine: Machine):
-        _, sp = pack(machine)
-        self.links = np.ascontiguousarray(sp[:, :5])
-        self.base = np.array(machine.stand_pivot)
+        self.links, self.base = chain_arrays(machine)
         self.g = machine.gravity
 
     def torques(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -89,6 +89,12 @@ def pack(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
     return g, sp
 
 
+def chain_arrays(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
+    """(link rows N x 5 as planar_chain reads them, stand pivot [x, y]) of a machine description."""
+    _, sp = pack(machine)
+    return np.ascontiguousarray(sp[:, :5]), np.array(machine.stand_pivot, float)
+
+
 def state_size(n_sections: int) -> int:
     return n_sections * NS + NG
 
