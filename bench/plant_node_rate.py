@@ -40,7 +40,6 @@ except KeyboardInterrupt:
 
 
 def collect(topic: str, seconds: float, proc: subprocess.Popen) -> tuple[np.ndarray, float]:
-    import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from sensor_msgs.msg import FluidPressure

@@ -2,7 +2,6 @@
 import math
 import time
 
-import numpy as np
 import pytest
 
 from conftest import spin_until

@@ -2,7 +2,6 @@
 import math
 import time
 
-import numpy as np
 import pytest
 
 from conftest import spin_until
@@ -73,7 +72,6 @@ def test_plant_node_publishes_the_contract_and_takes_commands(processes, ros_nod
     # a valve command raises the outer boom
     cmd_pub = ros_node.create_publisher(Float64MultiArray, "/hydrodamp/valve/command", 10)
     psi0 = truth.msgs[-1].position[1]
-    t0 = time.monotonic()
 
     def push(values, seconds):
         end = time.monotonic() + seconds

@@ -18,7 +18,6 @@ import numpy as np
 from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
 from hydrodamp_plant.plant_node import SENSOR_QOS, describe, spin_node
 
-import rclpy  # noqa: E402  (plant_node set the loopback default before rclpy is imported)
 from builtin_interfaces.msg import Time  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
 from rclpy.node import Node  # noqa: E402
@@ -54,7 +53,6 @@ class EstimatorNode(Node):
             raise ConfigError("command_source", gp("command_source").value, "must be 'valve' or 'joy'")
         self.machine = load_machine(resolve_config(gp("machine").value))
         self.names = self.machine.section_names
-        n = len(self.names)
         self.dt = 1.0 / gp("sample_rate_hz").value
         self.full = gp("sensors").value == "full"
         self.h9 = H9Estimator(self.machine, self.dt, gp("sensors").value, cutoff_hz=gp("filter_cutoff_hz").value)

@@ -33,7 +33,6 @@ class Estimate:
     load_settled: bool
     cases: list[MotionCase]
     accelerometers: np.ndarray  # rows [f_along, f_across, omega] at the machine's accelerometer points
-    valid: bool                 # False while an input is unusable (the caller holds the last estimate)
 
 
 class H9Estimator:
@@ -95,7 +94,7 @@ class H9Estimator:
         qdd = np.array([a[k] / lf[k] for k in range(n)])
         acc = np.array([self.accel.read(qf, qd, qdd, *pt) for pt in self.acc_points]).reshape(-1, 3)
         return Estimate(xf, v, a, forces, qf + self.kin.offsets, qd, self.load.mass, self.load.settled,
-                        [s.state.case for s in self.sections], acc, True)
+                        [s.state.case for s in self.sections], acc)
 
     def _cache(self, strokes) -> None:
         self._q_cache = np.array([self.kin.angle(k, x) for k, x in enumerate(strokes)])

@@ -32,7 +32,6 @@ def test_acceleration_of_a_sinusoid_has_the_reported_gain_and_lag():
     filt = MotionFilter(12.0, dt)
     filt.reset(x[0])
     acc = np.array([filt.step(v)[2][0] for v in x])
-    true = -1e-3 * w * w * np.sin(w * t)
     s = t > 1.0                                            # past the start-up transient
     amp = np.sqrt(2 * np.mean(acc[s] ** 2))
     assert amp == pytest.approx(1e-3 * w * w, rel=0.05)    # Butterworth passband, below the cut-off

@@ -9,7 +9,6 @@ Everything is computed from the received messages, not from the simulator's memo
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import signal
 import subprocess

@@ -1,4 +1,4 @@
-"""Oil properties: pressure-dependent bulk modulus (seed Eq. 6.39) and pressure build-up (Eq. 3.4)."""
+"""Oil properties: pressure-dependent bulk modulus (seed Eq. 6.39) and the density consistent with it."""
 from __future__ import annotations
 
 import math
@@ -20,13 +20,6 @@ def bulk_modulus(p: float, beta0: float, k_beta: float, p_vap: float) -> float:
     if f < 1e-3:
         f = 1e-3
     return beta0 * f
-
-
-@njit(cache=True)
-def pressure_rate(p: float, volume: float, net_inflow: float, beta0: float, k_beta: float,
-                  p_vap: float) -> float:
-    """dp/dt = beta(p) / V (sum Q_in - dV/dt), Eq. 3.4; ``net_inflow`` already holds -dV/dt."""
-    return bulk_modulus(p, beta0, k_beta, p_vap) / volume * net_inflow
 
 
 def density(p: float, rho0: float, beta0: float, k_beta: float) -> float:

@@ -1,7 +1,6 @@
 """Orifice law (Eq. 3.16), check and relief valves (6.12), metering maps (7.5.1), counterbalance (6.19)."""
 import math
 
-import numpy as np
 import pytest
 
 from hydrodamp_plant.counterbalance_valve import opening_pilot_pressure, opening_target
