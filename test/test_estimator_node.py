@@ -98,7 +98,10 @@ def test_estimator_follows_the_simulated_crane(processes, ros_node):
             rclpy.spin_once(ros_node, timeout_sec=0.01)
     push(0.0, 1.0)                      # the first messages of a new pair can be lost: warm up on zeros
     x0_true, x0_est = truth[-1].position[3], js[-1].position[1]
-    push(1.0, 1.5)
+    # Raise until the boom has really moved (on a loaded VM a fixed push time moves it less), then hold
+    end = time.monotonic() + 6.0
+    while truth[-1].position[3] - x0_true < 0.06 and time.monotonic() < end:
+        push(1.0, 0.1)
     push(0.0, 1.5)
     travel_true = truth[-1].position[3] - x0_true
     travel_est = js[-1].position[1] - x0_est
@@ -108,4 +111,5 @@ def test_estimator_follows_the_simulated_crane(processes, ros_node):
     stats = [{kv.key: kv.value for kv in d.status[0].values} for d in diag
              if d.status and d.status[0].name.startswith("hydrodamp_estimator")]
     assert stats and int(stats[-1]["samples"]) > 500 and "missed" in stats[-1]
-    assert processes.stop(est) == 0 and processes.stop(plant) == 0
+    assert processes.stop(est) == 0, processes.log(est)
+    assert processes.stop(plant) == 0, processes.log(plant)

@@ -16,7 +16,7 @@ from collections import deque
 import numpy as np
 
 from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
-from hydrodamp_plant.plant_node import SENSOR_QOS, describe, spin_node
+from hydrodamp_plant.ros_runtime import SENSOR_QOS, describe, spin_node
 
 from builtin_interfaces.msg import Time  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402

@@ -9,7 +9,7 @@ import time
 
 from .machine import config_dir, load_machine, resolve_config
 from .operator_profile import load_profiles
-from .plant_node import describe, spin_node
+from .ros_runtime import describe, spin_node
 
 import rclpy  # noqa: E402  (plant_node set the loopback default before rclpy is imported)
 from rclpy.node import Node  # noqa: E402

@@ -6,7 +6,6 @@ descriptions and ranges; ``ros2 run hydrodamp_plant plant_node --ros-args -p mac
 from __future__ import annotations
 
 import math
-import os
 import sys
 import threading
 import time
@@ -14,17 +13,12 @@ import time
 import numpy as np
 
 from .machine import ConfigError, load_machine, resolve_config
+from .ros_runtime import SENSOR_QOS, describe, seconds_of, spin_node, stamp_of  # sets the loopback default first
 from .simulator import Simulator
 
-# DDS stays on loopback unless the caller decides otherwise (workplace rule, see README).
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-
 import rclpy  # noqa: E402
-from builtin_interfaces.msg import Time as TimeMsg  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
-from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension  # noqa: E402
@@ -33,24 +27,6 @@ from std_srvs.srv import Trigger  # noqa: E402
 # sleep until this long before a sample is due, then poll: costs ~15 % of a core at 500 Hz and
 # takes the sample period's p99 from ~2.5 to ~2.1 ms on this machine (bench/plant_node_rate.py)
 SPIN_MARGIN_S = 3e-4
-
-SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
-
-
-def describe(text: str, lo: float | None = None, hi: float | None = None, step: float = 0.0,
-             integer: bool = False) -> ParameterDescriptor:
-    d = ParameterDescriptor(description=text)
-    if lo is not None:
-        if integer:
-            d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=int(step))]
-        else:
-            d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=step)]
-    return d
-
-
-def stamp_of(seconds: float) -> TimeMsg:
-    sec = math.floor(seconds)
-    return TimeMsg(sec=int(sec), nanosec=int(round((seconds - sec) * 1e9)) % 1_000_000_000)
 
 
 class PlantNode(Node):
@@ -224,7 +200,7 @@ class PlantNode(Node):
         js.velocity = [s.rate for s in truth.sections] + [s.stroke_rate for s in truth.sections]
         js.effort = [s.torque for s in truth.sections] + [s.force for s in truth.sections]
         self.pub_truth.publish(js)
-        self.msg_power.data = [stamp.sec + 1e-9 * stamp.nanosec, float(truth.supply_power),
+        self.msg_power.data = [seconds_of(stamp), float(truth.supply_power),
                                float(truth.supply_energy), float(truth.p_supply)]
         self.pub_power.publish(self.msg_power)
 
@@ -276,46 +252,6 @@ class PlantNode(Node):
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = stamp_of(self.sim.time) if self.sim_clock else self.get_clock().now().to_msg()
         self.pub_diag.publish(arr)
-
-
-def make_executor():
-    """SingleThreadedExecutor: rclpy 7.1's EventsExecutor.spin() stalled after a few 500 Hz timer
-    ticks on this machine (its spin_once did not), so it is not used until that is understood."""
-    from rclpy.executors import SingleThreadedExecutor
-    return SingleThreadedExecutor()
-
-
-def spin_node(factory, args=None) -> int:
-    """Init, spin until SIGINT/SIGTERM or external shutdown, clean up. Returns a process exit code."""
-    from rclpy.executors import ExternalShutdownException
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = factory()
-        ex = make_executor()
-        ex.add_node(node)
-        if hasattr(node, "start"):
-            node.start()
-        ex.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except RuntimeError:
-        # Under load, SIGINT can tear the context down while the executor is inside take_message,
-        # which then fails to build the message (the same as ros/joint_state_publisher#117). That is
-        # the shutdown we asked for, not a failure; any other RuntimeError is re-raised.
-        if rclpy.ok():
-            raise
-    except ConfigError as e:
-        if node is None:
-            print(f"configuration refused: {e}", file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            if hasattr(node, "stop"):
-                node.stop()
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 1 if getattr(node, "failed", False) else 0
 
 
 def main(args=None) -> None:

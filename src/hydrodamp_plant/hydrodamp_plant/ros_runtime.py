@@ -1,0 +1,98 @@
+"""What every hydrodamp node process shares: loopback default, QoS, parameter descriptors, stamps,
+and a spin loop that ends cleanly on SIGINT/SIGTERM.
+
+Lives in hydrodamp_plant because every other package already depends on it for the machine
+description; it is the only module of the package besides the nodes that imports rclpy.
+"""
+from __future__ import annotations
+
+import math
+import os
+import signal
+import sys
+import threading
+
+# DDS stays on loopback unless the caller decides otherwise (workplace rule, see README).
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+import rclpy  # noqa: E402
+from builtin_interfaces.msg import Time as TimeMsg  # noqa: E402
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # noqa: E402
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rclpy.signals import SignalHandlerOptions  # noqa: E402
+
+from .machine import ConfigError  # noqa: E402
+
+SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+
+# Longest a stop request waits for the executor's wait to return (the Python-level signal handler
+# only runs once the main thread is back in the interpreter).
+STOP_POLL_S = 0.1
+
+
+def describe(text: str, lo: float | None = None, hi: float | None = None, step: float = 0.0,
+             integer: bool = False) -> ParameterDescriptor:
+    d = ParameterDescriptor(description=text)
+    if lo is not None:
+        if integer:
+            d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=int(step))]
+        else:
+            d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=step)]
+    return d
+
+
+def stamp_of(seconds: float) -> TimeMsg:
+    sec = math.floor(seconds)
+    return TimeMsg(sec=int(sec), nanosec=int(round((seconds - sec) * 1e9)) % 1_000_000_000)
+
+
+def seconds_of(stamp: TimeMsg) -> float:
+    return stamp.sec + 1e-9 * stamp.nanosec
+
+
+def make_executor():
+    """SingleThreadedExecutor: rclpy 7.1's EventsExecutor.spin() stalled after a few 500 Hz timer
+    ticks on this machine (its spin_once did not), so it is not used until that is understood."""
+    from rclpy.executors import SingleThreadedExecutor
+    return SingleThreadedExecutor()
+
+
+def spin_node(factory, args=None) -> int:
+    """Init, spin until SIGINT/SIGTERM or external shutdown, clean up. Returns a process exit code.
+
+    rclpy's own SIGINT handling lets KeyboardInterrupt land anywhere, including inside the C++
+    message conversion of ``take_message`` or numba's unpickler, where it surfaces as a RuntimeError
+    or SystemError and the process exits 1 on a normal stop (seen in CI). Here the signal only sets
+    a flag and wakes the executor; the loop ends between callbacks and the node is torn down in order.
+    """
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+    node = None
+    try:
+        node = factory()
+        ex = make_executor()
+        ex.add_node(node)
+        wake = node.create_guard_condition(lambda: None)
+
+        def request_stop(signum, frame) -> None:
+            stop.set()
+            wake.trigger()
+        signal.signal(signal.SIGINT, request_stop)
+        signal.signal(signal.SIGTERM, request_stop)
+        if hasattr(node, "start"):
+            node.start()
+        while not stop.is_set() and rclpy.ok():
+            ex.spin_once(timeout_sec=STOP_POLL_S)
+    except ConfigError as e:
+        if node is None:
+            print(f"configuration refused: {e}", file=sys.stderr)
+        return 2
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        if node is not None:
+            if hasattr(node, "stop"):
+                node.stop()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 1 if getattr(node, "failed", False) else 0
