@@ -23,3 +23,26 @@ seed_7_3_raise_step:
   commands:
     outer_boom: [[0.0, 0.0], [0.5, 1.0], [2.5, 0.0]]
   stops_s: [2.5]
+
+seed_7_5_cycle_1:
+  description: >-
+    Seed 7.5 test cycle 1 / Fig. 58: main boom at full speed with the outer boom cylinder completely
+    retracted (psi_min): raise, stop after raise, lower, stop after lowering.
+  duration_s: 14.0
+  load_kg: 0
+  initial_deg: {main_boom: 20, outer_boom: 57}
+  commands:
+    main_boom: [[0.0, 0.0], [1.0, 1.0], [5.0, 0.0], [8.0, -1.0], [10.5, 0.0]]
+  stops_s: [5.0, 10.5]
+
+seed_7_5_cycle_2:
+  description: >-
+    Seed 7.5 test cycle 2 / Fig. 59: main boom at 75 % speed with the outer boom extended in line
+    (psi_max), the larger inertia. A lever of 0.78 gives 73 % of the full raise speed and 79 % of
+    the full lowering speed on this model (the open-centre valve meters steeply between 0.70 and 0.80).
+  duration_s: 15.0
+  load_kg: 0
+  initial_deg: {main_boom: 20, outer_boom: 159}
+  commands:
+    main_boom: [[0.0, 0.0], [1.0, 0.78], [6.0, 0.0], [9.0, -0.78], [11.8, 0.0]]
+  stops_s: [6.0, 11.8]

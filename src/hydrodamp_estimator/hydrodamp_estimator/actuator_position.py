@@ -174,9 +174,16 @@ class ActuatorEstimator:
                     both = True
                 use_e = False
             elif case is MotionCase.STOP_AFTER_LOWER:
-                p_e, p_r = p_we, p_wr
+                # the workports see a chamber only while its valve is held open (Eq. 6.19, piloted by
+                # the other workport); once the lower hose bleeds down the bore valve shuts, the hoses
+                # decay by the spool's leakage and the chambers keep what they held
+                open_e = self._opening(st.p_ce, p_wr, p_we) > 0.0
+                open_r = self._opening(st.p_cr, p_we, p_wr) > 0.0 or p_wr > st.p_cr
+                p_e = p_we if open_e else None
+                p_r = p_wr if open_r else None
                 q_e = q_r = 0.0
-                use_e, both = True, True
+                use_e, both = open_e, open_e and open_r
+                moving = open_e or open_r
             else:
                 p_e, p_r = p_ce_static, p_wr
                 q_e = q_r = 0.0
@@ -195,7 +202,7 @@ class ActuatorEstimator:
             x, ok = stroke_extension_side(x_prev, q_e, p_side, prev, dt, self.a_e, self.v_e_min,
                                           self._beta(p_side))
         else:
-            p_side = p_r
+            p_side = st.p_cr if p_r is None else p_r
             prev = st.p_cr if self._prev_side_pressure is None else self._prev_side_pressure
             x, ok = stroke_retraction_side(x_prev, q_r, p_side, prev, dt, self.a_r, self.v_r_max,
                                            self._beta(p_side))

@@ -40,14 +40,16 @@ def motion_case(spool: float, dead_band: float, previous: MotionCase) -> MotionC
 
 
 def check_drop(q: float, area: float, cracking: float, cd: float, rho: float) -> float:
-    """Pressure drop over the check path (check valve and line, R_CBV of 6.25/6.29) passing q > 0.
+    """Pressure drop over the check path (R_CBV of 6.25/6.29) passing q > 0.
 
-    The inverse of the orifice law on the fully open check plus its cracking pressure: the one
-    parameter set the seed needs of the counterbalance valve, taken from the machine description.
+    A check valve passes flow once the drop exceeds its cracking pressure and is then an orifice on
+    the whole drop (seed 6.1.1.3): the inverse of the orifice law on the open check, never below the
+    cracking pressure. Adding the cracking pressure to the orifice drop instead biased the raise-side
+    chamber pressure by -2 bar and the load estimate by -15 % on the main boom.
     """
     if q <= 0.0:
         return 0.0
-    return cracking + 0.5 * rho * (q / (cd * area)) ** 2
+    return max(cracking, 0.5 * rho * (q / (cd * area)) ** 2)
 
 
 def line_drop(q: float, area: float, cd: float, rho: float) -> float:

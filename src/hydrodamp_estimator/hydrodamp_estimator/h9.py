@@ -37,16 +37,16 @@ class Estimate:
 
 class H9Estimator:
     def __init__(self, machine: Machine, dt: float, sensors: str = "workport",
-                 initial_angles: dict[str, float] | None = None, cutoff_hz: float = 12.0,
-                 quasi_static_accel: float = 0.05):
+                 initial_angles: dict[str, float] | None = None, cutoff_hz: float = 12.0):
         self.machine, self.dt = machine, dt
         self.flows = WorkportFlowModel(machine, dt, sensors)
         self.kin = StrokeAngleMap(machine)
         self.accel = AccelerometerModel(machine)
-        self.load = LoadMassEstimator(machine, dt)
         self.filter = MotionFilter(cutoff_hz, dt, n=len(machine.sections))
+        # the load balance pairs torques with the filtered joint rate, late by the filter's delay at
+        # the booms' ringing frequencies (2-5 Hz on the crane)
+        self.load = LoadMassEstimator(machine, dt, omega_delay=round(self.filter.rate_delay_samples(3.0)))
         self.areas = [piston_areas(s.cylinder) for s in machine.sections]
-        self.friction = [s.cylinder.viscous_friction for s in machine.sections]
         names = machine.section_names
         self.acc_points = [(names.index(a.link), a.position[0], a.position[1]) for a in machine.sensors.accelerometers]
         self.sections = []
@@ -56,10 +56,7 @@ class H9Estimator:
             self.sections.append(ActuatorEstimator(machine, s, g.stroke_at(s.cylinder, ang - s.joint.angle_offset)))
         self._q_cache = None
         self._lever_cache = None
-        # Eq. 4.4 without its inertia term holds where the stroke does not accelerate (m/s^2)
-        self.quasi_static_accel = quasi_static_accel
         self._v = np.zeros(len(machine.sections))
-        self._a = np.zeros(len(machine.sections))
 
     def step(self, p_wr, p_wl, current, p_supply: float | None = None, p_tank: float | None = None) -> Estimate:
         p_wr, p_wl, current = (np.asarray(v, float) for v in (p_wr, p_wl, current))
@@ -78,16 +75,15 @@ class H9Estimator:
             st = act.step(q_r[k], q_l[k], p_wr[k], p_wl[k], self.flows.spool[k], self.dt, p_static)
             forces[k] = st.p_ce * a_e - st.p_cr * a_r
             if st.both_known and abs(t1[k]) > 1.0 and (eligible is None or abs(t1[k]) > abs(t1[eligible[0]])):
-                eligible = (k, (forces[k] - self.friction[k] * self._v[k]) * levers[k],
-                            abs(self._a[k]) < self.quasi_static_accel)
+                eligible = (k, forces[k] * levers[k], st.x, levers[k], self._v[k] / levers[k])
         strokes = [a.state.x for a in self.sections]
         self._cache(strokes)
         if eligible is None:
-            self.load.update(q, 0, None, False)
+            self.load.update(q, 0, None)
         else:                                # torques of the step's start: the stroke moved < 0.2 mm
             self.load.update(q, *eligible, torques=(t0, t1))
         xf, v, a = self.filter.step(np.array(strokes))
-        self._v, self._a = v, a
+        self._v = v
         qf = np.array([self.kin.angle(k, xf[k]) for k in range(n)])
         lf = [self.kin.moment_arm(k, xf[k]) for k in range(n)]
         qd = np.array([v[k] / lf[k] for k in range(n)])

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
-from scipy.signal import butter, sosfreqz
+from scipy.signal import butter, group_delay, sos2tf, sosfreqz
 
 
 @njit(cache=True)
@@ -75,3 +75,9 @@ class MotionFilter:
         _, h = sosfreqz(self.sos, worN=[f_hz], fs=1.0 / self.dt)
         filt = -np.degrees(np.unwrap([np.angle(h[0])])[0])
         return float(filt + 360.0 * f_hz * self.dt)   # second backward difference: one sample
+
+    def rate_delay_samples(self, f_hz: float) -> float:
+        """Group delay of the rate estimate at f in samples: the filter's, plus half a sample for the
+        backward difference (9.9 + 0.5 at 3 Hz for the 12 Hz, 2nd-order filter at 500 Hz)."""
+        _, gd = group_delay(sos2tf(self.sos), w=[f_hz], fs=1.0 / self.dt)
+        return float(gd[0]) + 0.5

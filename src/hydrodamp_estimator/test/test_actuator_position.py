@@ -63,7 +63,8 @@ def test_motion_cases_follow_the_seed_switching():
     assert motion_case(0.0, 0.42, c) is MotionCase.STOP_AFTER_LOWER
 
 
-def test_check_path_drop_is_cracking_plus_orifice():
+def test_check_path_drop_is_the_open_orifice_never_below_cracking():
     q, a = 45 / 60000, 40e-6
-    assert check_drop(q, a, 2e5, 0.7, 870) == pytest.approx(2e5 + 0.5 * 870 * (q / (0.7 * a)) ** 2)
+    assert check_drop(q, a, 2e5, 0.7, 870) == pytest.approx(0.5 * 870 * (q / (0.7 * a)) ** 2)
+    assert check_drop(q / 10, a, 2e5, 0.7, 870) == 2e5          # a small flow: the valve just cracked
     assert check_drop(-q, a, 2e5, 0.7, 870) == 0.0

@@ -186,3 +186,32 @@ def gravity_torques(q: np.ndarray, links: np.ndarray, base_x: float, base_y: flo
             t0[k] -= gravity * links[i, MASS] * (cx[i] - pv[k, 0])
         t1[k] = -gravity * (pv[n, 0] - pv[k, 0])
     return t0, t1
+
+
+@njit(cache=True)
+def mass_matrices(q: np.ndarray, links: np.ndarray, base_x: float, base_y: float) -> tuple:
+    """(M_0, M_1): the joint-space mass matrix of the chain alone and per kg of tip load,
+    M(q, M_L) = M_0 + M_L M_1 (the mass matrix of joint_accelerations, linear in the tip load)."""
+    n = q.shape[0]
+    pv = np.empty((n + 1, 2))
+    pv[0, 0], pv[0, 1] = base_x, base_y
+    cm = np.empty((n, 2))
+    th = 0.0
+    for i in range(n):
+        th += q[i]
+        c, s = math.cos(th), math.sin(th)
+        cm[i, 0] = pv[i, 0] + c * links[i, COM_X] - s * links[i, COM_Y]
+        cm[i, 1] = pv[i, 1] + s * links[i, COM_X] + c * links[i, COM_Y]
+        pv[i + 1, 0] = pv[i, 0] + links[i, LENGTH] * c
+        pv[i + 1, 1] = pv[i, 1] + links[i, LENGTH] * s
+    m0 = np.zeros((n, n))
+    m1 = np.zeros((n, n))
+    for i in range(n):
+        for r in range(i + 1):
+            for k in range(i + 1):
+                m0[r, k] += links[i, MASS] * ((cm[i, 1] - pv[r, 1]) * (cm[i, 1] - pv[k, 1])
+                                              + (cm[i, 0] - pv[r, 0]) * (cm[i, 0] - pv[k, 0])) + links[i, INERTIA]
+    for r in range(n):
+        for k in range(n):
+            m1[r, k] = (pv[n, 1] - pv[r, 1]) * (pv[n, 1] - pv[k, 1]) + (pv[n, 0] - pv[r, 0]) * (pv[n, 0] - pv[k, 0])
+    return m0, m1

@@ -65,6 +65,22 @@ def kinetic_energy(q, qd, tip_mass):
     return sum(0.5 * m * (vv @ vv) for m, vv in zip(masses, v)) + sum(0.5 * LINKS[i, 4] * w[i] ** 2 for i in range(2))
 
 
+
+@pytest.mark.parametrize("q", [(0.8, -1.5), (0.3, -0.5)])
+def test_mass_matrices_give_the_kinetic_energy_and_the_dynamics(q):
+    """M_0 + M_L M_1 against 1/2 qd^T M qd from point velocities, and M^-1 against the forward dynamics."""
+    from hydrodamp_plant.planar_chain import mass_matrices
+    q = np.array(q)
+    m0, m1 = mass_matrices(q, LINKS, BASE[0], BASE[1])
+    mm = m0 + 700.0 * m1
+    for qd in ([0.3, 0.0], [0.0, -0.4], [0.2, 0.5]):
+        qd = np.array(qd)
+        assert 0.5 * qd @ mm @ qd == pytest.approx(kinetic_energy(q, qd, 700.0), rel=1e-6)
+    # no gravity, at rest: qdd = M^-1 tau
+    tau = np.array([1000.0, -400.0])
+    qdd = joint_accelerations(q, np.zeros(2), tau, LINKS, BASE[0], BASE[1], 700.0, 0.0)
+    assert mm @ qdd == pytest.approx(tau, rel=1e-9)
+
 def test_free_chain_conserves_energy():
     tip = 500.0
 
