@@ -1,0 +1,109 @@
+"""The damping compensator of seed 4.3 (Fig. 23-27): high-pass filter, then H10.
+
+    y_U = s / (s + w_HP) y                 (4.14: the undesired, oscillating part of the feedback)
+    u   = H10 y_U = (P* + I*/s + D* s) y_U  (4.15)
+
+The high-pass removes the steady part, so u oscillates about zero and does not move where the boom
+ends up. D* s is realised with a first-order roll-off, D* s / (tau_D s + 1), because the feedback is a
+sampled, noisy pressure (roll-off ``DERIVATIVE_ROLL_OFF_HZ``, above the booms' modes). All three filters are designed in continuous time and discretised by
+scipy (``cont2discrete``, bilinear), so the compensator behaves the same at any sample rate; the
+per-sample recursion is hand-written because scipy's ``lfilter`` costs ~20 us per one-sample call
+and the controller has 30 us per step.
+
+A boom at rest with a zero operator command must get exactly zero current (it must not creep on
+sensor noise, which D* amplifies): the high-passed signal passes a soft dead band ``deadband``
+(signal units; 5 sigma of the sensor noise by default, see controller.FEEDBACK_DEADBAND), so what
+is left of noise alone is exactly zero and only a real oscillation gets a correction.
+
+Gains change bumplessly: the integral is of I* y_U (a new I* only changes what is added from now),
+and P*, D* move to a new value linearly over ``gain_ramp_s`` instead of jumping.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.signal import cont2discrete
+
+# Above the booms' modes (1-5 Hz on the crane), below the pressure noise: the derivative's roll-off.
+DERIVATIVE_ROLL_OFF_HZ = 25.0
+
+
+@dataclass
+class Gains:
+    """H10 gains (4.15) in valve current per unit of the feedback signal (see DampingController)."""
+    p: float = 0.0
+    i: float = 0.0
+    d: float = 0.0
+
+    def as_array(self) -> np.ndarray:
+        return np.array([self.p, self.i, self.d], float)
+
+
+def first_order(num: list[float], den: list[float], dt: float) -> tuple[float, float, float]:
+    """Bilinear discretisation of (n1 s + n0) / (d1 s + d0): y_k = b0 u_k + b1 u_{k-1} - a1 y_{k-1}."""
+    b, a, _ = cont2discrete((num, den), dt, method="bilinear")
+    b = np.ravel(b) / a[0]
+    a = np.ravel(a) / a[0]
+    return float(b[0]), float(b[1]), float(a[1])
+
+
+class H10Compensator:
+    """High-pass + P* + I*/s + D* s / (tau_D s + 1) for one section, one sample at a time."""
+
+    def __init__(self, dt: float, hp_cutoff_hz: float, derivative_roll_off_hz: float = DERIVATIVE_ROLL_OFF_HZ,
+                 gain_ramp_s: float = 0.2, deadband: float = 0.0):
+        if not 0.0 < hp_cutoff_hz < 0.5 / dt:
+            raise ValueError(f"hp_cutoff_hz: {hp_cutoff_hz}: must lie between 0 and {0.5 / dt:g} Hz")
+        f_d = min(derivative_roll_off_hz, 0.45 / dt)
+        w_hp, tau_d = 2 * np.pi * hp_cutoff_hz, 1.0 / (2 * np.pi * f_d)
+        self.dt = dt
+        self.deadband = deadband
+        self.hp = first_order([1.0, 0.0], [1.0, w_hp], dt)           # 4.14
+        self.der = first_order([1.0, 0.0], [tau_d, 1.0], dt)         # s / (tau_D s + 1)
+        self.ramp_steps = max(1, int(round(gain_ramp_s / dt)))
+        self.gains = np.zeros(3)       # in use now
+        self._target = np.zeros(3)
+        self._step = np.zeros(3)
+        self.reset()
+
+    def reset(self) -> None:
+        """Filters to rest (the supervisor calls this when a section drops to pass-through)."""
+        self._y_prev = self._hp_prev = self._e_prev = self._der_prev = 0.0
+        self._integral = 0.0
+        self._primed = False
+
+    def set_gains(self, gains: Gains | np.ndarray, immediately: bool = False) -> None:
+        g = gains.as_array() if isinstance(gains, Gains) else np.asarray(gains, float)
+        if immediately:
+            self.gains[:] = g
+            self._target[:] = g
+            self._step[:] = 0.0
+        elif not np.array_equal(g, self._target):
+            self._target[:] = g
+            self._step[:] = (g - self.gains) / self.ramp_steps
+
+    def step(self, y: float) -> float:
+        """Feedback sample y (signal units) -> damping correction u (current)."""
+        if not self._primed:            # start at rest on the first sample: no step through the HP
+            self._y_prev, self._primed = y, True
+        b0, b1, a1 = self.hp
+        y_u = b0 * y + b1 * self._y_prev - a1 * self._hp_prev
+        self._y_prev, self._hp_prev = y, y_u
+        if y_u > self.deadband:
+            e = y_u - self.deadband
+        elif y_u < -self.deadband:
+            e = y_u + self.deadband
+        else:
+            e = 0.0
+        c0, c1, c2 = self.der
+        de = c0 * e + c1 * self._e_prev - c2 * self._der_prev
+        self._e_prev, self._der_prev = e, de
+        g = self.gains
+        if self._step.any():
+            g += self._step
+            done = np.sign(self._step) * (g - self._target) >= 0.0
+            g[done] = self._target[done]
+            self._step[done] = 0.0
+        self._integral += g[1] * e * self.dt
+        return g[0] * e + self._integral + g[2] * de

@@ -1,0 +1,133 @@
+"""The damping controller of seed Fig. 27: i_n = C_n + H10(s/(s + w_HP) y), per section, scheduled.
+
+Feedback signal y per section (the schedule's ``feedback``), in the units the gains are given in:
+
+| feedback | y | unit |
+|---|---|---|
+| pressure | p_WR - p_WL, the section's workport pressure difference (the seed's main method) | MPa |
+| rod | the estimator's cylinder stroke (H9) | m |
+| acceleration | the across-boom specific force of the tip accelerometer (the variant of seed 4.6) | m/s^2 |
+
+The gains P*, I*, D* come from the gain schedule (Eq. 4.16) at the operating point (M_L, p_WR,
+p_WL, |C_n|), raise or lower table by the sign of the operator command (the last non-zero sign while
+it is zero, so the stop after a raise keeps the raise gains); a gain set live overrides the table.
+Every section's output goes through its :class:`SectionSupervisor`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .compensator import H10Compensator
+from .gain_schedule import GainSchedule
+from .supervisor import Mode, SectionSupervisor, SupervisorConfig, input_fault
+
+FEEDBACK_SCALE = {"pressure": 1e-6, "rod": 1.0, "acceleration": 1.0}
+# Soft dead band on the high-passed signal (signal units): about 5 sigma of the sensor noise
+# (0.3 bar pressure, 0.05 m/s^2 accelerometer, ~0.1 mm estimated stroke), so noise alone gives
+# exactly zero correction: the boom at rest with a zero command gets zero current.
+FEEDBACK_DEADBAND = {"pressure": 0.15, "rod": 5e-4, "acceleration": 0.25}
+
+
+@dataclass(kw_only=True)
+class InputLimits:
+    timeout_s: float = 0.05                  # older inputs are stale
+    pressure_min: float = -1e5               # Pa: the 0-500 bar sensors, with a bar of noise margin
+    pressure_max: float = 500e5
+    load_max: float = 5000.0                 # kg
+    stroke_max: float = 10.0                 # m
+    accel_max: float = 200.0                 # m/s^2
+
+
+@dataclass
+class SectionStatus:
+    mode: Mode
+    reason: str
+    gains: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    in_table: bool = True
+    correction: float = 0.0
+
+
+class DampingController:
+    def __init__(self, sections: list[str], dt: float, schedule: GainSchedule,
+                 supervisor: SupervisorConfig | None = None, limits: InputLimits | None = None,
+                 deadband: float | None = None):
+        missing = [s for s in sections if s not in schedule.tables]
+        if missing:
+            raise ValueError(f"gain schedule has no tables for section {missing[0]}")
+        self.sections, self.dt, self.schedule = list(sections), dt, schedule
+        self.limits = limits or InputLimits()
+        cfg = supervisor or SupervisorConfig()
+        db = FEEDBACK_DEADBAND[schedule.feedback] if deadband is None else deadband
+        self.compensators = [H10Compensator(dt, schedule.hp_cutoff_hz, deadband=db) for _ in sections]
+        self.supervisors = [SectionSupervisor(cfg, dt) for _ in sections]
+        self.overrides: dict[tuple[str, str], np.ndarray] = {}
+        self.status = [SectionStatus(Mode.FALLBACK, s.reason) for s in self.supervisors]
+        self._direction = ["raise"] * len(sections)
+        self._point = np.zeros(4)
+        self.needs_load = any("load_kg" in t.axes for d in schedule.tables.values() for t in d.values())
+        self.feedback = schedule.feedback
+        self.scale = FEEDBACK_SCALE[self.feedback]
+
+    def set_override(self, section: str, direction: str, gains: np.ndarray | None) -> None:
+        """Gains set live (ROS parameters): used instead of the table until cleared with None."""
+        if gains is None:
+            self.overrides.pop((section, direction), None)
+        else:
+            self.overrides[(section, direction)] = np.asarray(gains, float).copy()
+
+    def step(self, command, p_raise, p_lower, pressure_age, load_mass: float = 0.0, load_age: float = math.inf,
+             stroke=None, estimate_age: float = math.inf, estimate_valid: bool = False,
+             accel: float = math.nan, accel_age: float = math.inf, open_loop: bool = False) -> np.ndarray:
+        """One control period. Arrays are per section (SI); ages in s since the input's sample."""
+        lim = self.limits
+        out = np.empty(len(self.sections))
+        load_fault = None
+        if self.needs_load:
+            load_fault = input_fault("load mass", load_mass, load_age, lim.timeout_s, 0.0, lim.load_max)
+        for k, name in enumerate(self.sections):
+            c = float(command[k])
+            fault = (input_fault(f"{name} raise pressure", p_raise[k], pressure_age[k], lim.timeout_s,
+                                 lim.pressure_min, lim.pressure_max)
+                     or input_fault(f"{name} lower pressure", p_lower[k], pressure_age[k], lim.timeout_s,
+                                    lim.pressure_min, lim.pressure_max)
+                     or load_fault)
+            if self.feedback == "pressure":
+                y = (p_raise[k] - p_lower[k]) * self.scale
+            elif self.feedback == "rod":
+                x = math.nan if stroke is None else float(stroke[k])
+                fault = fault or input_fault("estimated stroke", x, estimate_age, lim.timeout_s, 0.0, lim.stroke_max)
+                if fault is None and not estimate_valid:
+                    fault = "estimator reports its estimate invalid"
+                y = x
+            else:
+                fault = fault or input_fault("tip acceleration", accel, accel_age, lim.timeout_s, -lim.accel_max, lim.accel_max)
+                y = accel
+            if c > 0.0:
+                self._direction[k] = "raise"
+            elif c < 0.0:
+                self._direction[k] = "lower"
+            direction = self._direction[k]
+            st = self.status[k]
+            comp = self.compensators[k]
+            if fault is None:
+                over = self.overrides.get((name, direction))
+                if over is None:
+                    self._point[0] = load_mass
+                    self._point[1] = p_raise[k]
+                    self._point[2] = p_lower[k]
+                    self._point[3] = abs(c)
+                    gains, st.in_table = self.schedule.tables[name][direction].lookup(self._point)
+                else:
+                    gains, st.in_table = over, True
+                comp.set_gains(gains, immediately=not self.supervisors[k].healthy)
+                u = comp.step(y)
+            else:
+                comp.reset()
+                u = 0.0
+            out[k] = self.supervisors[k].step(c, u, fault, open_loop)
+            st.mode, st.reason = self.supervisors[k].mode, self.supervisors[k].reason
+            st.gains, st.correction = comp.gains.copy(), out[k] - min(max(c, -1.0), 1.0)
+        return out

@@ -1,0 +1,226 @@
+"""Gain scheduler of seed 4.4 (Eq. 4.16): P*, I*, D* = f(M_L, p_WR, p_WL, i_n) as interpolated tables.
+
+One table set per section and per direction of the valve current (raise: i_n >= 0, lower: i_n < 0,
+as the seed's wheel loader uses separate raise / lower gains, 9.1). Each table is defined over any
+subset of the scheduling axes, always in this order:
+
+    load_kg      estimated load mass M_L (H9)
+    p_raise_bar  raise workport pressure p_WR
+    p_lower_bar  lower workport pressure p_WL
+    current      |i_n|, the operator's normalised command
+
+Inside the grid the gains are multilinear interpolations; outside they are clamped to the edge and
+the lookup says so (the controller reports it on /diagnostics). The file format is the one the tuner
+writes; see README "Gain schedule" for a worked example. The lookup is a compiled loop over the 2^n
+corners: scipy's RegularGridInterpolator gives the same numbers (the tests check it) but costs
+~40 us per call, more than the controller's whole step budget.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+from numba import njit
+
+from hydrodamp_plant.machine import ConfigError
+
+AXES = ("load_kg", "p_raise_bar", "p_lower_bar", "current")
+AXIS_SCALE = {"load_kg": 1.0, "p_raise_bar": 1e5, "p_lower_bar": 1e5, "current": 1.0}  # to SI
+DIRECTIONS = ("raise", "lower")
+GAIN_NAMES = ("P", "I", "D")
+FEEDBACKS = ("pressure", "rod", "acceleration")
+
+
+@njit(cache=True)
+def multilinear(grid_flat, offsets, sizes, table, point, out):
+    """Interpolate ``table`` (flattened, C order, last axis = gains) at ``point``; clamps at the edges.
+
+    Returns True if the point lay inside the grid on every axis."""
+    n = sizes.shape[0]
+    inside = True
+    idx = np.empty(n, np.int64)
+    frac = np.empty(n)
+    for a in range(n):
+        g = grid_flat[offsets[a]:offsets[a] + sizes[a]]
+        x = point[a]
+        if sizes[a] == 1:
+            idx[a], frac[a] = 0, 0.0
+            continue
+        if x <= g[0]:
+            inside = inside and x == g[0]
+            idx[a], frac[a] = 0, 0.0
+        elif x >= g[sizes[a] - 1]:
+            inside = inside and x == g[sizes[a] - 1]
+            idx[a], frac[a] = sizes[a] - 2, 1.0
+        else:
+            j = np.searchsorted(g, x) - 1
+            idx[a], frac[a] = j, (x - g[j]) / (g[j + 1] - g[j])
+    m = out.shape[0]
+    out[:] = 0.0
+    for corner in range(1 << n):
+        w = 1.0
+        flat = 0
+        for a in range(n):
+            bit = (corner >> a) & 1
+            if sizes[a] == 1:
+                if bit:
+                    w = 0.0
+                k = 0
+            else:
+                k = idx[a] + bit
+                w *= frac[a] if bit else 1.0 - frac[a]
+            flat = flat * sizes[a] + k
+        if w != 0.0:
+            for c in range(m):
+                out[c] += w * table[flat * m + c]
+    return inside
+
+
+@dataclass
+class GainTable:
+    axes: tuple[str, ...]            # subset of AXES, in AXES order
+    grids: list[np.ndarray]          # SI
+    values: np.ndarray               # shape (*len(grids), 3): P, I, D
+
+    def __post_init__(self) -> None:
+        self._flat_grid = np.concatenate(self.grids) if self.grids else np.zeros(0)
+        self._sizes = np.array([len(g) for g in self.grids], np.int64)
+        self._offsets = np.concatenate([[0], np.cumsum(self._sizes)[:-1]]).astype(np.int64)
+        self._table = np.ascontiguousarray(self.values.reshape(-1))
+        self._point = np.zeros(len(self.axes))
+        self._out = np.zeros(3)
+        self._pick = [AXES.index(a) for a in self.axes]
+
+    def lookup(self, operating_point: np.ndarray) -> tuple[np.ndarray, bool]:
+        """Gains [P, I, D] at the operating point (all four axes, SI); and whether it was inside."""
+        if not self.axes:
+            return self.values.reshape(3).copy(), True
+        for j, a in enumerate(self._pick):
+            self._point[j] = operating_point[a]
+        inside = multilinear(self._flat_grid, self._offsets, self._sizes, self._table, self._point, self._out)
+        return self._out.copy(), bool(inside)
+
+
+@dataclass
+class GainSchedule:
+    feedback: str
+    hp_cutoff_hz: float
+    tables: dict[str, dict[str, GainTable]]     # section -> direction -> table
+    machine: str = ""
+    source: str = ""
+
+    def lookup(self, section: str, current: float, operating_point: np.ndarray) -> tuple[np.ndarray, bool]:
+        return self.tables[section]["raise" if current >= 0.0 else "lower"].lookup(operating_point)
+
+    def to_yaml(self) -> str:
+        """The file format, as the tuner writes it."""
+        out: dict = {"machine": self.machine, "feedback": self.feedback, "hp_cutoff_hz": self.hp_cutoff_hz,
+                     "sections": {}}
+        for sec, dirs in self.tables.items():
+            d: dict = {}
+            first = next(iter(dirs.values()))
+            d["axes"] = {a: (g / AXIS_SCALE[a]).tolist() for a, g in zip(first.axes, first.grids)}
+            for name in DIRECTIONS:
+                t = dirs[name]
+                d[name] = {gn: t.values[..., i].tolist() for i, gn in enumerate(GAIN_NAMES)}
+            out["sections"][sec] = d
+        return yaml.safe_dump(out, sort_keys=False)
+
+
+def _table(values, shape: tuple[int, ...], key: str) -> np.ndarray:
+    arr = np.asarray(values, dtype=float) if not isinstance(values, (int, float)) else np.full(shape, float(values))
+    if arr.shape == ():
+        arr = np.full(shape, float(arr))
+    if arr.shape != shape:
+        raise ConfigError(key, values if arr.size < 20 else f"array of shape {arr.shape}",
+                          f"must be a number or a table of shape {list(shape)} (one entry per grid point)")
+    if not np.all(np.isfinite(arr)):
+        raise ConfigError(key, values, "must be finite")
+    return arr
+
+
+def parse_schedule(data: dict, sections: list[str] | None = None, source: str = "") -> GainSchedule:
+    """Validate a gain-schedule mapping; raises ConfigError naming the key, the value and why."""
+    try:
+        if not isinstance(data, dict):
+            raise ConfigError("file", type(data).__name__, "top level must be a mapping")
+        unknown = set(data) - {"machine", "feedback", "hp_cutoff_hz", "sections"}
+        if unknown:
+            raise ConfigError(sorted(unknown)[0], data[sorted(unknown)[0]], "unknown key")
+        feedback = data.get("feedback", "pressure")
+        if feedback not in FEEDBACKS:
+            raise ConfigError("feedback", feedback, f"must be one of {', '.join(FEEDBACKS)}")
+        hp = data.get("hp_cutoff_hz", 1.0)
+        if not isinstance(hp, (int, float)) or not 0.0 < hp < 50.0:
+            raise ConfigError("hp_cutoff_hz", hp, "must be a number between 0 and 50 Hz")
+        secs = data.get("sections")
+        if not isinstance(secs, dict) or not secs:
+            raise ConfigError("sections", secs, "must map section names to their tables")
+        tables: dict[str, dict[str, GainTable]] = {}
+        for name, sd in secs.items():
+            key = f"sections.{name}"
+            if sections is not None and name not in sections:
+                raise ConfigError(key, name, f"not a section of the machine ({', '.join(sections)})")
+            if not isinstance(sd, dict):
+                raise ConfigError(key, sd, "must be a mapping with axes, raise and lower")
+            axes = sd.get("axes") or {}
+            if not isinstance(axes, dict):
+                raise ConfigError(f"{key}.axes", axes, "must map axis names to increasing grid values")
+            names = [a for a in AXES if a in axes]
+            bad = [a for a in axes if a not in AXES]
+            if bad:
+                raise ConfigError(f"{key}.axes.{bad[0]}", axes[bad[0]], f"unknown axis (axes: {', '.join(AXES)})")
+            grids = []
+            for a in names:
+                g = np.asarray(axes[a], dtype=float).ravel() if isinstance(axes[a], list) else None
+                if g is None or len(g) == 0 or not np.all(np.isfinite(g)) or np.any(np.diff(g) <= 0):
+                    raise ConfigError(f"{key}.axes.{a}", axes[a], "must be a non-empty list of strictly increasing numbers")
+                grids.append(g * AXIS_SCALE[a])
+            shape = tuple(len(g) for g in grids)
+            tables[name] = {}
+            for d in DIRECTIONS:
+                gd = sd.get(d)
+                if not isinstance(gd, dict):
+                    raise ConfigError(f"{key}.{d}", gd, "must give the gains P, I, D for this direction")
+                extra = set(gd) - set(GAIN_NAMES)
+                if extra:
+                    raise ConfigError(f"{key}.{d}.{sorted(extra)[0]}", gd[sorted(extra)[0]], "unknown gain (P, I, D)")
+                vals = np.stack([_table(gd.get(gn, 0.0), shape, f"{key}.{d}.{gn}") for gn in GAIN_NAMES], axis=-1)
+                tables[name][d] = GainTable(tuple(names), grids, vals)
+        missing = [s for s in (sections or []) if s not in tables]
+        if missing:
+            raise ConfigError("sections", sorted(tables), f"has no tables for section {missing[0]}")
+        return GainSchedule(feedback, float(hp), tables, str(data.get("machine", "")), source)
+    except ConfigError as e:
+        if source and not e.source:
+            raise ConfigError(e.key, e.value, e.reason, source) from None
+        raise
+
+
+def load_schedule(path: str | Path, sections: list[str] | None = None) -> GainSchedule:
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as e:
+        raise ConfigError("file", str(path), f"cannot be read ({e.strerror})", str(path)) from None
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
+        raise ConfigError("file", str(path), f"is not valid YAML ({where})", str(path)) from None
+    return parse_schedule(data, sections, str(path))
+
+
+def constant_schedule(sections: list[str], gains: dict[str, dict[str, tuple[float, float, float]]] | None = None,
+                      feedback: str = "pressure", hp_cutoff_hz: float = 1.0) -> GainSchedule:
+    """A schedule without axes (the same gains everywhere): the grid search and tests start here."""
+    tables = {}
+    for s in sections:
+        tables[s] = {}
+        for d in DIRECTIONS:
+            g = (gains or {}).get(s, {}).get(d, (0.0, 0.0, 0.0))
+            tables[s][d] = GainTable((), [], np.array(g, float).reshape(3))
+    return GainSchedule(feedback, hp_cutoff_hz, tables)
+
+

@@ -1,0 +1,102 @@
+"""Safety supervisor: what stands between the damping correction and the valve.
+
+Per section, every sample:
+- the correction is limited to the configured authority and slew rate, then added to the operator
+  command, and the sum is clipped to [-1, 1];
+- a fault on an input the section needs (stale, NaN, out of range, estimator invalid) drops the
+  section to pass-through of the operator command in that same sample and keeps the reason;
+- recovery is deliberate: the inputs must stay healthy for ``recovery_hold_s``, then the correction
+  is ramped back in over ``recovery_ramp_s``.
+(That a boom at rest with a zero command gets exactly zero current is the compensator's signal
+dead band: see :mod:`compensator`.)
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+
+
+class Mode(Enum):
+    DAMPING = "damping"
+    FALLBACK = "fallback"        # pass-through, an input is unhealthy
+    RECOVERING = "recovering"    # inputs healthy again, correction ramping back in
+    OPEN_LOOP = "open_loop"      # pass-through by choice (the node's mode parameter)
+
+
+@dataclass(kw_only=True)
+class SupervisorConfig:
+    authority: float = 0.3          # |correction| limit, normalised current
+    slew_rate: float = 20.0         # correction change limit, 1/s
+    recovery_hold_s: float = 0.5
+    recovery_ramp_s: float = 0.5
+
+    def __post_init__(self) -> None:
+        for name, lo, hi in (("authority", 0.0, 1.0), ("slew_rate", 0.0, 1e6),
+                             ("recovery_hold_s", 0.0, 60.0), ("recovery_ramp_s", 0.0, 60.0)):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and lo <= v <= hi):
+                raise ValueError(f"{name}: {v!r}: must lie in [{lo}, {hi}]")
+
+
+def input_fault(name: str, value: float, age: float, timeout: float, lo: float, hi: float) -> str | None:
+    """Why an input cannot be used (None if it can): never received or stale, NaN, out of range."""
+    if age == math.inf:
+        return f"{name}: no sample yet"
+    if age > timeout:
+        return f"{name}: stale ({age * 1e3:.0f} ms old, timeout {timeout * 1e3:.0f} ms)"
+    if value != value:
+        return f"{name}: NaN"
+    if not lo <= value <= hi:
+        return f"{name}: {value:.4g} out of range [{lo:.4g}, {hi:.4g}]"
+    return None
+
+
+class SectionSupervisor:
+    def __init__(self, config: SupervisorConfig, dt: float):
+        self.cfg, self.dt = config, dt
+        self.mode = Mode.FALLBACK
+        self.reason = "starting: waiting for healthy inputs"
+        self.faults = 0               # transitions into fallback
+        self._healthy_for = 0.0
+        self._factor = 0.0            # share of the correction passed on (recovery ramp)
+        self._u = 0.0                 # correction after authority and slew limits
+
+    def step(self, command: float, correction: float, fault: str | None, open_loop: bool = False) -> float:
+        """Operator command and raw correction -> valve current. Returns the current to send."""
+        cfg = self.cfg
+        command = min(max(command, -1.0), 1.0) if command == command else 0.0
+        if open_loop:
+            self.mode, self.reason = Mode.OPEN_LOOP, "open loop (mode parameter)"
+            self._drop()
+            return command
+        if fault is not None or correction != correction:
+            if self.mode is not Mode.FALLBACK:
+                self.faults += 1
+            self.mode, self.reason = Mode.FALLBACK, fault or "correction is NaN"
+            self._drop()
+            return command
+        if self.mode in (Mode.FALLBACK, Mode.OPEN_LOOP):
+            self._healthy_for += self.dt
+            if self._healthy_for < cfg.recovery_hold_s:
+                return command
+            self.mode, self.reason = Mode.RECOVERING, "inputs healthy: ramping the correction in"
+        if self.mode is Mode.RECOVERING:
+            ramp = cfg.recovery_ramp_s
+            self._factor = 1.0 if ramp <= 0.0 else min(1.0, self._factor + self.dt / ramp)
+            if self._factor >= 1.0:
+                self.mode, self.reason = Mode.DAMPING, "damping"
+        u = min(max(correction, -cfg.authority), cfg.authority)
+        du = cfg.slew_rate * self.dt
+        self._u += min(max(u - self._u, -du), du)
+        u = self._factor * self._u
+        return min(max(command + u, -1.0), 1.0)
+
+    @property
+    def healthy(self) -> bool:
+        return self.mode in (Mode.DAMPING, Mode.RECOVERING)
+
+    def _drop(self) -> None:
+        self._healthy_for = 0.0
+        self._factor = 0.0
+        self._u = 0.0
