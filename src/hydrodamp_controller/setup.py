@@ -19,7 +19,7 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
-
+            'controller_node = hydrodamp_controller.controller_node:main',
         ],
     },
 )

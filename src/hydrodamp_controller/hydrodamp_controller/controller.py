@@ -34,6 +34,7 @@ FEEDBACK_DEADBAND = {"pressure": 0.15, "rod": 5e-4, "acceleration": 0.25}
 @dataclass(kw_only=True)
 class InputLimits:
     timeout_s: float = 0.05                  # older inputs are stale
+    load_timeout_s: float = 0.5              # M_L changes slowly: only a scheduling variable
     pressure_min: float = -1e5               # Pa: the 0-500 bar sensors, with a bar of noise margin
     pressure_max: float = 500e5
     load_max: float = 5000.0                 # kg
@@ -86,7 +87,7 @@ class DampingController:
         out = np.empty(len(self.sections))
         load_fault = None
         if self.needs_load:
-            load_fault = input_fault("load mass", load_mass, load_age, lim.timeout_s, 0.0, lim.load_max)
+            load_fault = input_fault("load mass", load_mass, load_age, lim.load_timeout_s, 0.0, lim.load_max)
         for k, name in enumerate(self.sections):
             c = float(command[k])
             fault = (input_fault(f"{name} raise pressure", p_raise[k], pressure_age[k], lim.timeout_s,

@@ -1,0 +1,235 @@
+"""ROS 2 node around the damping controller: operator lever + sensors in, valve current out.
+
+It steps once per complete pressure sample (the raise and lower workport pressures of every section
+with one stamp), so the valve command follows the sample it was computed from as closely as the
+executor allows; a watchdog at ``watchdog_hz`` keeps publishing (pass-through of the operator
+command, with the reason on /diagnostics) when the pressures stop coming. Gains are the schedule's
+unless set live: ``gains.<section>.<raise|lower>.<P|I|D>`` (all NaN = from the schedule; once
+one of a set is given the set replaces the table, its other gains 0);
+``mode`` switches between ``damping`` and ``open_loop`` at run time.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
+from hydrodamp_plant.ros_runtime import SENSOR_QOS, describe, spin_node
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
+from rcl_interfaces.msg import SetParametersResult  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
+from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
+
+from .controller import DampingController, InputLimits  # noqa: E402
+from .gain_schedule import DIRECTIONS, GAIN_NAMES, load_schedule  # noqa: E402
+from .supervisor import Mode, SupervisorConfig  # noqa: E402
+
+MODES = ("damping", "open_loop")
+LEVEL = {Mode.DAMPING: DiagnosticStatus.OK, Mode.OPEN_LOOP: DiagnosticStatus.OK,
+         Mode.RECOVERING: DiagnosticStatus.WARN, Mode.FALLBACK: DiagnosticStatus.ERROR}
+
+
+class ControllerNode(Node):
+    def __init__(self) -> None:
+        super().__init__("hydrodamp_controller")
+        p = self.declare_parameter
+        p("machine", "crane", describe("machine description (section names and order)"))
+        p("schedule", "gain_schedule_crane", describe("gain-schedule YAML: a name in config/ or a path"))
+        p("mode", "damping", describe("'damping': operator command + correction; 'open_loop': pass-through"))
+        p("sample_rate_hz", 500.0, describe("rate of the pressure samples (the controller's period)", 10.0, 5000.0))
+        p("input_timeout_s", 0.05, describe("an input older than this is stale: the section falls back", 0.005, 5.0))
+        p("load_timeout_s", 0.5, describe("the estimator's load mass older than this is stale (schedules over M_L)",
+                                          0.01, 60.0))
+        p("command_timeout_s", 0.2, describe("no operator Joy for this long: the command is neutral (0)", 0.01, 10.0))
+        p("watchdog_hz", 100.0, describe("publish rate while no pressure sample arrives (pass-through)", 1.0, 1000.0))
+        p("authority", 0.3, describe("largest |correction| added to the operator command", 0.0, 1.0))
+        p("slew_rate", 20.0, describe("largest change of the correction, 1/s", 0.0, 1e6))
+        p("recovery_hold_s", 0.5, describe("inputs healthy this long before damping resumes", 0.0, 60.0))
+        p("recovery_ramp_s", 0.5, describe("the correction ramps back in over this time", 0.0, 60.0))
+        p("accelerometer", "", describe("IMU name for acceleration feedback; empty = the machine's first"))
+        gp = self.get_parameter
+        if gp("mode").value not in MODES:
+            raise ConfigError("mode", gp("mode").value, f"must be one of {', '.join(MODES)}")
+        self.machine = load_machine(resolve_config(gp("machine").value))
+        self.names = self.machine.section_names
+        self.schedule = load_schedule(resolve_config(gp("schedule").value), self.names)
+        self.dt = 1.0 / gp("sample_rate_hz").value
+        self.timeout = gp("input_timeout_s").value
+        self.command_timeout = gp("command_timeout_s").value
+        pr = self.machine.sensors.pressure
+        limits = InputLimits(timeout_s=self.timeout, load_timeout_s=gp("load_timeout_s").value,
+                             pressure_min=pr.range_min - 1e5, pressure_max=pr.range_max)
+        sup = SupervisorConfig(**{k: gp(k).value for k in ("authority", "slew_rate", "recovery_hold_s", "recovery_ramp_s")})
+        self.ctl = DampingController(self.names, self.dt, self.schedule, sup, limits)
+        for s in self.names:
+            for d in DIRECTIONS:
+                for g in GAIN_NAMES:
+                    p(f"gains.{s}.{d}.{g}", math.nan,
+                      describe(f"{g}* for {s} while {'raising' if d == 'raise' else 'lowering'}; NaN = from the schedule"))
+        self._apply_overrides({})
+        self.open_loop = gp("mode").value == "open_loop"
+        self.add_on_set_parameters_callback(self.on_set_parameters)
+
+        n = len(self.names)
+        self.command = np.zeros(n)
+        self.t_command = -math.inf
+        self.p_raise, self.p_lower = np.full(n, math.nan), np.full(n, math.nan)
+        self.t_pressure = -math.inf
+        self.stroke, self.t_estimate, self.estimate_valid = np.full(n, math.nan), -math.inf, False
+        self.load_mass, self.t_load = 0.0, -math.inf
+        self.accel, self.t_accel = math.nan, -math.inf
+        self.counts = {"samples": 0, "watchdog_steps": 0}
+        self.pending: dict[tuple[int, int], dict[int, float]] = {}
+        self.last_modes = None
+
+        ns = "/hydrodamp"
+        deep = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+        self.topics = [f"{ns}/{s}/pressure/{side}" for side in ("raise", "lower") for s in self.names]
+        for i, t in enumerate(self.topics):
+            self.create_subscription(FluidPressure, t, lambda m, i=i: self.on_pressure(i, m), deep)
+        self.create_subscription(Joy, f"{ns}/operator/joy", self.on_joy, SENSOR_QOS)
+        # only what the schedule needs: every 500 Hz subscription costs ~10 % of a core in rclpy
+        fb = self.schedule.feedback
+        if fb == "rod":
+            self.create_subscription(JointState, f"{ns}/estimator/joint_states", self.on_estimate, SENSOR_QOS)
+        if self.ctl.needs_load:
+            self.create_subscription(Float64, f"{ns}/estimator/load_mass", self.on_load, SENSOR_QOS)
+        accs = [a.name for a in self.machine.sensors.accelerometers]
+        acc = gp("accelerometer").value or (accs[0] if accs else "")
+        if fb == "rod" and acc:
+            # the estimator marks its estimate invalid by the covariance of its tip IMU
+            self.create_subscription(Imu, f"{ns}/estimator/{acc}/imu", self.on_estimator_imu, SENSOR_QOS)
+        if fb == "acceleration":
+            if not acc:
+                raise ConfigError("accelerometer", acc, "acceleration feedback needs an accelerometer in the machine description")
+            self.create_subscription(Imu, f"{ns}/{acc}/imu", self.on_imu, SENSOR_QOS)
+        self.pub_cmd = self.create_publisher(Float64MultiArray, f"{ns}/valve/command", SENSOR_QOS)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.msg_cmd = Float64MultiArray()
+        self.create_timer(1.0 / gp("watchdog_hz").value, self.watchdog)
+        self.create_timer(1.0, self.publish_diagnostics)
+        self.get_logger().info(f"damping controller for {self.machine.name} ({', '.join(self.names)}), "
+                               f"feedback={self.schedule.feedback}, mode={gp('mode').value}")
+
+    # -- parameters --------------------------------------------------------------------------
+    def _apply_overrides(self, changed: dict) -> None:
+        for s in self.names:
+            for d in DIRECTIONS:
+                vals = [changed.get(f"gains.{s}.{d}.{g}", self.get_parameter(f"gains.{s}.{d}.{g}").value)
+                        for g in GAIN_NAMES]
+                if all(math.isnan(v) for v in vals):
+                    self.ctl.set_override(s, d, None)
+                else:   # once one gain of a set is given, the set replaces the table; a gain not given is 0
+                    self.ctl.set_override(s, d, [0.0 if math.isnan(v) else v for v in vals])
+
+    def on_set_parameters(self, params) -> SetParametersResult:
+        changed = {}
+        for prm in params:
+            if prm.name == "mode":
+                if prm.value not in MODES:
+                    return SetParametersResult(successful=False, reason=f"mode must be one of {', '.join(MODES)}")
+                self.open_loop = prm.value == "open_loop"
+            elif prm.name.startswith("gains."):
+                v = float(prm.value)
+                if math.isinf(v):
+                    return SetParametersResult(successful=False, reason=f"{prm.name}: must be finite (NaN = schedule)")
+                changed[prm.name] = v
+            elif prm.name in ("authority", "slew_rate", "recovery_hold_s", "recovery_ramp_s"):
+                for sup in self.ctl.supervisors:
+                    setattr(sup.cfg, prm.name, float(prm.value))
+            elif prm.name in ("machine", "schedule", "sample_rate_hz", "input_timeout_s", "command_timeout_s", "load_timeout_s",
+                              "watchdog_hz", "accelerometer"):
+                return SetParametersResult(successful=False, reason=f"{prm.name} is read at start-up only")
+        if changed:
+            self._apply_overrides(changed)
+        return SetParametersResult(successful=True)
+
+    # -- inputs ------------------------------------------------------------------------------
+    def on_joy(self, msg: Joy) -> None:
+        ax = list(msg.axes)[:len(self.names)]
+        self.command[:] = ax + [0.0] * (len(self.names) - len(ax))
+        self.t_command = time.monotonic()
+
+    def on_estimate(self, msg: JointState) -> None:
+        n = len(self.names)
+        if len(msg.position) >= n:
+            self.stroke[:] = msg.position[:n]
+            self.t_estimate = time.monotonic()
+
+    def on_estimator_imu(self, msg: Imu) -> None:
+        self.estimate_valid = msg.linear_acceleration_covariance[0] >= 0.0
+
+    def on_load(self, msg: Float64) -> None:
+        self.load_mass, self.t_load = msg.data, time.monotonic()
+
+    def on_imu(self, msg: Imu) -> None:
+        self.accel, self.t_accel = msg.linear_acceleration.y, time.monotonic()
+
+    def on_pressure(self, i: int, msg: FluidPressure) -> None:
+        key = (msg.header.stamp.sec, msg.header.stamp.nanosec)
+        sample = self.pending.setdefault(key, {})
+        sample[i] = msg.fluid_pressure
+        if len(sample) < len(self.topics):
+            if len(self.pending) > 20:   # incomplete samples that will never complete
+                for k in sorted(self.pending)[:-10]:
+                    del self.pending[k]
+            return
+        del self.pending[key]
+        for k in [k for k in self.pending if k < key]:
+            del self.pending[k]           # older and still incomplete: superseded
+        n = len(self.names)
+        self.p_raise[:] = [sample[j] for j in range(n)]
+        self.p_lower[:] = [sample[n + j] for j in range(n)]
+        self.t_pressure = time.monotonic()
+        self.counts["samples"] += 1
+        self.step(key)
+
+    # -- control -----------------------------------------------------------------------------
+    def step(self, key=None) -> None:
+        now = time.monotonic()
+        command = self.command if now - self.t_command <= self.command_timeout else np.zeros(len(self.names))
+        age = np.full(len(self.names), now - self.t_pressure)
+        out = self.ctl.step(command, self.p_raise, self.p_lower, age, self.load_mass, now - self.t_load,
+                            self.stroke, now - self.t_estimate, self.estimate_valid,
+                            self.accel, now - self.t_accel, self.open_loop)
+        self.msg_cmd.data = out.tolist()
+        self.pub_cmd.publish(self.msg_cmd)
+        modes = [s.mode for s in self.ctl.status]
+        if modes != self.last_modes:          # a change of mode is reported at once, not at the next second
+            self.last_modes = modes
+            self.publish_diagnostics()
+
+    def watchdog(self) -> None:
+        if time.monotonic() - self.t_pressure > 2 * self.dt + 0.005:
+            self.counts["watchdog_steps"] += 1
+            self.step()
+
+    def publish_diagnostics(self) -> None:
+        arr = DiagnosticArray()
+        arr.header.stamp = self.get_clock().now().to_msg()
+        for name, st, sup in zip(self.names, self.ctl.status, self.ctl.supervisors):
+            ds = DiagnosticStatus(name=f"hydrodamp_controller: {name}", hardware_id=self.machine.name)
+            ds.level = LEVEL[st.mode]
+            ds.message = st.reason if st.in_table else f"{st.reason}; operating point outside the gain table (clamped)"
+            if not st.in_table and ds.level == DiagnosticStatus.OK:
+                ds.level = DiagnosticStatus.WARN
+            vals = {"mode": st.mode.value, "P": f"{st.gains[0]:.6g}", "I": f"{st.gains[1]:.6g}", "D": f"{st.gains[2]:.6g}",
+                    "in_table": str(st.in_table).lower(), "correction": f"{st.correction:.4f}", "faults": str(sup.faults),
+                    "feedback": self.schedule.feedback}
+            vals.update({k: str(v) for k, v in self.counts.items()})
+            ds.values = [KeyValue(key=k, value=v) for k, v in vals.items()]
+            arr.status.append(ds)
+        self.pub_diag.publish(arr)
+
+
+def main(args=None) -> None:
+    raise SystemExit(spin_node(ControllerNode, args))
+
+
+if __name__ == "__main__":
+    main()

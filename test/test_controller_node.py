@@ -1,0 +1,169 @@
+"""The controller node in its own process: supervisor paths, live parameters, and the closed loop."""
+import math
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import CONFIG, REPO, spin_until
+
+rclpy = pytest.importorskip("rclpy")
+from builtin_interfaces.msg import Time  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue  # noqa: E402
+from rcl_interfaces.srv import SetParameters  # noqa: E402
+from sensor_msgs.msg import FluidPressure, JointState, Joy  # noqa: E402
+from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
+
+SECTIONS = ("main_boom", "outer_boom")
+TOPICS = [f"/hydrodamp/{s}/pressure/{side}" for side in ("raise", "lower") for s in SECTIONS]
+
+
+class Inbox(list):
+    def __call__(self, m):
+        self.append(m)
+
+
+def ctl_status(diag, section="outer_boom"):
+    return [s for d in diag for s in d.status if s.name == f"hydrodamp_controller: {section}"]
+
+
+def values(status):
+    return {kv.key: kv.value for kv in status.values}
+
+
+def set_params(node, client, **params):
+    req = SetParameters.Request()
+    for k, v in params.items():
+        pv = (ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=v) if isinstance(v, str)
+              else ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=float(v)))
+        req.parameters.append(Parameter(name=k, value=pv))
+    fut = client.call_async(req)
+    assert spin_until(node, fut.done, 10.0)
+    return [r.successful for r in fut.result().results]
+
+
+def test_supervisor_paths_and_live_parameters(processes, ros_node):
+    proc = processes.node("hydrodamp_controller.controller_node", "controller",
+                          {"recovery_hold_s": 0.2, "recovery_ramp_s": 0.2, "input_timeout_s": 0.1})
+    pubs = [ros_node.create_publisher(FluidPressure, t, 10) for t in TOPICS]
+    joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
+    load = ros_node.create_publisher(Float64, "/hydrodamp/estimator/load_mass", 10)   # the shipped schedule is over M_L
+    cmd, diag = Inbox(), Inbox()
+    ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 200)
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 200)
+    client = ros_node.create_client(SetParameters, "/hydrodamp_controller/set_parameters")
+    k = [0]
+
+    def send(seconds, lever=0.6, p_raise=None):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            k[0] += 1
+            t = k[0] * 0.002
+            stamp = Time(sec=k[0] // 500, nanosec=(k[0] % 500) * 2_000_000)
+            ring = 100e5 + 30e5 * math.sin(2 * math.pi * 3.0 * t)    # ringing on the raise side
+            vals = [ring if p_raise is None else p_raise, ring, 20e5, 20e5]   # TOPICS order: raise main, raise outer, lower...
+            for pub, v in zip(pubs, vals):
+                m = FluidPressure(fluid_pressure=float(v))
+                m.header.stamp = stamp
+                pub.publish(m)
+            j = Joy(axes=[0.0, lever])
+            j.header.stamp = ros_node.get_clock().now().to_msg()
+            joy.publish(j)
+            if k[0] % 5 == 0:
+                load.publish(Float64(data=500.0))
+            rclpy.spin_once(ros_node, timeout_sec=0.002)
+
+    deadline = time.monotonic() + 30
+    while not cmd and time.monotonic() < deadline:
+        send(0.2)
+    assert cmd, processes.log(proc)
+    assert client.wait_for_service(timeout_sec=10.0)
+    send(2.0)
+    st = ctl_status(diag)[-1]
+    assert values(st)["mode"] == "damping", (st.message, processes.log(proc))
+    corr = [m.data[1] - 0.6 for m in cmd[-200:]]
+    assert max(abs(c) for c in corr) > 0.02 and max(abs(c) for c in corr) <= 0.3 + 1e-9   # damping, within authority
+    assert all(-1.0 <= v <= 1.0 for m in cmd for v in m.data)
+
+    assert set_params(ros_node, client, **{"gains.outer_boom.raise.P": -0.2}) == [True]
+    send(1.0)
+    assert float(values(ctl_status(diag)[-1])["P"]) == pytest.approx(-0.2)
+    assert set_params(ros_node, client, mode="bogus") == [False]
+
+    assert set_params(ros_node, client, mode="open_loop") == [True]
+    n = len(cmd)
+    send(0.5)
+    assert len(cmd) - n > 100 and all(m.data[1] == pytest.approx(0.6, abs=1e-6) for m in cmd[-100:])   # Joy axes are float32
+    assert values(ctl_status(diag)[-1])["mode"] == "open_loop"
+    assert set_params(ros_node, client, mode="damping") == [True]
+    send(1.0)
+    assert values(ctl_status(diag)[-1])["mode"] == "damping"
+
+    n = len(cmd)
+    send(0.3, p_raise=float("nan"))                                     # NaN on main boom raise
+    bad = ctl_status(diag, "main_boom")[-1]
+    assert values(bad)["mode"] == "fallback" and "NaN" in bad.message
+    assert len(cmd) - n > 50 and all(m.data[0] == 0.0 for m in cmd[-50:])   # pass-through of the lever (0)
+
+    send(0.8)                                                           # recovers after the hold
+    assert values(ctl_status(diag, "main_boom")[-1])["mode"] == "damping"
+
+    n = len(cmd)                                                        # the pressures stop: stale
+    end = time.monotonic() + 0.6
+    while time.monotonic() < end:
+        j = Joy(axes=[0.0, 0.4])
+        joy.publish(j)
+        rclpy.spin_once(ros_node, timeout_sec=0.01)
+    late = cmd[n:]
+    assert len(late) > 20                                               # the watchdog keeps publishing
+    assert late[-1].data[1] == pytest.approx(0.4, abs=1e-6)             # the operator's lever, passed through
+    st = ctl_status(diag)[-1]
+    assert values(st)["mode"] == "fallback" and "stale" in st.message and st.level == DiagnosticStatus.ERROR
+    assert processes.stop(proc) == 0, processes.log(proc)
+
+
+def test_a_malformed_schedule_is_refused_at_start(tmp_path):
+    bad = tmp_path / "bad_schedule.yaml"
+    bad.write_text((CONFIG / "gain_schedule_crane.yaml").read_text().replace("P: [-0.03, -0.03]", "P: [-0.03]", 1))
+    r = subprocess.run([sys.executable, "-m", "hydrodamp_controller.controller_node", "--ros-args",
+                        "-p", f"schedule:={bad}"], capture_output=True, text=True, timeout=60, cwd=REPO)
+    assert r.returncode == 2
+    assert "sections.main_boom.raise.P" in r.stderr and "shape" in r.stderr
+
+
+def test_closed_loop_moves_the_simulated_boom(processes, ros_node):
+    """Plant, estimator and controller as separate processes: the lever reaches the valve through the
+    controller (damping on), the boom rises, and the controller is damping, not falling back."""
+    plant = processes.node("hydrodamp_plant.plant_node", "plant")
+    est = processes.node("hydrodamp_estimator.estimator_node", "estimator")
+    # three 500 Hz Python nodes and this test share two cores: a sample can wait ~70 ms, so the
+    # staleness timeout is the loaded-VM one here (the supervisor paths are tested above at 0.1 s)
+    ctl = processes.node("hydrodamp_controller.controller_node", "controller", {"input_timeout_s": 0.3})
+    truth, cmd, diag = Inbox(), Inbox(), Inbox()
+    ros_node.create_subscription(JointState, "/hydrodamp/sim/joint_states", truth, 10)
+    ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 10)
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
+    logs = lambda: processes.log(plant) + processes.log(est) + processes.log(ctl)  # noqa: E731
+    assert spin_until(ros_node, lambda: truth and cmd, 40.0), logs()
+
+    def push(value, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            m = Joy(axes=[0.0, value])
+            m.header.stamp = ros_node.get_clock().now().to_msg()
+            joy.publish(m)
+            rclpy.spin_once(ros_node, timeout_sec=0.01)
+    push(0.0, 1.5)
+    x0 = truth[-1].position[3]
+    end = time.monotonic() + 8.0
+    while truth[-1].position[3] - x0 < 0.05 and time.monotonic() < end:
+        push(0.8, 0.1)
+    assert truth[-1].position[3] - x0 >= 0.05, logs()
+    push(0.0, 1.0)
+    st = ctl_status(diag)[-1]
+    assert values(st)["mode"] in ("damping", "recovering"), (st.message, logs())
+    for p in (ctl, est, plant):
+        assert processes.stop(p) == 0, processes.log(p)
