@@ -50,9 +50,22 @@ def seconds_of(stamp: TimeMsg) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-def make_executor():
-    """SingleThreadedExecutor: rclpy 7.1's EventsExecutor.spin() stalled after a few 500 Hz timer
-    ticks on this machine (its spin_once did not), so it is not used until that is understood."""
+def make_executor(kind: str | None = None):
+    """'single' (SingleThreadedExecutor, the default) or 'events' (rclpy's experimental C++
+    EventsExecutor), chosen by HYDRODAMP_EXECUTOR.
+
+    With plant, estimator and controller at 500 Hz on this 2-core machine the EventsExecutor took
+    the three processes from 193 % to 133 % of a core and the estimator's missed samples from 16 %
+    to 1 %; but in test_estimator_node's bad-input test (bursts of samples from the test) the node
+    published no diagnostics for seconds, and reported a state it had left (timers starved behind
+    the subscriptions, as far as we can tell), and its spin() stalled after a few 500 Hz timer
+    ticks: a staleness watchdog that can starve is not a safe default."""
+    kind = kind or os.environ.get("HYDRODAMP_EXECUTOR", "single")
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor()
+    if kind != "single":
+        raise ConfigError("HYDRODAMP_EXECUTOR", kind, "must be 'single' or 'events'")
     from rclpy.executors import SingleThreadedExecutor
     return SingleThreadedExecutor()
 
@@ -63,7 +76,7 @@ def spin_node(factory, args=None) -> int:
     rclpy's own SIGINT handling lets KeyboardInterrupt land anywhere, including inside the C++
     message conversion of ``take_message`` or numba's unpickler, where it surfaces as a RuntimeError
     or SystemError and the process exits 1 on a normal stop (seen in CI). Here the signal only sets
-    a flag and wakes the executor; the loop ends between callbacks and the node is torn down in order.
+    a flag; the loop ends between callbacks and the node is torn down in order.
     """
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     stop = threading.Event()
@@ -72,11 +85,11 @@ def spin_node(factory, args=None) -> int:
         node = factory()
         ex = make_executor()
         ex.add_node(node)
-        wake = node.create_guard_condition(lambda: None)
 
         def request_stop(signum, frame) -> None:
+            # runs once the executor's wait returns (at most STOP_POLL_S); the EventsExecutor has
+            # no guard conditions to wake it sooner
             stop.set()
-            wake.trigger()
         signal.signal(signal.SIGINT, request_stop)
         signal.signal(signal.SIGTERM, request_stop)
         if hasattr(node, "start"):

@@ -1,0 +1,139 @@
+"""Coarse grid search of P*, D* on the simulated crane (the tuner issue replaces it).
+
+For each load: the open-loop run of the profile gives psi_D (seed 6.41); every (P*, D*) of the grid
+runs in closed loop (``closed_loop``) and is scored by J_psi, the final angle and the raise time.
+The best gains that keep the final angle within ``--final-tol-deg`` and the raise time within
+``--slower`` go into a gain schedule over the load (``--write``); a table and a PNG show the result.
+
+    python -m hydrodamp_controller.grid_search --loads 0 1000 --out out/grid
+"""
+from __future__ import annotations
+
+import argparse
+import itertools
+import sys
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from hydrodamp_plant.machine import config_dir, load_machine, resolve_config
+from hydrodamp_plant.operator_profile import load_profiles
+
+from .closed_loop import run_closed_loop
+from .gain_schedule import DIRECTIONS, GainSchedule, GainTable, constant_schedule
+from .performance import j_psi, raise_time, reference_fit
+from .supervisor import SupervisorConfig
+
+
+@dataclass
+class Result:
+    load: float
+    p: float
+    d: float
+    j: float
+    j_ratio: float
+    final_diff_deg: float
+    raise_ratio: float
+    feasible: bool
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--machine", default="crane")
+    ap.add_argument("--profile", default="seed_7_3_raise_step")
+    ap.add_argument("--section", default="outer_boom")
+    ap.add_argument("--lever", type=float, default=1.0, help="scale the profile's lever commands")
+    ap.add_argument("--loads", type=float, nargs="+", default=[0.0, 1000.0])
+    ap.add_argument("--p", type=float, nargs="+", default=[-0.2, -0.1, -0.05, -0.02, 0.0, 0.02, 0.05])
+    ap.add_argument("--d", type=float, nargs="+", default=[-0.003, -0.001, 0.0, 0.001, 0.003])
+    ap.add_argument("--authority", type=float, default=0.3)
+    ap.add_argument("--final-tol-deg", type=float, default=0.5)
+    ap.add_argument("--slower", type=float, default=1.05, help="largest raise time ratio against open loop")
+    ap.add_argument("--out", default="out/grid")
+    ap.add_argument("--write", default="", help="write the schedule YAML here")
+    args = ap.parse_args(argv)
+
+    machine = load_machine(resolve_config(args.machine))
+    prof = load_profiles(config_dir() / "cycles.yaml")[args.profile]
+    prof = replace(prof, commands={k: np.column_stack([v[:, 0], v[:, 1] * args.lever]) for k, v in prof.commands.items()})
+    names = machine.section_names
+    k = names.index(args.section)
+    t_step = float(next(row[0] for row in prof.commands[args.section] if row[1] != 0.0))
+    sup = SupervisorConfig(authority=args.authority, recovery_hold_s=0.0, recovery_ramp_s=0.0)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    results: list[Result] = []
+    runs = {}
+    grid = [(p, d) for p, d in itertools.product(args.p, args.d) if (p, d) != (0.0, 0.0)]
+    total, done, t0 = len(grid) * len(args.loads), 0, time.monotonic()
+    for load in args.loads:
+        ol = run_closed_loop(machine, prof, None, load)
+        psi_ol = np.degrees(ol.angles[:, k])
+        ref = reference_fit(ol.time, psi_ol, t_step, prof.duration)
+        j0, tr0 = j_psi(ol.time, psi_ol, ref), raise_time(ol.time, psi_ol, t_step)
+        runs[(load, "open loop")] = psi_ol
+        for p, d in grid:
+            sched = constant_schedule(names, {args.section: {"raise": (p, 0.0, d), "lower": (p, 0.0, d)}})
+            cl = run_closed_loop(machine, prof, sched, load, supervisor=sup)
+            psi = np.degrees(cl.angles[:, k])
+            j, tr = j_psi(cl.time, psi, ref), raise_time(cl.time, psi, t_step)
+            fd = psi[-1] - psi_ol[-1]
+            ok = abs(fd) <= args.final_tol_deg and tr <= args.slower * tr0
+            results.append(Result(load, p, d, j, j / j0, fd, tr / tr0, ok))
+            runs[(load, (p, d))] = psi
+            done += 1
+            el = time.monotonic() - t0
+            print(f"[{done}/{total}] load {load:g} kg P* {p:g} D* {d:g}: J/J_ol {j / j0:.2f}, final {fd:+.2f} deg, "
+                  f"raise x{tr / tr0:.2f}{'' if ok else '  (violates a constraint)'}  eta {el / done * (total - done):.0f} s",
+                  file=sys.stderr, flush=True)
+    best = {}
+    print("| load kg | P* | D* | J_psi / open loop | final angle diff deg | raise time ratio |")
+    print("|---|---|---|---|---|---|")
+    for load in args.loads:
+        feas = [r for r in results if r.load == load and r.feasible]
+        r = min(feas, key=lambda r: r.j) if feas else None
+        best[load] = r
+        if r is None:
+            print(f"| {load:g} | - | - | no gain set meets the constraints | | |")
+        else:
+            print(f"| {load:g} | {r.p:g} | {r.d:g} | {r.j_ratio:.2f} | {r.final_diff_deg:+.2f} | {r.raise_ratio:.3f} |")
+    _plot(out / "grid_search.png", runs, best, args, ol.time)
+    if args.write:
+        loads = sorted(args.loads)
+        vals = np.array([[0.0, 0.0, 0.0] if best[m] is None else [best[m].p, 0.0, best[m].d] for m in loads])
+        tables = {}
+        for s in names:
+            tv = vals if s == args.section else np.zeros_like(vals)
+            tables[s] = {dn: GainTable(("load_kg",), [np.array(loads, float)], tv.copy()) for dn in DIRECTIONS}
+        sched = GainSchedule("pressure", 1.0, tables, machine.name)
+        header = (f"# Written by hydrodamp_controller.grid_search: profile {args.profile} x{args.lever:g}, "
+                  f"section {args.section}, authority {args.authority:g}.\n")
+        Path(args.write).write_text(header + sched.to_yaml())
+        print(f"wrote {args.write}", file=sys.stderr)
+    return 0 if all(best.values()) else 1
+
+
+def _plot(path: Path, runs, best, args, t) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(len(args.loads), 1, figsize=(9, 3.2 * len(args.loads)), squeeze=False)
+    for ax, load in zip(axes[:, 0], args.loads):
+        ax.plot(t, runs[(load, "open loop")], label="open loop", color="0.4")
+        r = best[load]
+        if r is not None:
+            ax.plot(t, runs[(load, (r.p, r.d))], label=f"P*={r.p:g}, D*={r.d:g} (J x{r.j_ratio:.2f})")
+        ax.set_title(f"{args.profile} x{args.lever:g}, load {load:g} kg")
+        ax.set_ylabel(f"{args.section} angle, deg")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="lower right")
+    axes[-1, 0].set_xlabel("time, s")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
