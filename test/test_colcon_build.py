@@ -10,6 +10,7 @@ from conftest import REPO, spin_until
 
 rclpy = pytest.importorskip("rclpy")
 from sensor_msgs.msg import FluidPressure, Joy  # noqa: E402
+from std_msgs.msg import Float64MultiArray  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -29,19 +30,28 @@ def test_every_package_is_built(install):
                 "hydrodamp_can_bridge"):
         assert (install / pkg / "share" / "ament_index" / "resource_index" / "packages" / pkg).exists()
         assert (install / pkg / "share" / pkg / "package.xml").exists()
-    assert (install / "hydrodamp_plant" / "share" / "hydrodamp_plant" / "config" / "crane.yaml").exists()
+    for f in ("crane.yaml", "gain_schedule_crane.yaml", "can_mapping_crane.yaml", "crane.dbc"):
+        assert (install / "hydrodamp_plant" / "share" / "hydrodamp_plant" / "config" / f).exists(), f
+    for pkg, script in (("hydrodamp_plant", "plant_node"), ("hydrodamp_plant", "operator"),
+                        ("hydrodamp_estimator", "estimator_node"), ("hydrodamp_controller", "controller_node"),
+                        ("hydrodamp_can_bridge", "can_bridge_node")):
+        assert (install / pkg / "lib" / pkg / script).exists(), script
 
 
 def test_built_node_scripts_start(install, processes, ros_node):
-    def run(script, name, *params):
+    def run(script, name, *params, pkg="hydrodamp_plant"):
         args = " ".join(f"-p {p}" for p in params)
         return processes.start(["bash", "-c", f"source {install}/setup.bash && exec "
-                                f"{install}/hydrodamp_plant/lib/hydrodamp_plant/{script} --ros-args {args}"], name)
-    got_p, got_j = [], []
+                                f"{install}/{pkg}/lib/{pkg}/{script} --ros-args {args}"], name)
+    got_p, got_j, got_c = [], [], []
     ros_node.create_subscription(FluidPressure, "/hydrodamp/outer_boom/pressure/raise", got_p.append, 10)
     ros_node.create_subscription(Joy, "/hydrodamp/operator/joy", got_j.append, 10)
+    ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", got_c.append, 10)
     plant = run("plant_node", "colcon_plant")
     op = run("operator", "colcon_operator", "profile:=seed_7_3_raise_step")
-    assert spin_until(ros_node, lambda: got_p and got_j, 40.0), processes.log(plant) + processes.log(op)
+    ctl = run("controller_node", "colcon_controller", pkg="hydrodamp_controller")
+    assert spin_until(ros_node, lambda: got_p and got_j and got_c, 40.0), \
+        processes.log(plant) + processes.log(op) + processes.log(ctl)
+    assert processes.stop(ctl) == 0
     assert processes.stop(plant) == 0
     processes.stop(op)

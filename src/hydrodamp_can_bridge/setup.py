@@ -19,7 +19,7 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
-
+            'can_bridge_node = hydrodamp_can_bridge.can_bridge_node:main',
         ],
     },
 )

@@ -12,7 +12,7 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         # machine descriptions and cycles, for installs without the source tree (config_dir())
-        ('share/' + package_name + '/config', glob('../../config/*.yaml')),
+        ('share/' + package_name + '/config', glob('../../config/*.yaml') + glob('../../config/*.dbc')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

@@ -1,0 +1,298 @@
+"""ROS 2 node: a real machine's CAN bus as the suite's topic contract, and valve commands back.
+
+Frames are read on their own thread (``bus.recv``, not one frame per timer tick), decoded by
+:class:`FrameDecoder` and published at once, stamped with the frame's receive time. The valve
+frames go out on a second thread at the drivers' frame period: the last /hydrodamp/valve/command,
+or zero current (the valve's safe state) when it is older than ``valve_command_timeout_s`` or the
+bus has failed; a failed bus is reopened every ``reopen_period_s``. ``replay_log`` plays a recorded
+CAN log (candump .log, .asc, .blf, via python-can's LogReader and MessageSync) as if it were the bus.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import threading
+import time
+
+import can
+
+from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
+from hydrodamp_plant.ros_runtime import SENSOR_QOS, describe, spin_node, stamp_of
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
+from std_msgs.msg import Float64MultiArray  # noqa: E402
+
+from .can_mapping import load_mapping  # noqa: E402
+from .frame_codec import FAULTS, FrameDecoder, ValveEncoder  # noqa: E402
+
+MSG_TYPES = {"FluidPressure": FluidPressure, "Joy": Joy, "Imu": Imu, "JointState": JointState}
+
+
+class CanBridgeNode(Node):
+    def __init__(self, **node_kwargs) -> None:
+        super().__init__("hydrodamp_can_bridge", **node_kwargs)
+        p = self.declare_parameter
+        p("machine", "crane", describe("machine description (section order of /hydrodamp/valve/command)"))
+        p("mapping", "can_mapping_crane", describe("mapping YAML (which DBC signal feeds which topic): name in config/ or path"))
+        p("interface", "socketcan", describe("python-can interface: socketcan, virtual, pcan, kvaser, ..."))
+        p("channel", "can0", describe("python-can channel"))
+        p("bitrate", 500000, describe("bus bitrate, bit/s", 10000, 1000000, integer=True))
+        p("replay_log", "", describe("play this CAN log (.log/.asc/.blf) as the bus instead of opening one"))
+        p("replay_rate", 1.0, describe("replay speed: 1 = the log's own timing", 0.01, 100.0))
+        p("valve_current_max_ma", 3000.0, describe("coil current at |i_n| = 1 (seed 8.2: 0-3 A drivers)", 1.0, 10000.0))
+        p("valve_deadband", 0.02, describe("|i_n| below this sends 0 mA", 0.0, 0.5))
+        p("valve_command_timeout_s", 0.1, describe("a valve command older than this sends zero current", 0.005, 10.0))
+        p("reopen_period_s", 1.0, describe("retry period for a failed bus", 0.05, 60.0))
+        gp = self.get_parameter
+        self.machine = load_machine(resolve_config(gp("machine").value))
+        self.mapping = load_mapping(resolve_config(gp("mapping").value))
+        names = self.machine.section_names
+        self.valve_index = []
+        for i, v in enumerate(self.mapping.valves):
+            if v.section not in names:
+                raise ConfigError(f"valves[{i}].section", v.section, f"not a section of {self.machine.name} ({', '.join(names)})",
+                                  self.mapping.source)
+            self.valve_index.append(names.index(v.section))
+        self.decoder = FrameDecoder(self.mapping)
+        self.encoder = ValveEncoder(self.mapping, gp("valve_current_max_ma").value, gp("valve_deadband").value)
+        self.bus_args = dict(interface=gp("interface").value, channel=gp("channel").value, bitrate=gp("bitrate").value)
+        self.replay = gp("replay_log").value
+        self.replay_rate = gp("replay_rate").value
+        self.cmd_timeout = gp("valve_command_timeout_s").value
+        self.reopen_period = gp("reopen_period_s").value
+
+        self.pubs, self.msgs, self.topic_fields = {}, {}, {}
+        for i, s in enumerate(self.mapping.sensors):
+            self.topic_fields.setdefault(s.topic, []).append(i)
+        for topic, typ in self.mapping.topics.items():
+            self.pubs[topic] = self.create_publisher(MSG_TYPES[typ], topic, SENSOR_QOS)
+            self.msgs[topic] = self._blank(typ, [self.mapping.sensors[i] for i in self.topic_fields[topic]])
+        self.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", self.on_command, SENSOR_QOS)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+
+        self.command = [0.0] * len(names)
+        self.t_command = -math.inf
+        self.counts = {"published": 0, "valve_frames": 0, "valve_zero_sends": 0, "bus_errors": 0, "reopens": 0}
+        self.bus = None
+        self.bus_state = "closed"
+        self.bus_lock = threading.Lock()
+        self.running = threading.Event()
+        self.last_stale: list[str] = []
+        self.replay_done = False
+        self.reader = threading.Thread(target=self._read_loop, name="can_reader", daemon=True)
+        self.writer = threading.Thread(target=self._write_loop, name="can_writer", daemon=True)
+        self.create_timer(0.02, self.check_stale)
+        self.create_timer(1.0, self.publish_diagnostics)
+        self.get_logger().info(f"CAN bridge: {self.mapping.dbc_path.name} via "
+                               f"{'replay of ' + self.replay if self.replay else self.bus_args}")
+
+    # -- lifecycle (spin_node calls these) --------------------------------------------------
+    def start(self) -> None:
+        # a frame waits for the GIL while the executor thread runs: hand it over every 0.2 ms, not 5 ms
+        sys.setswitchinterval(2e-4)
+        self.running.set()
+        self.reader.start()
+        self.writer.start()
+
+    def stop(self) -> None:
+        self.running.clear()
+        for t in (self.reader, self.writer):
+            if t.is_alive():
+                t.join(timeout=2.0)
+        self._close_bus()
+
+    # -- bus ---------------------------------------------------------------------------------
+    def _open_bus(self) -> bool:
+        try:
+            bus = can.Bus(**self.bus_args)
+        except Exception as e:  # noqa: BLE001 - any interface error: report, retry later
+            self._bus_failed(f"cannot open {self.bus_args['interface']}:{self.bus_args['channel']}: {e}")
+            return False
+        with self.bus_lock:
+            self.bus = bus
+        if self.bus_state != "closed":
+            self.counts["reopens"] += 1
+        self.bus_state = "open"
+        return True
+
+    def _close_bus(self) -> None:
+        with self.bus_lock:
+            bus, self.bus = self.bus, None
+        if bus is not None:
+            try:
+                bus.shutdown()
+            except Exception:  # noqa: BLE001 - already broken
+                pass
+
+    def _bus_failed(self, why: str) -> None:
+        self.counts["bus_errors"] += 1
+        self.bus_state = f"failed: {why}"
+        self._close_bus()
+
+    def _read_loop(self) -> None:
+        if self.replay:
+            self._replay_loop()
+            return
+        next_open = 0.0
+        while self.running.is_set():
+            bus = self.bus
+            if bus is None:
+                if time.monotonic() >= next_open:
+                    next_open = time.monotonic() + self.reopen_period
+                    if self._open_bus():
+                        continue
+                time.sleep(0.02)
+                continue
+            try:
+                msg = bus.recv(timeout=0.1)
+            except Exception as e:  # noqa: BLE001 - bus-off, vanished interface, driver error
+                self._bus_failed(f"receive: {e}")
+                next_open = time.monotonic() + self.reopen_period
+                continue
+            if msg is not None:
+                self.on_frame(msg)
+
+    def _replay_loop(self) -> None:
+        try:
+            reader = can.LogReader(self.replay)
+        except Exception as e:  # noqa: BLE001
+            self._bus_failed(f"cannot read log {self.replay}: {e}")
+            return
+        self.bus_state = f"replaying {self.replay}"
+        rate = self.replay_rate
+
+        def retimed():
+            """Log time -> now (stamps like a live bus's), compressed or stretched by the rate."""
+            t_log0 = t_now0 = None
+            for msg in reader:
+                if t_log0 is None:
+                    t_log0, t_now0 = msg.timestamp, time.time()
+                msg.timestamp = t_now0 + (msg.timestamp - t_log0) / rate
+                yield msg
+        for msg in can.MessageSync(retimed(), timestamps=True, skip=3600.0):
+            if not self.running.is_set():
+                break
+            self.on_frame(msg)
+        self.replay_done = True
+        self.bus_state = f"replay of {self.replay} done"
+
+    def _write_loop(self) -> None:
+        if not self.mapping.valves:
+            return
+        period = min(v.period_s for v in self.mapping.valves)
+        next_t = time.monotonic()
+        while self.running.is_set():
+            next_t += period
+            delay = next_t - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+            else:
+                next_t = time.monotonic()
+            fresh = time.monotonic() - self.t_command <= self.cmd_timeout and self.bus_state == "open"
+            bus = self.bus
+            if bus is None:
+                continue
+            for k, idx in enumerate(self.valve_index):
+                i_n = self.command[idx] if fresh else 0.0
+                fid, data = self.encoder.encode(k, i_n)
+                try:
+                    bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=fid > 0x7FF), timeout=0.01)
+                    self.counts["valve_frames"] += 1
+                    if not fresh:
+                        self.counts["valve_zero_sends"] += 1
+                except Exception as e:  # noqa: BLE001
+                    self._bus_failed(f"send: {e}")
+                    break
+
+    # -- frames -> topics --------------------------------------------------------------------
+    @staticmethod
+    def _blank(typ: str, fields):
+        m = MSG_TYPES[typ]()
+        if typ == "Joy":
+            m.axes = [0.0] * (max(f.index for f in fields) + 1)
+        elif typ == "JointState":
+            n = max(f.index for f in fields) + 1
+            m.name = [""] * n
+            for f in fields:
+                m.name[f.index] = f.name
+            m.position = [0.0] * n
+        elif typ == "Imu":
+            m.orientation_covariance[0] = -1.0       # no orientation from an accelerometer
+        m.header.frame_id = fields[0].topic.rsplit("/", 2)[-2] if typ == "Imu" else ""
+        return m
+
+    def on_frame(self, frame: can.Message) -> None:
+        updated = self.decoder.decode(frame.arbitration_id, frame.data, frame.timestamp, frame.is_error_frame)
+        if not updated:
+            return
+        sensors, dec = self.mapping.sensors, self.decoder
+        for topic in dict.fromkeys(sensors[i].topic for i in updated):
+            fields = self.topic_fields[topic]
+            # a topic goes out only when every field of it is fresh: a stale sensor stops its topic
+            if any(frame.timestamp - dec.stamps[i] > sensors[i].timeout_s for i in fields):
+                continue
+            m = self.msgs[topic]
+            for i in fields:
+                self._set(m, sensors[i], dec.values[i])
+            m.header.stamp = stamp_of(frame.timestamp)
+            self.pubs[topic].publish(m)
+            self.counts["published"] += 1
+
+    @staticmethod
+    def _set(m, s, value: float) -> None:
+        if s.type == "FluidPressure":
+            m.fluid_pressure = value
+        elif s.type == "Joy":
+            m.axes[s.index] = value
+        elif s.type == "JointState":
+            m.position[s.index] = value
+        else:
+            vec, axis = s.field.split(".")
+            setattr(getattr(m, vec), axis, value)
+
+    # -- commands, staleness, diagnostics ----------------------------------------------------
+    def on_command(self, msg: Float64MultiArray) -> None:
+        data = list(msg.data)
+        if len(data) != len(self.command) or not all(math.isfinite(v) for v in data):
+            return      # a malformed command is not used: the timeout sends zero current
+        self.command = [min(max(v, -1.0), 1.0) for v in data]
+        self.t_command = time.monotonic()
+
+    def check_stale(self) -> None:
+        now = time.time()
+        stale = sorted({f"{s.message}.{s.signal}" for i, s in enumerate(self.mapping.sensors)
+                        if i in set(self.decoder.stale(now))})
+        if stale != self.last_stale:
+            self.last_stale = stale
+            self.publish_diagnostics()
+
+    def publish_diagnostics(self) -> None:
+        st = DiagnosticStatus(name="hydrodamp_can_bridge: bus", hardware_id=str(self.bus_args["channel"]))
+        problems = []
+        if not (self.bus_state == "open" or self.bus_state.startswith("replay")):
+            problems.append(f"bus {self.bus_state}")
+        if self.last_stale:
+            problems.append("stale: " + ", ".join(self.last_stale))
+        faults = sum(self.decoder.counts[k] for k in FAULTS)
+        if faults:
+            problems.append(f"{faults} bad frames/signals (last: {self.decoder.last_fault})")
+        st.level = DiagnosticStatus.ERROR if problems and (self.last_stale or "bus" in problems[0]) else (
+            DiagnosticStatus.WARN if problems else DiagnosticStatus.OK)
+        st.message = "; ".join(problems) if problems else "ok"
+        vals = {"bus": self.bus_state, "stale": ",".join(self.last_stale)}
+        vals.update({k: str(v) for k, v in self.decoder.counts.items()})
+        vals.update({k: str(v) for k, v in self.counts.items()})
+        st.values = [KeyValue(key=k, value=v) for k, v in vals.items()]
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
+
+
+def main(args=None) -> None:
+    raise SystemExit(spin_node(CanBridgeNode, args))
+
+
+if __name__ == "__main__":
+    main()
