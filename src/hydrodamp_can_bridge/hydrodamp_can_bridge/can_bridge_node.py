@@ -130,6 +130,10 @@ class CanBridgeNode(Node):
         self.counts["bus_errors"] += 1
         self.bus_state = f"failed: {why}"
         self._close_bus()
+        try:                      # at once, not at the next 1 Hz report
+            self.publish_diagnostics()
+        except Exception:  # noqa: BLE001 - the context may be shutting down
+            pass
 
     def _read_loop(self) -> None:
         if self.replay:

@@ -260,3 +260,60 @@ def test_replay_publishes_the_log_with_its_timing():
         spin.join(2.0)
     finally:
         rclpy.try_shutdown()
+
+
+class BrokenBus:
+    """Stands in for an interface that went bus-off: every call fails like a real driver's."""
+
+    def recv(self, timeout=None):
+        raise can.CanOperationError("bus-off (simulated)")
+
+    def send(self, msg, timeout=None):
+        raise can.CanOperationError("bus-off (simulated)")
+
+    def shutdown(self):
+        pass
+
+
+def test_a_bus_failure_mid_run_is_reported_and_the_bridge_reopens(graph):
+    ecu, bridge, probe = graph
+    diag = Inbox()
+    probe.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    assert wait(lambda: bridge.bus_state == "open" and bridge.decoder.counts["decoded"] > 20, 10.0)
+    with bridge.bus_lock:
+        real, bridge.bus = bridge.bus, BrokenBus()
+    real.shutdown()
+    assert wait(lambda: bridge.counts["bus_errors"] >= 1 and bridge.counts["reopens"] >= 1, 5.0), bridge.bus_state
+    assert bridge.reader.is_alive() and bridge.writer.is_alive()          # nothing escaped the threads
+    assert wait(lambda: bridge.bus_state == "open", 5.0)
+    n = bridge.decoder.counts["decoded"]
+    assert wait(lambda: bridge.decoder.counts["decoded"] > n + 50, 5.0)   # frames flow again after the reopen
+    assert wait(lambda: any("bus failed" in d.status[0].message and "bus-off" in d.status[0].message and d.status[0].level == b"\x02"
+                            for d in diag if d.status), 3.0)
+
+
+def test_candump_and_asc_logs_replay_too(tmp_path):
+    """python-can's LogReader formats: the bridge replays .log (absolute times) and .asc (relative)."""
+    from hydrodamp_can_bridge.frame_codec import FrameDecoder
+    with can.LogReader(str(LOG)) as reader:
+        msgs = [m for _, m in zip(range(600), reader)]
+    for suffix in (".log", ".asc"):
+        f = tmp_path / f"part{suffix}"
+        with can.Logger(str(f)) as log:
+            for m in msgs:
+                log.on_message_received(m)
+        rclpy.init()
+        try:
+            bridge = CanBridgeNode(parameter_overrides=[Parameter("replay_log", value=str(f)),
+                                                        Parameter("replay_rate", value=5.0)])
+            bridge.start()
+            assert wait(lambda: bridge.replay_done, 10.0), bridge.bus_state
+            bridge.stop()
+            assert bridge.decoder.counts["decoded"] == 600 and bridge.decoder.counts["unknown_id"] == 0
+            ref = FrameDecoder(bridge.mapping)
+            for m in msgs:
+                ref.decode(m.arbitration_id, m.data, m.timestamp)
+            assert bridge.decoder.values == pytest.approx(ref.values)
+            bridge.destroy_node()
+        finally:
+            rclpy.try_shutdown()

@@ -87,3 +87,13 @@ def test_broken_yaml_is_refused_with_the_line(tmp_path):
     f.write_text("feedback: pressure\nsections: [\n")
     with pytest.raises(ConfigError, match="line"):
         load_schedule(f, SECTIONS)
+
+
+def test_the_readme_example_parses_and_gives_the_value_it_claims():
+    import re
+    text = (Path(__file__).resolve().parents[3] / "README.md").read_text()
+    block = re.search(r"```yaml\n(machine: atlas_125_class_crane.*?)```", text, re.S).group(1)
+    s = parse_schedule(yaml.safe_load(block), SECTIONS)
+    gains, inside = s.lookup("outer_boom", 0.5, np.array([500.0, 175e5, 0.0, 0.5]))
+    assert inside and gains[0] == pytest.approx(-0.04)
+    assert "-0.04 (a test reads this example" in text
