@@ -31,10 +31,15 @@ demo: $(STAMP)
 bench: $(STAMP)
 	$(PY) bench/sim_speed.py
 	$(PY) bench/estimator_step.py
+	$(PY) bench/controller_step.py
+	$(PY) bench/can_bridge_rate.py --seconds 20
 	$(PY) bench/plant_node_rate.py --seconds 60
 
 colcon: $(STAMP)
 	cd ros2_ws && ../$(PY) -m colcon build --symlink-install
 
+# numba's cache does not follow calls into another module: after editing a compiled function, the
+# cached callers in other files keep calling the old code (seen as 'NRT_adapt_ndarray_to_python')
 clean:
 	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log out
+	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
