@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import deque
 
 import numpy as np
 
@@ -84,14 +85,18 @@ class ControllerNode(Node):
         self.load_mass, self.t_load = 0.0, -math.inf
         self.accel, self.t_accel = math.nan, -math.inf
         self.counts = {"samples": 0, "watchdog_steps": 0}
+        # sample stamp -> command published, s (the plant stamps with the same machine clock)
+        self.latency: deque[float] = deque(maxlen=30000)
         self.pending: dict[tuple[int, int], dict[int, float]] = {}
         self.last_modes = None
 
         ns = "/hydrodamp"
-        deep = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+        # shallow queues: a controller that fell behind must act on the newest sample, not work
+        # through a backlog (with depth 200 the command lagged its sample by 0.2-2 s under load)
+        fresh = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
         self.topics = [f"{ns}/{s}/pressure/{side}" for side in ("raise", "lower") for s in self.names]
         for i, t in enumerate(self.topics):
-            self.create_subscription(FluidPressure, t, lambda m, i=i: self.on_pressure(i, m), deep)
+            self.create_subscription(FluidPressure, t, lambda m, i=i: self.on_pressure(i, m), fresh)
         self.create_subscription(Joy, f"{ns}/operator/joy", self.on_joy, SENSOR_QOS)
         # only what the schedule needs: every 500 Hz subscription costs ~10 % of a core in rclpy
         fb = self.schedule.feedback
@@ -199,6 +204,8 @@ class ControllerNode(Node):
                             self.accel, now - self.t_accel, self.open_loop)
         self.msg_cmd.data = out.tolist()
         self.pub_cmd.publish(self.msg_cmd)
+        if key is not None:
+            self.latency.append(time.time() - (key[0] + 1e-9 * key[1]))
         modes = [s.mode for s in self.ctl.status]
         if modes != self.last_modes:          # a change of mode is reported at once, not at the next second
             self.last_modes = modes
@@ -212,6 +219,12 @@ class ControllerNode(Node):
     def publish_diagnostics(self) -> None:
         arr = DiagnosticArray()
         arr.header.stamp = self.get_clock().now().to_msg()
+        lat_vals = {}
+        if self.latency:
+            lat = np.array(self.latency)
+            p50, p99 = np.percentile(lat, [50, 99])
+            lat_vals = {"latency_p50_ms": f"{p50 * 1e3:.3f}", "latency_p99_ms": f"{p99 * 1e3:.3f}",
+                        "latency_max_ms": f"{lat.max() * 1e3:.3f}", "latency_n": str(len(lat))}
         for name, st, sup in zip(self.names, self.ctl.status, self.ctl.supervisors):
             ds = DiagnosticStatus(name=f"hydrodamp_controller: {name}", hardware_id=self.machine.name)
             ds.level = LEVEL[st.mode]
@@ -222,6 +235,7 @@ class ControllerNode(Node):
                     "in_table": str(st.in_table).lower(), "correction": f"{st.correction:.4f}", "faults": str(sup.faults),
                     "feedback": self.schedule.feedback}
             vals.update({k: str(v) for k, v in self.counts.items()})
+            vals.update(lat_vals)
             ds.values = [KeyValue(key=k, value=v) for k, v in vals.items()]
             arr.status.append(ds)
         self.pub_diag.publish(arr)
