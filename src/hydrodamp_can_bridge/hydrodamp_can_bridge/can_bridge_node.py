@@ -129,6 +129,9 @@ class CanBridgeNode(Node):
     def _bus_failed(self, why: str) -> None:
         self.counts["bus_errors"] += 1
         self.bus_state = f"failed: {why}"
+        # the command from before the failure is not resumed: after the reopen the valves get zero
+        # current until the controller sends a new one
+        self.t_command = -math.inf
         self._close_bus()
         try:                      # at once, not at the next 1 Hz report
             self.publish_diagnostics()

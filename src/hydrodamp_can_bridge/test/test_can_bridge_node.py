@@ -280,6 +280,10 @@ def test_a_bus_failure_mid_run_is_reported_and_the_bridge_reopens(graph):
     diag = Inbox()
     probe.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
     assert wait(lambda: bridge.bus_state == "open" and bridge.decoder.counts["decoded"] > 20, 10.0)
+    bridge.command, bridge.t_command = [0.6, 0.0], time.monotonic() + 60.0   # a command in force
+    ob = DB.get_message_by_name("ValveCommand_MainBoom")
+    assert wait(lambda: any(m.arbitration_id == ob.frame_id and ob.decode(m.data)["i_raise"] == 1200
+                            for m in ecu.valves[-5:]), 3.0)
     with bridge.bus_lock:
         real, bridge.bus = bridge.bus, BrokenBus()
     real.shutdown()
@@ -288,6 +292,10 @@ def test_a_bus_failure_mid_run_is_reported_and_the_bridge_reopens(graph):
     assert wait(lambda: bridge.bus_state == "open", 5.0)
     n = bridge.decoder.counts["decoded"]
     assert wait(lambda: bridge.decoder.counts["decoded"] > n + 50, 5.0)   # frames flow again after the reopen
+    after = len(ecu.valves)
+    assert wait(lambda: len(ecu.valves) > after + 10, 3.0)
+    # the valves' safe state: zero current until a new command comes, not the one from before
+    assert all(ob.decode(m.data)["i_raise"] == 0 for m in ecu.valves[after:] if m.arbitration_id == ob.frame_id)
     assert wait(lambda: any("bus failed" in d.status[0].message and "bus-off" in d.status[0].message and d.status[0].level == b"\x02"
                             for d in diag if d.status), 3.0)
 
