@@ -54,12 +54,17 @@ class H9Estimator:
             g = section_geometry(s)
             ang = (initial_angles or {}).get(s.name, s.joint.initial)
             self.sections.append(ActuatorEstimator(machine, s, g.stroke_at(s.cylinder, ang - s.joint.angle_offset)))
+        n = len(machine.sections)
         self._q_cache = None
         self._lever_cache = None
+        self._strokes = np.zeros(n)
+        self._qf, self._lf = np.zeros(n), np.zeros(n)
         self._v = np.zeros(len(machine.sections))
 
     def step(self, p_wr, p_wl, current, p_supply: float | None = None, p_tank: float | None = None) -> Estimate:
-        p_wr, p_wl, current = (np.asarray(v, float) for v in (p_wr, p_wl, current))
+        p_wr = p_wr if type(p_wr) is np.ndarray else np.asarray(p_wr, float)
+        p_wl = p_wl if type(p_wl) is np.ndarray else np.asarray(p_wl, float)
+        current = current if type(current) is np.ndarray else np.asarray(current, float)
         q_r, q_l = self.flows.step(current, p_wr, p_wl, p_supply, p_tank)
         n = len(self.sections)
         if self._q_cache is None:           # angles and moment arms of the previous step's strokes
@@ -76,22 +81,26 @@ class H9Estimator:
             forces[k] = st.p_ce * a_e - st.p_cr * a_r
             if st.both_known and abs(t1[k]) > 1.0 and (eligible is None or abs(t1[k]) > abs(t1[eligible[0]])):
                 eligible = (k, forces[k] * levers[k], st.x, levers[k], self._v[k] / levers[k])
-        strokes = [a.state.x for a in self.sections]
-        self._cache(strokes)
+        for k, act in enumerate(self.sections):
+            self._strokes[k] = act.state.x
+        self._cache(self._strokes)
         if eligible is None:
             self.load.update(q, 0, None)
         else:                                # torques of the step's start: the stroke moved < 0.2 mm
             self.load.update(q, *eligible, torques=(t0, t1))
-        xf, v, a = self.filter.step(np.array(strokes))
+        xf, v, a = self.filter.step(self._strokes)
         self._v = v
-        qf = np.array([self.kin.angle(k, xf[k]) for k in range(n)])
-        lf = [self.kin.moment_arm(k, xf[k]) for k in range(n)]
-        qd = np.array([v[k] / lf[k] for k in range(n)])
-        qdd = np.array([a[k] / lf[k] for k in range(n)])
-        acc = np.array([self.accel.read(qf, qd, qdd, *pt) for pt in self.acc_points]).reshape(-1, 3)
+        qf, lf = self._qf, self._lf
+        self.kin.evaluate(xf, qf, lf)
+        qd = v / lf
+        qdd = a / lf
+        acc = np.empty((len(self.acc_points), 3))
+        for j, pt in enumerate(self.acc_points):
+            acc[j] = self.accel.read(qf, qd, qdd, *pt)
         return Estimate(xf, v, a, forces, qf + self.kin.offsets, qd, self.load.mass, self.load.settled,
                         [s.state.case for s in self.sections], acc)
 
     def _cache(self, strokes) -> None:
-        self._q_cache = np.array([self.kin.angle(k, x) for k, x in enumerate(strokes)])
-        self._lever_cache = [self.kin.moment_arm(k, x) for k, x in enumerate(strokes)]
+        q, lev = np.empty(len(self.sections)), np.empty(len(self.sections))
+        self.kin.evaluate(np.asarray(strokes, float), q, lev)
+        self._q_cache, self._lever_cache = q, lev

@@ -30,6 +30,15 @@ class StrokeAngleMap:
             self.q.append(qs.tolist())
             self.lever.append([cylinder_lever(s.cylinder, q) for q in qs])
         self.offsets = np.array([s.joint.angle_offset for s in machine.sections])
+        # the same tables as arrays, for the compiled all-sections lookup of every estimator step
+        self._q_tab = np.array(self.q)
+        self._l_tab = np.array(self.lever)
+        self._dx = np.array([xs[1] - xs[0] for xs in self.x])
+        self._x_max = np.array([xs[-1] for xs in self.x])
+
+    def evaluate(self, strokes: np.ndarray, q_out: np.ndarray, lever_out: np.ndarray) -> None:
+        """Angles and moment arms of all sections at once (what angle() and moment_arm() give)."""
+        _tables_lookup(np.asarray(strokes, float), self._dx, self._x_max, self._q_tab, self._l_tab, q_out, lever_out)
 
     def _lookup(self, table: list, k: int, stroke: float) -> float:
         # uniform grid: index arithmetic instead of np.interp's search (called ~12 times a step)
@@ -44,6 +53,17 @@ class StrokeAngleMap:
 
     def moment_arm(self, k: int, stroke: float) -> float:
         return self._lookup(self.lever[k], k, stroke)
+
+
+@njit(cache=True)
+def _tables_lookup(strokes, dx, x_max, q_tab, l_tab, q_out, l_out):
+    n_pts = q_tab.shape[1]
+    for k in range(strokes.shape[0]):
+        u = min(max(strokes[k], 0.0), x_max[k]) / dx[k]
+        i = min(int(u), n_pts - 2)
+        f = u - i
+        q_out[k] = q_tab[k, i] + f * (q_tab[k, i + 1] - q_tab[k, i])
+        l_out[k] = l_tab[k, i] + f * (l_tab[k, i + 1] - l_tab[k, i])
 
 
 class AccelerometerModel:

@@ -63,7 +63,10 @@ class MotionFilter:
         self.primed = True
 
     def step(self, x: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        x = np.broadcast_to(np.asarray(x, float), (self.n,)).copy()
+        if isinstance(x, np.ndarray) and x.shape == (self.n,) and x.dtype == np.float64:
+            x = x.copy()        # the common case, without broadcast_to's overhead (~10 us)
+        else:
+            x = np.broadcast_to(np.asarray(x, float), (self.n,)).copy()
         if not self.primed:
             self._prime(x)
         out = np.empty((3, self.n))
