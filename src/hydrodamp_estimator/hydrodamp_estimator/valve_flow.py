@@ -149,8 +149,10 @@ class WorkportFlowModel:
              p_supply: float | None = None, p_tank: float | None = None) -> tuple[np.ndarray, np.ndarray]:
         y = self.lag.step(np.asarray(current, float))
         self.spool = y
-        p_t = self.p_tank if p_tank is None else p_tank
-        if self.sensors == "full" and p_supply is not None:
+        # workport sensors only: supply and tank readings are not part of the set, even if given
+        full = self.sensors == "full"
+        p_t = p_tank if full and p_tank is not None else self.p_tank
+        if full and p_supply is not None:
             p_p = p_supply
         else:
             p_p = supply_pressure_constant_flow(self.q_supply, y, p_wr, p_wl, p_t, self.p_relief,

@@ -1,0 +1,115 @@
+"""H9 against the simulator's truth over the seed's cycles: the accuracy table of the estimator issue.
+
+For each cycle (7.1 and the 7.5 test cycles 1 and 2), load, sensor set (workport only / with supply
+and tank) and estimator description (the plant's own, or bulk modulus, metering areas and link masses
+all +10 % or -10 %, as on a machine whose parameters were identified), one in-process run with the
+plant's sensor noise gives: the stroke error RMS of the moving section in % of its stroke, the load
+estimate 2 s after each stop, and the Pearson correlation (0.5-20 Hz band) of the estimated with the
+true tip acceleration over 2.5 s after each stop, with the estimate's best-lag and the filter's phase
+lag at the ringing frequency.
+
+    python -m hydrodamp_estimator.accuracy --out out/accuracy        (writes table.md, prints it)
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.signal import butter, sosfiltfilt
+
+from hydrodamp_plant.machine import Machine, config_dir, load_machine
+from hydrodamp_plant.operator_profile import load_profiles
+from hydrodamp_plant.simulator import Simulator
+
+from .h9 import H9Estimator
+
+DT = 0.002
+BAND = butter(2, [0.5, 20.0], btype="band", fs=1 / DT, output="sos")
+
+
+def perturbed(m: Machine, f: float) -> Machine:
+    """Bulk modulus, metering areas and link masses of the description times f."""
+    fluid = dataclasses.replace(m.fluid, bulk_modulus_p0=m.fluid.bulk_modulus_p0 * f)
+    secs = []
+    for s in m.sections:
+        v = s.valve
+        v = dataclasses.replace(v, supply_to_workport=dataclasses.replace(v.supply_to_workport, max_area=v.supply_to_workport.max_area * f),
+                                workport_to_tank=dataclasses.replace(v.workport_to_tank, max_area=v.workport_to_tank.max_area * f))
+        secs.append(dataclasses.replace(s, valve=v, link=dataclasses.replace(s.link, mass=s.link.mass * f)))
+    return dataclasses.replace(m, fluid=fluid, sections=secs)
+
+
+def run(machine: Machine, est_machine: Machine, cycle, load: float, sensors: str, seed: int = 3) -> dict:
+    sim = Simulator(machine.with_load(load), noise=True, seed=seed, initial_angles=cycle.initial_angles)
+    h9 = H9Estimator(est_machine, DT, sensors, initial_angles=cycle.initial_angles)
+    moving = max(range(len(machine.sections)),
+                 key=lambda k: np.abs(cycle.commands.get(machine.section_names[k], np.zeros((1, 2)))[:, 1]).max())
+    n = int(round(cycle.duration / DT))
+    t = np.empty(n)
+    err, ml, a_est, a_true = (np.empty(n) for _ in range(4))
+    for i in range(n):
+        c = cycle.command(i * DT, machine.section_names)
+        sim.step(c, DT)
+        rd = sim.read_sensors()
+        tr = sim.truth()
+        e = h9.step(rd.p_wr, rd.p_wl, c, rd.p_supply, rd.p_tank)
+        t[i] = sim.time
+        err[i] = h9.sections[moving].state.x - tr.sections[moving].stroke
+        ml[i], a_est[i], a_true[i] = e.load_mass, e.accelerometers[0, 1], tr.accelerometers[0, 1]
+    fe, ft = sosfiltfilt(BAND, a_est), sosfiltfilt(BAND, a_true)
+    out = {"stroke_rms_pct": 100 * np.sqrt(np.mean(err ** 2)) / machine.sections[moving].cylinder.stroke,
+           "load": [], "corr": [], "lag_ms": []}
+    for ts in cycle.stops:
+        out["load"].append(ml[min(np.searchsorted(t, ts + 2.0), n - 1)])
+        s = (t > ts) & (t < ts + 2.5)
+        a, b = fe[s], ft[s]
+        out["corr"].append(float(np.corrcoef(a, b)[0, 1]) if a.std() > 0 else 0.0)
+        lags = range(0, 50)
+        best = max(lags, key=lambda L: np.corrcoef(a[L:], b[:len(b) - L])[0, 1] if a.std() > 0 else 0.0)
+        out["lag_ms"].append(best * DT * 1e3)
+    out["phase_lag_deg_3hz"] = h9.filter.phase_lag_deg(3.0)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cycles", nargs="+", default=["seed_7_1", "seed_7_5_cycle_1", "seed_7_5_cycle_2"])
+    ap.add_argument("--loads", type=float, nargs="+", default=[0.0, 500.0, 1000.0])
+    ap.add_argument("--sensors", nargs="+", default=["workport", "full"])
+    ap.add_argument("--factors", type=float, nargs="+", default=[1.0, 1.1, 0.9])
+    ap.add_argument("--out", default="out/accuracy")
+    a = ap.parse_args(argv)
+    machine = load_machine(config_dir() / "crane.yaml")
+    cycles = load_profiles(config_dir() / "cycles.yaml")
+    rows = ["| cycle | sensors | description | load kg | stroke RMS % | load 2 s after each stop, kg | tip accel corr after each stop (best lag ms) |",
+            "|---|---|---|---|---|---|---|"]
+    total = len(a.cycles) * len(a.loads) * len(a.sensors) * len(a.factors)
+    done, t0 = 0, time.monotonic()
+    for cname in a.cycles:
+        for sensors in a.sensors:
+            for f in a.factors:
+                em = machine if f == 1.0 else perturbed(machine, f)
+                desc = "exact" if f == 1.0 else f"{(f - 1) * 100:+.0f} %"
+                for load in a.loads:
+                    r = run(machine, em, cycles[cname], load, sensors)
+                    done += 1
+                    el = time.monotonic() - t0
+                    print(f"[{done}/{total}] {cname} {sensors} {desc} {load:g} kg  eta {el / done * (total - done):.0f} s",
+                          file=sys.stderr, flush=True)
+                    loads = " / ".join(f"{m:.0f}" for m in r["load"])
+                    corr = " / ".join(f"{c:.2f} ({lag:.0f})" for c, lag in zip(r["corr"], r["lag_ms"]))
+                    rows.append(f"| {cname} | {sensors} | {desc} | {load:g} | {r['stroke_rms_pct']:.2f} | {loads} | {corr} |")
+    table = "\n".join(rows)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "table.md").write_text(table + "\n")
+    print(table)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
