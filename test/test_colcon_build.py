@@ -27,14 +27,15 @@ def install(tmp_path_factory):
 
 def test_every_package_is_built(install):
     for pkg in ("hydrodamp_plant", "hydrodamp_estimator", "hydrodamp_controller", "hydrodamp_tuner",
-                "hydrodamp_can_bridge"):
+                "hydrodamp_can_bridge", "hydrodamp_bringup"):
         assert (install / pkg / "share" / "ament_index" / "resource_index" / "packages" / pkg).exists()
         assert (install / pkg / "share" / pkg / "package.xml").exists()
     for f in ("crane.yaml", "gain_schedule_crane.yaml", "can_mapping_crane.yaml", "crane.dbc"):
         assert (install / "hydrodamp_plant" / "share" / "hydrodamp_plant" / "config" / f).exists(), f
     for pkg, script in (("hydrodamp_plant", "plant_node"), ("hydrodamp_plant", "operator"),
                         ("hydrodamp_estimator", "estimator_node"), ("hydrodamp_controller", "controller_node"),
-                        ("hydrodamp_can_bridge", "can_bridge_node")):
+                        ("hydrodamp_can_bridge", "can_bridge_node"), ("hydrodamp_bringup", "recorder"),
+                        ("hydrodamp_bringup", "bag_recover")):
         assert (install / pkg / "lib" / pkg / script).exists(), script
 
 

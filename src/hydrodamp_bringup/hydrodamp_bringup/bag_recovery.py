@@ -1,0 +1,84 @@
+"""Recover a bag whose recorder was killed (SIGKILL, power loss): no metadata.yaml, no MCAP summary.
+
+The MCAP file is read as a stream, record by record (schemas, channels and messages inside the
+complete chunks), until the truncated tail; every complete message is written to a new, closed bag
+next to it (``<bag>_recovered``) with the same topics, types and offered QoS. What is lost is at most
+what the recorder had not yet flushed (one flush period).
+
+    python -m hydrodamp_bringup.bag_recovery BAG_DIR [--out DIR]     (console script: bag_recover)
+"""
+from __future__ import annotations
+
+import argparse
+import struct
+import sys
+from pathlib import Path
+
+from mcap.exceptions import McapError
+from mcap.records import Channel, Message, Schema
+from mcap.stream_reader import StreamReader
+from rosbags.rosbag2 import StoragePlugin, Writer
+
+from .bag_writer import TYPESTORE
+
+
+def recover(bag: str | Path, out: str | Path | None = None) -> tuple[Path, int]:
+    """Returns (the recovered bag's directory, the number of messages in it)."""
+    bag = Path(bag)
+    files = sorted(bag.glob("*.mcap")) if bag.is_dir() else [bag]
+    if not files:
+        raise FileNotFoundError(f"{bag}: no .mcap file to recover")
+    out = Path(out) if out else bag.parent / f"{bag.name}_recovered"
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    conns: dict[int, object] = {}
+    n = 0
+    with Writer(out, version=9, storage_plugin=StoragePlugin.MCAP) as w:
+        for f in files:
+            with f.open("rb") as fh:
+                try:
+                    for rec in StreamReader(fh, skip_magic=False, emit_chunks=False).records:
+                        if isinstance(rec, Schema):
+                            schemas[rec.id] = rec
+                        elif isinstance(rec, Channel):
+                            channels[rec.id] = rec
+                        elif isinstance(rec, Message):
+                            ch = channels.get(rec.channel_id)
+                            if ch is None:
+                                continue
+                            if rec.channel_id not in conns:
+                                qos = ch.metadata.get("offered_qos_profiles", "")
+                                conns[rec.channel_id] = w.add_connection(
+                                    ch.topic, schemas[ch.schema_id].name, typestore=TYPESTORE,
+                                    offered_qos_profiles=_qos(qos))
+                            w.write(conns[rec.channel_id], rec.log_time, rec.data)
+                            n += 1
+                except (McapError, EOFError, ValueError, OSError, struct.error):
+                    pass   # the truncated tail: everything before it is kept
+    return out, n
+
+
+def _qos(text: str):
+    from rosbags.rosbag2.metadata import parse_qos
+    try:
+        return parse_qos(text) if text else []
+    except Exception:  # noqa: BLE001 - an unreadable QoS string is not worth losing the data
+        return []
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("bag")
+    ap.add_argument("--out", default=None)
+    a = ap.parse_args(argv)
+    try:
+        out, n = recover(a.bag, a.out)
+    except (FileNotFoundError, FileExistsError) as e:
+        print(f"bag_recover: {e}", file=sys.stderr)
+        return 2
+    print(f"recovered {n} messages into {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,105 @@
+"""ROS 2 node: records every topic of the suite to a rosbag2 directory with MCAP storage.
+
+Topics matching ``topics`` (a regular expression; by default all of /hydrodamp/**, /diagnostics and
+/clock) are discovered at start and every ``discovery_period_s`` after, and subscribed raw (the CDR
+bytes, no deserialisation) with a deep reliable queue, matching a publisher's transient-local
+durability where it offers one. Callbacks only hand the bytes to :class:`BagWriter`'s queue; the
+receive time on the node clock is the message's log time, as rosbag2's recorder does. SIGINT and
+SIGTERM close the bag; after a SIGKILL ``bag_recover BAG`` makes a readable bag of what was flushed.
+Dropped messages (queue full) are counted on /diagnostics; there should be none at the suite's rates.
+"""
+from __future__ import annotations
+
+import importlib
+import re
+import time
+from pathlib import Path
+
+from hydrodamp_plant.ros_runtime import describe, spin_node
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+
+from .bag_writer import BagWriter, offered_qos  # noqa: E402
+
+DEFAULT_TOPICS = r"^/hydrodamp/.*|^/diagnostics$|^/clock$"
+
+
+def message_class(type_name: str):
+    """'sensor_msgs/msg/FluidPressure' -> the rclpy message class."""
+    pkg, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+class RecorderNode(Node):
+    def __init__(self, **node_kwargs) -> None:
+        super().__init__("hydrodamp_recorder", **node_kwargs)
+        p = self.declare_parameter
+        p("output", "", describe("bag directory to create; empty = out/bags/<date-time>"))
+        p("topics", DEFAULT_TOPICS, describe("regular expression of the topics to record"))
+        p("discovery_period_s", 0.5, describe("how often new topics are looked for", 0.05, 60.0))
+        p("queue_size", 200000, describe("messages waiting for the writer before new ones are dropped",
+                                         1000, 10_000_000, integer=True))
+        p("flush_period_s", 1.0, describe("close the MCAP chunk and flush this often (what a SIGKILL can lose)", 0.1, 60.0))
+        p("split_seconds", 0.0, describe("start a new bag after this long; 0 = never", 0.0, 1e6))
+        p("split_mb", 0.0, describe("start a new bag after this size; 0 = never", 0.0, 1e6))
+        gp = self.get_parameter
+        out = gp("output").value or str(Path("out") / "bags" / time.strftime("%Y%m%d-%H%M%S"))
+        self.pattern = re.compile(gp("topics").value)
+        self.writer = BagWriter(out, queue_size=gp("queue_size").value, flush_period_s=gp("flush_period_s").value,
+                                split_seconds=gp("split_seconds").value, split_bytes=int(gp("split_mb").value * 2**20))
+        self.subs: dict[str, object] = {}
+        self.received = 0
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.discover()
+        self.create_timer(gp("discovery_period_s").value, self.discover)
+        self.create_timer(1.0, self.publish_diagnostics)
+        self.get_logger().info(f"recording {self.pattern.pattern!r} to {out}")
+
+    def discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.subs or not self.pattern.search(topic) or len(types) != 1:
+                continue
+            try:
+                cls = message_class(types[0])
+            except (ImportError, AttributeError, ValueError):
+                self.get_logger().warning(f"{topic}: type {types[0]} not importable here, not recorded")
+                self.subs[topic] = None
+                continue
+            latched = any(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+                          for i in self.get_publishers_info_by_topic(topic))
+            qos = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+            self.writer.add_topic(topic, types[0], offered_qos(transient_local=latched))
+            self.subs[topic] = self.create_subscription(cls, topic, lambda data, t=topic: self.on_message(t, data),
+                                                        qos, raw=True)
+
+    def on_message(self, topic: str, data: bytes) -> None:
+        self.received += 1
+        self.writer.write(topic, self.get_clock().now().nanoseconds, data)
+
+    def stop(self) -> None:
+        stats = self.writer.close()
+        self.get_logger().info(f"closed {', '.join(stats.bags)}: {stats.written} messages, {stats.dropped} dropped")
+
+    def publish_diagnostics(self) -> None:
+        s = self.writer.stats
+        st = DiagnosticStatus(name="hydrodamp_recorder", hardware_id=s.bags[-1] if s.bags else "")
+        st.level = DiagnosticStatus.WARN if s.dropped else DiagnosticStatus.OK
+        st.message = f"{s.dropped} messages dropped" if s.dropped else "recording"
+        vals = {"topics": str(sum(1 for v in self.subs.values() if v is not None)), "received": str(self.received),
+                "written": str(s.written), "dropped": str(s.dropped), "queued": str(self.writer.queued),
+                "bag": s.bags[-1] if s.bags else ""}
+        st.values = [KeyValue(key=k, value=v) for k, v in vals.items()]
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
+
+
+def main(args=None) -> None:
+    raise SystemExit(spin_node(RecorderNode, args))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,21 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypenamespace="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>hydrodamp_bringup</name>
+  <version>0.1.0</version>
+  <description>Suite-level tools: MCAP recorder and bag recovery.</description>
+  <maintainer email="hydrodamp@example.com">hydrodamp developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>hydrodamp_plant</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-rosbags</exec_depend>
+  <exec_depend>python3-mcap</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

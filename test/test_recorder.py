@@ -1,0 +1,98 @@
+"""The recorder node with the plant in separate processes: round trip, clean stop, SIGKILL + recovery."""
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO, spin_until
+
+rclpy = pytest.importorskip("rclpy")
+from rosbags.highlevel import AnyReader  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from sensor_msgs.msg import FluidPressure  # noqa: E402
+
+TOPIC = "/hydrodamp/outer_boom/pressure/raise"
+
+
+class Inbox(list):
+    def __call__(self, m):
+        self.append(m)
+
+
+def stamp(m):
+    return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+
+
+def recording(diag):
+    """Messages the recorder says it has written so far (its /diagnostics), 0 before it reports."""
+    vals = [{kv.key: kv.value for kv in st.values} for d in diag for st in d.status if st.name == "hydrodamp_recorder"]
+    return int(vals[-1]["written"]) if vals else 0
+
+
+def recorded(bag: Path):
+    with AnyReader([bag]) as r:
+        conns = {c.topic: c for c in r.connections}
+        msgs = [r.deserialize(raw, c.msgtype) for c, _, raw in r.messages(connections=[conns[TOPIC]])]
+        return set(conns), msgs
+
+
+def test_recorded_messages_equal_the_published_ones(processes, ros_node, tmp_path):
+    plant = processes.node("hydrodamp_plant.plant_node", "plant")
+    got = Inbox()
+    ros_node.create_subscription(FluidPressure, TOPIC, got, 1000)
+    assert spin_until(ros_node, lambda: len(got) > 50, 40.0), processes.log(plant)
+    bag = tmp_path / "bag"
+    diag = Inbox()
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder", {"output": str(bag)})
+    assert spin_until(ros_node, lambda: recording(diag) > 1000, 30.0), processes.log(rec)
+    spin_until(ros_node, lambda: False, 2.0)
+    assert processes.stop(rec) == 0, processes.log(rec)
+    topics, msgs = recorded(bag)
+    for t in (TOPIC, "/hydrodamp/main_boom/pressure/lower", "/hydrodamp/sim/joint_states", "/diagnostics",
+              "/hydrodamp/outer_boom_tip/imu", "/hydrodamp/supply/pressure"):
+        assert t in topics, (t, topics)
+    assert len(msgs) > 500
+    by_stamp = {stamp(m): m.fluid_pressure for m in got}
+    common = [m for m in msgs if stamp(m) in by_stamp]
+    assert len(common) > 0.9 * len(msgs)
+    assert all(m.fluid_pressure == by_stamp[stamp(m)] for m in common)   # decoded values, not CDR bytes
+    # none lost: every sample this test received while the recorder ran is in the bag
+    lo, hi = min(stamp(m) for m in msgs), max(stamp(m) for m in msgs)
+    in_bag = {stamp(m) for m in msgs}
+    missing = [s for s in by_stamp if lo <= s <= hi and s not in in_bag]
+    assert not missing, f"{len(missing)} of {len(in_bag)} samples missing from the bag"
+    # the mcap reader with the ROS 2 decoder opens it too
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    with (bag / "bag.mcap").open("rb") as f:
+        n = sum(1 for _s, _c, _m, dec in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages(topics=[TOPIC]))
+    assert n == len(msgs)
+    processes.stop(plant)
+
+
+def test_a_killed_recorder_leaves_a_recoverable_bag(processes, ros_node, tmp_path):
+    plant = processes.node("hydrodamp_plant.plant_node", "plant")
+    got = Inbox()
+    ros_node.create_subscription(FluidPressure, TOPIC, got, 1000)
+    assert spin_until(ros_node, lambda: len(got) > 50, 40.0), processes.log(plant)
+    bag = tmp_path / "killed"
+    diag = Inbox()
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder", {"output": str(bag), "flush_period_s": 0.5})
+    assert spin_until(ros_node, lambda: recording(diag) > 1000, 30.0), processes.log(rec)
+    spin_until(ros_node, lambda: False, 3.0)                             # 3 s more of 500 Hz on TOPIC
+    os.killpg(rec.pid, signal.SIGKILL)
+    rec.wait()
+    assert not (bag / "metadata.yaml").exists()                          # what SIGKILL leaves
+    r = subprocess.run([sys.executable, "-m", "hydrodamp_bringup.bag_recovery", str(bag)],
+                       capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert r.returncode == 0, r.stderr
+    _, msgs = recorded(tmp_path / "killed_recovered")
+    # at least the 3 s of 500 Hz before the kill, less one flush period (0.5 s) at most
+    assert len(msgs) > 2.5 * 500, len(msgs)
+    assert all(m.fluid_pressure == m.fluid_pressure for m in msgs)
+    processes.stop(plant)
