@@ -34,7 +34,7 @@ def test_every_package_is_built(install):
         assert (install / "hydrodamp_plant" / "share" / "hydrodamp_plant" / "config" / f).exists(), f
     for pkg, script in (("hydrodamp_plant", "plant_node"), ("hydrodamp_plant", "operator"),
                         ("hydrodamp_estimator", "estimator_node"), ("hydrodamp_controller", "controller_node"),
-                        ("hydrodamp_can_bridge", "can_bridge_node"), ("hydrodamp_bringup", "recorder"),
+                        ("hydrodamp_can_bridge", "can_bridge_node"), ("hydrodamp_bringup", "recorder"), ("hydrodamp_bringup", "player"),
                         ("hydrodamp_bringup", "bag_recover")):
         assert (install / pkg / "lib" / pkg / script).exists(), script
 

@@ -20,6 +20,7 @@ setup(
     entry_points={
         'console_scripts': [
             'recorder = hydrodamp_bringup.recorder_node:main',
+            'player = hydrodamp_bringup.player_node:main',
             'bag_recover = hydrodamp_bringup.bag_recovery:main',
         ],
     },

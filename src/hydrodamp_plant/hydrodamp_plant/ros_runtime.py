@@ -19,6 +19,7 @@ import rclpy  # noqa: E402
 from builtin_interfaces.msg import Time as TimeMsg  # noqa: E402
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # noqa: E402
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rclpy.executors import ExternalShutdownException  # noqa: E402
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
 
 from .machine import ConfigError  # noqa: E402
@@ -96,6 +97,8 @@ def spin_node(factory, args=None) -> int:
             node.start()
         while not stop.is_set() and rclpy.ok():
             ex.spin_once(timeout_sec=STOP_POLL_S)
+    except ExternalShutdownException:
+        pass   # the node shut the context down itself (the operator or player when done)
     except ConfigError as e:
         if node is None:
             print(f"configuration refused: {e}", file=sys.stderr)

@@ -1,0 +1,104 @@
+"""ROS 2 node: plays a recorded bag (rosbag2 directory, MCAP or sqlite3) with its original timing.
+
+Messages are published as recorded (the CDR bytes, not re-serialised), paced by their log times
+divided by ``rate``; ``topics`` (a regular expression) selects what is played, so the tuner can
+replay only the operator's commands (``^/hydrodamp/operator/joy$``) into a live graph. With
+``clock:=true`` it also publishes /clock with the bag's time for nodes run with use_sim_time.
+``loop`` repeats; ``exit_when_done`` ends the process after the last message.
+"""
+from __future__ import annotations
+
+import re
+import threading
+import time
+from pathlib import Path
+
+from rosbags.highlevel import AnyReader
+
+from hydrodamp_plant.ros_runtime import describe, spin_node, stamp_of
+
+import rclpy  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+
+from .recorder_node import message_class  # noqa: E402
+
+
+class PlayerNode(Node):
+    def __init__(self, **node_kwargs) -> None:
+        super().__init__("hydrodamp_player", **node_kwargs)
+        p = self.declare_parameter
+        p("bag", "", describe("rosbag2 directory to play"))
+        p("topics", ".*", describe("regular expression of the topics to play"))
+        p("rate", 1.0, describe("playback speed: 1 = as recorded", 0.01, 100.0))
+        p("clock", False, describe("publish /clock with the bag's time (for use_sim_time)"))
+        p("start_delay_s", 1.0, describe("wait before the first message (discovery)", 0.0, 60.0))
+        p("loop", False, describe("repeat the bag"))
+        p("exit_when_done", True, describe("end the process after the last message (when not looping)"))
+        gp = self.get_parameter
+        self.bag = Path(gp("bag").value)
+        if not (self.bag / "metadata.yaml").exists():
+            from hydrodamp_plant.machine import ConfigError
+            raise ConfigError("bag", str(self.bag), "is not a rosbag2 directory (no metadata.yaml; "
+                                                    "a killed recording needs bag_recover first)")
+        self.pattern = re.compile(gp("topics").value)
+        self.rate, self.clock = gp("rate").value, gp("clock").value
+        self.delay, self.loop, self.exit_when_done = gp("start_delay_s").value, gp("loop").value, gp("exit_when_done").value
+        self.reader = AnyReader([self.bag])
+        self.reader.open()
+        self.conns = [c for c in self.reader.connections if self.pattern.search(c.topic)]
+        qos = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
+        self.pubs = {}
+        for c in self.conns:
+            if c.topic not in self.pubs:
+                self.pubs[c.topic] = self.create_publisher(message_class(c.msgtype), c.topic, qos)
+        self.pub_clock = self.create_publisher(Clock, "/clock", 10) if self.clock else None
+        self.played = 0
+        self.done = threading.Event()
+        self.running = threading.Event()
+        self.thread = threading.Thread(target=self._play, name="player", daemon=True)
+        self.get_logger().info(f"playing {len(self.pubs)} topics of {self.bag} at x{self.rate:g}")
+
+    def start(self) -> None:
+        self.running.set()
+        self.thread.start()
+
+    def stop(self) -> None:
+        self.running.clear()
+        if self.thread.is_alive():
+            self.thread.join(2.0)
+        self.reader.close()
+
+    def _play(self) -> None:
+        time.sleep(self.delay)
+        while self.running.is_set():
+            t_bag0 = t_wall0 = None
+            for conn, t_ns, raw in self.reader.messages(connections=self.conns):
+                if not self.running.is_set():
+                    return
+                if t_bag0 is None:
+                    t_bag0, t_wall0 = t_ns, time.monotonic()
+                due = t_wall0 + (t_ns - t_bag0) * 1e-9 / self.rate
+                wait = due - time.monotonic()
+                if wait > 0:
+                    time.sleep(wait)
+                if self.pub_clock is not None:
+                    self.pub_clock.publish(Clock(clock=stamp_of(t_ns * 1e-9)))
+                self.pubs[conn.topic].publish(bytes(raw))      # the recorded CDR, as is
+                self.played += 1
+            if not self.loop:
+                break
+        self.done.set()
+        if self.exit_when_done and not self.loop:
+            self.get_logger().info(f"played {self.played} messages")
+            rclpy.try_shutdown()
+
+
+def main(args=None) -> None:
+    raise SystemExit(spin_node(PlayerNode, args))
+
+
+if __name__ == "__main__":
+    main()

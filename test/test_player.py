@@ -1,0 +1,70 @@
+"""The player in its own process: a recorded bag comes back on its topics, in order, with its timing."""
+import pytest
+
+from conftest import spin_until
+
+rclpy = pytest.importorskip("rclpy")
+from rosbags.typesys import Stores, get_typestore  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from sensor_msgs.msg import FluidPressure, Joy  # noqa: E402
+
+from hydrodamp_bringup.bag_writer import BagWriter  # noqa: E402
+
+TS = get_typestore(Stores.ROS2_JAZZY)
+
+
+class Inbox(list):
+    def __call__(self, m):
+        self.append(m)
+
+
+def make_bag(path, n=1000):
+    FP, JOY = TS.types["sensor_msgs/msg/FluidPressure"], TS.types["sensor_msgs/msg/Joy"]
+    HDR, TIME = TS.types["std_msgs/msg/Header"], TS.types["builtin_interfaces/msg/Time"]
+    w = BagWriter(path)
+    w.add_topic("/hydrodamp/outer_boom/pressure/raise", "sensor_msgs/msg/FluidPressure")
+    w.add_topic("/hydrodamp/operator/joy", "sensor_msgs/msg/Joy")
+    import numpy as np
+    for i in range(n):
+        t = 5_000_000_000 + i * 2_000_000
+        hdr = HDR(stamp=TIME(sec=t // 10**9, nanosec=t % 10**9), frame_id="")
+        w.write("/hydrodamp/outer_boom/pressure/raise", t,
+                bytes(TS.serialize_cdr(FP(header=hdr, fluid_pressure=1e5 + i, variance=0.0), FP.__msgtype__)))
+        if i % 5 == 0:
+            joy = JOY(header=hdr, axes=np.array([0.0, i / n], dtype=np.float32), buttons=np.array([], dtype=np.int32))
+            w.write("/hydrodamp/operator/joy", t, bytes(TS.serialize_cdr(joy, JOY.__msgtype__)))
+    w.close()
+
+
+def test_the_player_replays_selected_topics_with_the_recorded_timing(processes, ros_node, tmp_path):
+    bag = tmp_path / "ep"
+    make_bag(bag)
+    p, joy, clk = Inbox(), Inbox(), Inbox()
+    ros_node.create_subscription(FluidPressure, "/hydrodamp/outer_boom/pressure/raise", p, 2000)
+    ros_node.create_subscription(Joy, "/hydrodamp/operator/joy", joy, 2000)
+    ros_node.create_subscription(Clock, "/clock", clk, 2000)
+    proc = processes.node("hydrodamp_bringup.player_node", "player",
+                          {"bag": str(bag), "topics": "^/hydrodamp/operator/joy$", "clock": True, "start_delay_s": 2.0})
+    assert spin_until(ros_node, lambda: proc.poll() is not None, 30.0), processes.log(proc)
+    spin_until(ros_node, lambda: False, 0.5)
+    assert proc.returncode == 0, processes.log(proc)
+    assert not p                                            # not selected: not played
+    assert len(joy) >= 190                                  # 200 recorded (a few may be lost at discovery)
+    axes = [m.axes[1] for m in joy]
+    assert axes == sorted(axes)                             # in order
+    assert clk and clk[-1].clock.sec == 6                   # the bag's time on /clock (5 s + 2 s of samples)
+    # timing: 200 Joy messages 10 ms apart in the bag -> ~2 s of playback
+    rate = processes.node("hydrodamp_bringup.player_node", "player_fast",
+                          {"bag": str(bag), "rate": 4.0, "start_delay_s": 2.0})
+    n0 = len(p)
+    assert spin_until(ros_node, lambda: rate.poll() is not None, 30.0)
+    assert len(p) - n0 >= 950 and [m.fluid_pressure for m in p[n0:]] == sorted(m.fluid_pressure for m in p[n0:])
+
+
+def test_a_bag_without_metadata_is_refused(tmp_path):
+    import subprocess
+    import sys
+    (tmp_path / "broken").mkdir()
+    r = subprocess.run([sys.executable, "-m", "hydrodamp_bringup.player_node", "--ros-args", "-p", f"bag:={tmp_path / 'broken'}"],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "bag_recover" in r.stderr
