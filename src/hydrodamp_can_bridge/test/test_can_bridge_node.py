@@ -68,6 +68,15 @@ class Ecu(threading.Thread):
                     self.valves.append(msg)
 
 
+def spin_quietly(ex):
+    """ex.spin() until the executor or the context is shut down at teardown."""
+    from rclpy.executors import ExternalShutdownException
+    try:
+        ex.spin()
+    except ExternalShutdownException:
+        pass
+
+
 class Inbox(list):
     def __call__(self, m):
         self.append(m)
@@ -85,7 +94,7 @@ def graph(request):
     ex = SingleThreadedExecutor()
     ex.add_node(bridge)
     ex.add_node(probe)
-    spin = threading.Thread(target=ex.spin, daemon=True)
+    spin = threading.Thread(target=spin_quietly, args=(ex,), daemon=True)
     bridge.start()
     ecu.start()
     spin.start()
@@ -240,7 +249,7 @@ def test_replay_publishes_the_log_with_its_timing():
         ex = SingleThreadedExecutor()
         ex.add_node(bridge)
         ex.add_node(probe)
-        spin = threading.Thread(target=ex.spin, daemon=True)
+        spin = threading.Thread(target=spin_quietly, args=(ex,), daemon=True)
         spin.start()
         time.sleep(1.0)                                       # discovery before the first frames
         bridge.start()
