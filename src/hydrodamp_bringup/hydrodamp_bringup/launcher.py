@@ -1,0 +1,169 @@
+"""`hydrodamp`: start the suite from a config as separate processes, watch them, stop them all.
+
+    hydrodamp launch [--suite config/suite_crane.yaml] [--without recorder] [-p controller.mode:=open_loop]
+
+Every node runs in its own process group with DDS on loopback by default
+(ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST unless the caller's environment says otherwise); its output
+is forwarded line by line prefixed with its name. If any node ends while the suite runs, that is
+reported with its exit code and the others are stopped (SIGINT, then SIGKILL after ``--grace``); on
+Ctrl-C or SIGTERM all of them are stopped the same way. No process is left behind: each is waited for.
+Exit code: 0 after a clean Ctrl-C, else the first failing node's code (or 1).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from hydrodamp_plant.machine import ConfigError, config_dir
+
+
+@dataclass
+class NodeSpec:
+    name: str
+    module: str
+    params: dict = field(default_factory=dict)
+    enabled: bool = True
+
+    def command(self) -> list[str]:
+        args = [sys.executable, "-m", self.module, "--ros-args"]
+        for k, v in self.params.items():
+            if isinstance(v, bool):
+                v = "true" if v else "false"
+            elif isinstance(v, (list, tuple)):
+                v = "[" + ",".join(str(x) for x in v) + "]"
+            args += ["-p", f"{k}:={v}"]
+        return args
+
+
+def load_suite(path: str | Path) -> list[NodeSpec]:
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as e:
+        raise ConfigError("file", str(path), f"cannot be read ({e.strerror})", str(path)) from None
+    except yaml.YAMLError:
+        raise ConfigError("file", str(path), "is not valid YAML", str(path)) from None
+    nodes = data.get("nodes") if isinstance(data, dict) else None
+    if not isinstance(nodes, list) or not nodes:
+        raise ConfigError("nodes", nodes, "must be a list of nodes", str(path))
+    out, seen = [], set()
+    for i, n in enumerate(nodes):
+        if not isinstance(n, dict) or not isinstance(n.get("name"), str) or not isinstance(n.get("module"), str):
+            raise ConfigError(f"nodes[{i}]", n, "needs a name and a module", str(path))
+        if n["name"] in seen:
+            raise ConfigError(f"nodes[{i}].name", n["name"], "used twice", str(path))
+        seen.add(n["name"])
+        params = n.get("params") or {}
+        if not isinstance(params, dict):
+            raise ConfigError(f"nodes[{i}].params", params, "must be a mapping", str(path))
+        out.append(NodeSpec(n["name"], n["module"], dict(params), bool(n.get("enabled", True))))
+    return out
+
+
+class Suite:
+    def __init__(self, specs: list[NodeSpec], grace: float = 5.0, out=sys.stdout):
+        self.specs, self.grace, self.out = [s for s in specs if s.enabled], grace, out
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.stopping = threading.Event()
+        self.failed: tuple[str, int] | None = None
+        self._lock = threading.Lock()
+
+    def _say(self, text: str) -> None:
+        with self._lock:
+            print(text, file=self.out, flush=True)
+
+    def _forward(self, name: str, stream) -> None:
+        for line in iter(stream.readline, ""):
+            self._say(f"[{name}] {line.rstrip()}")
+
+    def start(self) -> None:
+        env = dict(os.environ)
+        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")   # the loopback rule (README)
+        for s in self.specs:
+            p = subprocess.Popen(s.command(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                 env=env, start_new_session=True, bufsize=1)
+            self.procs[s.name] = p
+            threading.Thread(target=self._forward, args=(s.name, p.stdout), daemon=True).start()
+            self._say(f"[hydrodamp] started {s.name} (pid {p.pid}): {' '.join(s.command()[2:])}")
+
+    def watch(self) -> int:
+        """Until Ctrl-C / SIGTERM or a node ends; then stop all. Returns the exit code."""
+        while not self.stopping.is_set():
+            for name, p in self.procs.items():
+                rc = p.poll()
+                if rc is not None:
+                    self.failed = (name, rc)
+                    self._say(f"[hydrodamp] {name} ended with exit code {rc}: stopping the suite")
+                    self.stopping.set()
+                    break
+            time.sleep(0.1)
+        self.stop_all()
+        if self.failed is None:
+            return 0
+        return self.failed[1] or 1
+
+    def stop_all(self) -> None:
+        alive = [(n, p) for n, p in self.procs.items() if p.poll() is None]
+        for _, p in alive:
+            try:
+                os.killpg(p.pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+        deadline = time.monotonic() + self.grace
+        for n, p in alive:
+            try:
+                p.wait(max(deadline - time.monotonic(), 0.1))
+            except subprocess.TimeoutExpired:
+                self._say(f"[hydrodamp] {n} did not stop within {self.grace:g} s: killed")
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
+        for n, p in self.procs.items():
+            self._say(f"[hydrodamp] {n} stopped (exit code {p.returncode})")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="hydrodamp", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    la = sub.add_parser("launch", help="start the suite from a config")
+    la.add_argument("--suite", default=str(config_dir() / "suite_crane.yaml"))
+    la.add_argument("--without", nargs="*", default=[], help="node names not to start")
+    la.add_argument("-p", dest="params", action="append", default=[], metavar="NODE.PARAM:=VALUE",
+                    help="override a node's parameter")
+    la.add_argument("--grace", type=float, default=5.0, help="seconds a node gets to stop before SIGKILL")
+    a = ap.parse_args(argv)
+    try:
+        specs = load_suite(a.suite)
+        names = {s.name for s in specs}
+        for w in a.without:
+            if w not in names:
+                raise ConfigError("--without", w, f"no such node in the suite ({', '.join(sorted(names))})")
+        for s in specs:
+            if s.name in a.without:
+                s.enabled = False
+        for item in a.params:
+            key, sep, value = item.partition(":=")
+            node, dot, param = key.partition(".")
+            if not sep or not dot or node not in names:
+                raise ConfigError("-p", item, "must be NODE.PARAM:=VALUE with a node of the suite")
+            next(s for s in specs if s.name == node).params[param] = value
+    except ConfigError as e:
+        print(f"hydrodamp: {e}", file=sys.stderr)
+        return 2
+    suite = Suite(specs, a.grace)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: suite.stopping.set())
+    suite.start()
+    return suite.watch()
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,89 @@
+"""`hydrodamp launch`: a crashing node stops the suite, Ctrl-C leaves no process behind."""
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import yaml
+
+from conftest import CONFIG, REPO
+
+LAUNCH = [sys.executable, "-m", "hydrodamp_bringup.launcher", "launch"]
+
+
+def pids(text):
+    return [int(p) for p in re.findall(r"\(pid (\d+)\)", text)]
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as f:          # a zombie is not alive
+        return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+
+
+def suite(tmp_path, nodes):
+    f = tmp_path / "suite.yaml"
+    f.write_text(yaml.safe_dump({"nodes": nodes}))
+    return f
+
+
+def run_launcher(args, processes, name):
+    log = processes.tmp / f"{name}.log"
+    return processes.start(LAUNCH + args, name), log
+
+
+def test_a_crashing_node_is_reported_and_the_others_stopped(processes, tmp_path):
+    bad = tmp_path / "bad_schedule.yaml"
+    bad.write_text("feedback: strain\nsections: {}\n")
+    f = suite(tmp_path, [{"name": "plant", "module": "hydrodamp_plant.plant_node"},
+                         {"name": "controller", "module": "hydrodamp_controller.controller_node",
+                          "params": {"schedule": str(bad)}}])
+    p, log = run_launcher(["--suite", str(f)], processes, "launch_crash")
+    p.wait(60)
+    text = log.read_text()
+    assert p.returncode == 2, text
+    assert "controller ended with exit code 2" in text and "[controller]" in text and "feedback" in text
+    assert "plant stopped" in text
+    assert len(pids(text)) == 2 and not any(alive(q) for q in pids(text))
+
+
+def test_ctrl_c_stops_every_node_and_leaves_none(processes, tmp_path):
+    f = suite(tmp_path, [{"name": "plant", "module": "hydrodamp_plant.plant_node"},
+                         {"name": "estimator", "module": "hydrodamp_estimator.estimator_node"},
+                         {"name": "recorder", "module": "hydrodamp_bringup.recorder_node",
+                          "params": {"output": str(tmp_path / "bag")}}])
+    p, log = run_launcher(["--suite", str(f)], processes, "launch_ok")
+    end = time.monotonic() + 40
+    while time.monotonic() < end and "recording" not in log.read_text():
+        time.sleep(0.2)
+    time.sleep(2.0)
+    text = log.read_text()
+    assert "[plant]" in text and "[estimator]" in text and "recording" in text, text
+    children = pids(text)
+    assert len(children) == 3 and all(alive(q) for q in children)
+    os.kill(p.pid, signal.SIGINT)                       # Ctrl-C on the launcher
+    p.wait(30)
+    text = log.read_text()
+    assert p.returncode == 0, text
+    assert not any(alive(q) for q in children)
+    assert (tmp_path / "bag" / "metadata.yaml").exists()   # the recorder closed its bag on the way out
+
+
+def test_a_bad_suite_or_option_is_refused_with_the_reason(tmp_path):
+    f = suite(tmp_path, [{"name": "plant"}])
+    r = subprocess.run(LAUNCH + ["--suite", str(f)], capture_output=True, text=True, timeout=60, cwd=REPO)
+    assert r.returncode == 2 and "nodes[0]" in r.stderr and "module" in r.stderr
+    r = subprocess.run(LAUNCH + ["--suite", str(CONFIG / "suite_crane.yaml"), "--without", "plnt"],
+                       capture_output=True, text=True, timeout=60, cwd=REPO)
+    assert r.returncode == 2 and "plnt" in r.stderr
+
+
+def test_the_ros2_launch_file_compiles():
+    src = (REPO / "src" / "hydrodamp_bringup" / "launch" / "crane.launch.py").read_text()
+    compile(src, "crane.launch.py", "exec")             # launch_ros is not on PyPI: syntax only here
+    assert "generate_launch_description" in src and "LOCALHOST" in src
