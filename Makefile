@@ -34,6 +34,7 @@ bench: $(STAMP)
 	$(PY) bench/controller_step.py
 	$(PY) bench/can_bridge_rate.py --seconds 20
 	$(PY) bench/loop_latency.py --seconds 60
+	$(PY) bench/record_throughput.py --seconds 600
 	$(PY) bench/plant_node_rate.py --seconds 60
 
 colcon: $(STAMP)

@@ -98,7 +98,10 @@ class RecorderNode(Node):
 
 
 def main(args=None) -> None:
-    raise SystemExit(spin_node(RecorderNode, args))
+    # the EventsExecutor: 50 % of a core instead of 65-93 % for the crane suite's ~4500 messages/s, and
+    # no message lost where the SingleThreadedExecutor lost 1.6 % with the whole suite on two cores
+    # (bench/record_throughput.py); its timers here only find new topics and report
+    raise SystemExit(spin_node(RecorderNode, args, executor="events"))
 
 
 if __name__ == "__main__":
