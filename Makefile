@@ -26,7 +26,7 @@ test: $(STAMP)
 	$(PY) -m pytest $(PYTEST_ARGS)
 
 demo: $(STAMP)
-	$(PY) -m hydrodamp_plant.demo --out out/demo
+	$(PY) -m hydrodamp_bringup.demo --out out/demo
 
 bench: $(STAMP)
 	$(PY) bench/sim_speed.py

@@ -46,3 +46,25 @@ seed_7_5_cycle_2:
   commands:
     main_boom: [[0.0, 0.0], [1.0, 0.78], [6.0, 0.0], [9.0, -0.78], [11.8, 0.0]]
   stops_s: [6.0, 11.8]
+
+seed_7_4_stop_after_raise:
+  description: >-
+    Seed 7.4 test condition 2: sudden stop after an outer-boom raise at full lever (C_n 100 % -> 0),
+    telescope retracted, no load, from psi_0 = 105 deg.
+  duration_s: 6.0
+  load_kg: 0
+  initial_deg: {main_boom: 45, outer_boom: 105}
+  commands:
+    outer_boom: [[0.0, 0.0], [0.5, 1.0], [2.0, 0.0]]
+  stops_s: [2.0]
+
+seed_7_4_raise_telescope_extended:
+  description: >-
+    Seed 7.4 test condition 3: outer-boom raise step C_n 0 -> 100 % with the telescopic boom extended
+    (machine crane_telescope_extended), no load, from psi_0 = 105 deg.
+  duration_s: 6.0
+  load_kg: 0
+  initial_deg: {main_boom: 45, outer_boom: 105}
+  commands:
+    outer_boom: [[0.0, 0.0], [0.5, 1.0], [2.0, 0.0]]
+  stops_s: [2.0]

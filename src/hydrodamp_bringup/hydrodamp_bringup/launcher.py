@@ -1,6 +1,8 @@
 """`hydrodamp`: start the suite from a config as separate processes, watch them, stop them all.
 
     hydrodamp launch [--suite config/suite_crane.yaml] [--without recorder] [-p controller.mode:=open_loop]
+    hydrodamp report BAG [BAG ...] [--out DIR]      (the table and plots of recorded episodes)
+    hydrodamp demo [--out DIR]                      (the main job, as `make demo`)
 
 Every node runs in its own process group with DDS on loopback by default
 (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST unless the caller's environment says otherwise); its output
@@ -139,6 +141,13 @@ def main(argv: list[str] | None = None) -> int:
     la.add_argument("-p", dest="params", action="append", default=[], metavar="NODE.PARAM:=VALUE",
                     help="override a node's parameter")
     la.add_argument("--grace", type=float, default=5.0, help="seconds a node gets to stop before SIGKILL")
+    sub.add_parser("report", help="table and plots of recorded bags (python -m hydrodamp_bringup.report -h)",
+                   add_help=False)
+    sub.add_parser("demo", help="the main job: seed 7.4 conditions, open loop against damped", add_help=False)
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in ("report", "demo"):
+        from . import demo, report
+        return (report if argv[0] == "report" else demo).main(argv[1:])
     a = ap.parse_args(argv)
     try:
         specs = load_suite(a.suite)
