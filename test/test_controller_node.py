@@ -140,7 +140,8 @@ def test_closed_loop_moves_the_simulated_boom(processes, ros_node):
     est = processes.node("hydrodamp_estimator.estimator_node", "estimator")
     # three 500 Hz Python nodes and this test share two cores: a sample can wait ~70 ms, so the
     # staleness timeout is the loaded-VM one here (the supervisor paths are tested above at 0.1 s)
-    ctl = processes.node("hydrodamp_controller.controller_node", "controller", {"input_timeout_s": 0.3})
+    ctl = processes.node("hydrodamp_controller.controller_node", "controller",
+                         {"input_timeout_s": 0.3, "load_timeout_s": 3.0})
     truth, cmd, diag = Inbox(), Inbox(), Inbox()
     ros_node.create_subscription(JointState, "/hydrodamp/sim/joint_states", truth, 10)
     ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 10)
@@ -148,6 +149,9 @@ def test_closed_loop_moves_the_simulated_boom(processes, ros_node):
     joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
     logs = lambda: processes.log(plant) + processes.log(est) + processes.log(ctl)  # noqa: E731
     assert spin_until(ros_node, lambda: truth and cmd, 40.0), logs()
+    # damping once the estimator's load estimate flows (a fresh clone compiles the estimator first)
+    assert spin_until(ros_node, lambda: ctl_status(diag) and values(ctl_status(diag)[-1])["mode"] == "damping", 90.0), \
+        (ctl_status(diag)[-1].message if ctl_status(diag) else "no controller diagnostics", logs())
 
     def push(value, seconds):
         end = time.monotonic() + seconds

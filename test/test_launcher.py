@@ -58,10 +58,11 @@ def test_ctrl_c_stops_every_node_and_leaves_none(processes, tmp_path):
                          {"name": "recorder", "module": "hydrodamp_bringup.recorder_node",
                           "params": {"output": str(tmp_path / "bag")}}])
     p, log = run_launcher(["--suite", str(f)], processes, "launch_ok")
-    end = time.monotonic() + 40
-    while time.monotonic() < end and "recording" not in log.read_text():
+    # all three up: on a fresh clone the estimator compiles its numba functions first (seconds)
+    end = time.monotonic() + 90
+    while time.monotonic() < end and not all(k in log.read_text() for k in ("recording", "[plant]", "[estimator]")):
         time.sleep(0.2)
-    time.sleep(2.0)
+    time.sleep(1.0)
     text = log.read_text()
     assert "[plant]" in text and "[estimator]" in text and "recording" in text, text
     children = pids(text)

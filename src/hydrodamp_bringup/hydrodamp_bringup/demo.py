@@ -40,10 +40,29 @@ def episode_specs(machine: str, profile: str, mode: str, bag: Path, initial_deg:
         NodeSpec("controller", "hydrodamp_controller.controller_node",
                  {"machine": machine, "mode": mode, "input_timeout_s": 0.3}),
         NodeSpec("recorder", "hydrodamp_bringup.recorder_node", {"output": str(bag)}),
-        # starts once the controller and the recorder listen to the lever
+        # starts once the controller and the recorder listen to the lever and the simulator runs
         NodeSpec("operator", "hydrodamp_plant.operator_node",
-                 {"machine": machine, "profile": profile, "min_subscribers": 2, "start_delay_s": 3.0}),
+                 {"machine": machine, "profile": profile, "min_subscribers": 2, "start_delay_s": 3.0,
+                  "wait_for_topic": "/hydrodamp/sim/joint_states"}),
     ]
+
+
+def warm_up() -> None:
+    """Compile and cache the cores' numba functions once, in this process, before any node starts:
+    on a fresh clone the first plant and estimator processes would otherwise spend seconds compiling
+    while the operator already plays the lever."""
+    import numpy as np
+
+    from hydrodamp_estimator.h9 import H9Estimator
+    from hydrodamp_plant.machine import load_machine
+    from hydrodamp_plant.simulator import Simulator
+    m = load_machine(config_dir() / "crane.yaml")
+    sim = Simulator(m)
+    h9 = H9Estimator(m, 0.002)
+    for _ in range(3):
+        sim.step(np.zeros(len(m.sections)), 0.002)
+        rd = sim.read_sensors()
+        h9.step(rd.p_wr, rd.p_wl, np.zeros(len(m.sections)))
 
 
 def run_episode(specs: list[NodeSpec], timeout: float, log) -> int:
@@ -78,6 +97,8 @@ def main(argv: list[str] | None = None) -> int:
         shutil.rmtree(bags)
     bags.mkdir(parents=True)
     profiles = load_profiles(config_dir() / "cycles.yaml")
+    print("compiling the cores (cached for the nodes) ...", file=sys.stderr, flush=True)
+    warm_up()
     chosen = [c for c in CONDITIONS if c[0] in a.conditions]
     total, done, t0 = len(chosen) * len(MODES), 0, time.monotonic()
     episodes = []

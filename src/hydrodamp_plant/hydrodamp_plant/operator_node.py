@@ -13,7 +13,7 @@ from .ros_runtime import describe, spin_node
 
 import rclpy  # noqa: E402  (plant_node set the loopback default before rclpy is imported)
 from rclpy.node import Node  # noqa: E402
-from sensor_msgs.msg import Joy  # noqa: E402
+from sensor_msgs.msg import JointState, Joy  # noqa: E402
 
 
 class OperatorNode(Node):
@@ -29,6 +29,8 @@ class OperatorNode(Node):
         p("exit_when_done", True, describe("shut the process down after the profile (when not looping)"))
         p("min_subscribers", 1, describe("start the profile only once this many subscribers matched the Joy topic",
                                          0, 100, 1, integer=True))
+        p("wait_for_topic", "", describe("start the profile only once a message came on this topic "
+                                         "(JointState, e.g. /hydrodamp/sim/joint_states: the simulator runs)"))
         gp = self.get_parameter
         self.sections = load_machine(resolve_config(gp("machine").value)).section_names
         cycles = gp("cycles").value or str(config_dir() / "cycles.yaml")
@@ -38,12 +40,18 @@ class OperatorNode(Node):
         self.min_subscribers = gp("min_subscribers").value
         self.t0 = None  # set once the subscribers have matched: commands sent before are lost
         self.loop, self.exit_when_done = gp("loop").value, gp("exit_when_done").value
+        self.ready = not gp("wait_for_topic").value
+        if not self.ready:
+            self.create_subscription(JointState, gp("wait_for_topic").value, self.on_ready, 10)
         self.create_timer(1.0 / gp("rate_hz").value, self.tick)
         self.get_logger().info(f"playing {self.profile.name} ({self.profile.duration:g} s) on {self.sections}")
 
+    def on_ready(self, _msg) -> None:
+        self.ready = True
+
     def tick(self) -> None:
         if self.t0 is None:
-            if self.pub.get_subscription_count() < self.min_subscribers:
+            if self.pub.get_subscription_count() < self.min_subscribers or not self.ready:
                 self.pub.publish(Joy(axes=[0.0] * len(self.sections)))
                 return
             self.t0 = time.monotonic() + self.start_delay
