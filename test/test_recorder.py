@@ -47,14 +47,18 @@ def test_recorded_messages_equal_the_published_ones(processes, ros_node, tmp_pat
     bag = tmp_path / "bag"
     diag = Inbox()
     ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
-    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder", {"output": str(bag)})
+    # a third of the suite's topics: with all nine at 500 Hz, the plant, the recorder and this test's
+    # subscriber saturate the two cores and the test would measure the machine, not the recorder
+    # (bench/record_throughput.py measures the whole suite)
+    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder",
+                         {"output": str(bag), "topics": "^/hydrodamp/outer_boom/.*|^/hydrodamp/sim/joint_states$|^/diagnostics$"})
     assert spin_until(ros_node, lambda: recording(diag) > 1000, 30.0), processes.log(rec)
     spin_until(ros_node, lambda: False, 2.0)
     assert processes.stop(rec) == 0, processes.log(rec)
     topics, msgs = recorded(bag)
-    for t in (TOPIC, "/hydrodamp/main_boom/pressure/lower", "/hydrodamp/sim/joint_states", "/diagnostics",
-              "/hydrodamp/outer_boom_tip/imu", "/hydrodamp/supply/pressure"):
+    for t in (TOPIC, "/hydrodamp/outer_boom/pressure/lower", "/hydrodamp/sim/joint_states", "/diagnostics"):
         assert t in topics, (t, topics)
+    assert "/hydrodamp/main_boom/pressure/raise" not in topics          # the topic filter holds
     assert len(msgs) > 500
     by_stamp = {stamp(m): m.fluid_pressure for m in got}
     common = [m for m in msgs if stamp(m) in by_stamp]

@@ -98,10 +98,11 @@ class RecorderNode(Node):
 
 
 def main(args=None) -> None:
-    # the EventsExecutor: 50 % of a core instead of 65-93 % for the crane suite's ~4500 messages/s, and
-    # no message lost where the SingleThreadedExecutor lost 1.6 % with the whole suite on two cores
-    # (bench/record_throughput.py); its timers here only find new topics and report
-    raise SystemExit(spin_node(RecorderNode, args, executor="events"))
+    # SingleThreadedExecutor (the default): with the EventsExecutor the recorder took 40 % of a core
+    # instead of 65 % and lost 0.1 % instead of 1.6 % of the whole suite's messages on two cores
+    # (bench/record_throughput.py), but in test_recorder a block of 0.2 s went missing in one run of
+    # three; HYDRODAMP_EXECUTOR=events selects it
+    raise SystemExit(spin_node(RecorderNode, args))
 
 
 if __name__ == "__main__":

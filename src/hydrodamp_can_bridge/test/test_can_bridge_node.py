@@ -103,10 +103,10 @@ def graph(request):
     ecu.join(2.0)
     bridge.stop()
     ex.shutdown()
+    spin.join(2.0)          # the executor thread ends before the nodes it waits on are destroyed
     bridge.destroy_node()
     probe.destroy_node()
     rclpy.try_shutdown()
-    spin.join(2.0)
     ecu.bus.shutdown()
 
 
@@ -264,9 +264,9 @@ def test_replay_publishes_the_log_with_its_timing():
         got = [m.fluid_pressure for m in p[:50]]
         assert got == pytest.approx(first[:len(got)], abs=1.0)
         ex.shutdown()
+        spin.join(2.0)
         bridge.destroy_node()
         probe.destroy_node()
-        spin.join(2.0)
     finally:
         rclpy.try_shutdown()
 
