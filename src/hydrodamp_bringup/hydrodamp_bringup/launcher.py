@@ -23,9 +23,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
-from hydrodamp_plant.machine import ConfigError, config_dir
+from hydrodamp_plant.machine import ConfigError, config_dir, read_yaml
 
 
 @dataclass
@@ -48,13 +46,8 @@ class NodeSpec:
 
 def load_suite(path: str | Path) -> list[NodeSpec]:
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as e:
-        raise ConfigError("file", str(path), f"cannot be read ({e.strerror})", str(path)) from None
-    except yaml.YAMLError:
-        raise ConfigError("file", str(path), "is not valid YAML", str(path)) from None
-    nodes = data.get("nodes") if isinstance(data, dict) else None
+    data = read_yaml(path)
+    nodes = data.get("nodes")
     if not isinstance(nodes, list) or not nodes:
         raise ConfigError("nodes", nodes, "must be a list of nodes", str(path))
     out, seen = [], set()

@@ -10,9 +10,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import cantools
-import yaml
 
-from hydrodamp_plant.machine import ConfigError
+from hydrodamp_plant.machine import ConfigError, read_yaml
 
 TYPES = ("FluidPressure", "Joy", "Imu", "JointState")
 FIELD_RE = {
@@ -106,17 +105,8 @@ def _signal(msg, name, where: str, key: str = "signal"):
 
 def load_mapping(path: str | Path) -> Mapping:
     path = Path(path).resolve()
+    data = read_yaml(path)
     try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as e:
-        raise ConfigError("file", str(path), f"cannot be read ({e.strerror})", str(path)) from None
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
-        raise ConfigError("file", str(path), f"is not valid YAML ({where})", str(path)) from None
-    try:
-        if not isinstance(data, dict):
-            raise ConfigError("file", str(path), "top level must be a mapping")
         unknown = set(data) - {"dbc", "sensors", "valves"}
         if unknown:
             k = sorted(unknown)[0]

@@ -24,7 +24,7 @@ import numpy as np
 import yaml
 from numba import njit
 
-from hydrodamp_plant.machine import ConfigError
+from hydrodamp_plant.machine import ConfigError, read_yaml
 
 AXES = ("load_kg", "p_raise_bar", "p_lower_bar", "current")
 AXIS_SCALE = {"load_kg": 1.0, "p_raise_bar": 1e5, "p_lower_bar": 1e5, "current": 1.0}  # to SI
@@ -200,16 +200,7 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
 
 
 def load_schedule(path: str | Path, sections: list[str] | None = None) -> GainSchedule:
-    path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as e:
-        raise ConfigError("file", str(path), f"cannot be read ({e.strerror})", str(path)) from None
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
-        raise ConfigError("file", str(path), f"is not valid YAML ({where})", str(path)) from None
-    return parse_schedule(data, sections, str(path))
+    return parse_schedule(read_yaml(path), sections, str(path))
 
 
 def constant_schedule(sections: list[str], gains: dict[str, dict[str, tuple[float, float, float]]] | None = None,

@@ -370,21 +370,30 @@ def _deep_merge(base: Any, over: Any, key: str = "") -> Any:
     return over
 
 
-def _read_yaml(path: Path, seen: tuple = ()) -> dict:
-    if path in seen:
-        raise ConfigError("extends", str(path), "circular extends")
+def read_yaml(path: str | Path) -> dict:
+    """A YAML file's top-level mapping; ConfigError (naming the file, and the line of a syntax error)
+    if it cannot be read, is not YAML or is not a mapping. Every config file of the suite comes in here."""
+    path = Path(path)
     try:
         text = path.read_text()
     except OSError as e:
-        raise ConfigError("file", str(path), f"cannot be read ({e.strerror})") from None
+        raise ConfigError("file", str(path), f"cannot be read ({e.strerror})", str(path)) from None
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
-        raise ConfigError("file", str(path), f"is not valid YAML ({where}: {getattr(e, 'problem', e)})") from None
+        raise ConfigError("file", str(path), f"is not valid YAML ({where}: {getattr(e, 'problem', e)})",
+                          str(path)) from None
     if not isinstance(data, dict):
-        raise ConfigError("file", str(path), "top level must be a mapping")
+        raise ConfigError("file", str(path), "top level must be a mapping", str(path))
+    return data
+
+
+def _read_yaml(path: Path, seen: tuple = ()) -> dict:
+    if path in seen:
+        raise ConfigError("extends", str(path), "circular extends")
+    data = read_yaml(path)
     parent = data.pop("extends", None)
     if parent is not None:
         base = _read_yaml((path.parent / str(parent)).resolve(), seen + (path,))
