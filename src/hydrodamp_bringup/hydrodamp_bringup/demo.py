@@ -63,6 +63,9 @@ def warm_up() -> None:
         sim.step(np.zeros(len(m.sections)), 0.002)
         rd = sim.read_sensors()
         h9.step(rd.p_wr, rd.p_wl, np.zeros(len(m.sections)))
+    from hydrodamp_controller.controller import DampingController
+    from hydrodamp_controller.gain_schedule import load_schedule
+    DampingController(m.section_names, 0.002, load_schedule(config_dir() / "gain_schedule_crane.yaml", m.section_names))
 
 
 def run_episode(specs: list[NodeSpec], timeout: float, log) -> int:

@@ -71,6 +71,11 @@ class DampingController:
         self.needs_load = any("load_kg" in t.axes for d in schedule.tables.values() for t in d.values())
         self.feedback = schedule.feedback
         self.scale = FEEDBACK_SCALE[self.feedback]
+        # load the compiled lookup now: its first call reads numba's cache (up to a second in a new
+        # process), which in a node must not happen on the first sample with the lever moving
+        for dirs in schedule.tables.values():
+            for t in dirs.values():
+                t.lookup(self._point)
 
     def set_override(self, section: str, direction: str, gains: np.ndarray | None) -> None:
         """Gains set live (ROS parameters): used instead of the table until cleared with None."""

@@ -56,6 +56,11 @@ class EstimatorNode(Node):
         self.dt = 1.0 / gp("sample_rate_hz").value
         self.full = gp("sensors").value == "full"
         self.h9 = H9Estimator(self.machine, self.dt, gp("sensors").value, cutoff_hz=gp("filter_cutoff_hz").value)
+        # one step of a throwaway estimator loads every compiled function from numba's cache now
+        # (up to a second in a new process), not on the first samples of a motion
+        n = len(self.machine.sections)
+        H9Estimator(self.machine, self.dt, gp("sensors").value).step(np.full(n, 1e5), np.full(n, 1e5), np.zeros(n),
+                                                                    1e5, 1e5)
         pr = self.machine.sensors.pressure
         self.p_range = (pr.range_min, pr.range_max)
         self.stale_timeout = gp("stale_timeout_s").value
