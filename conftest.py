@@ -85,6 +85,13 @@ def ros_node():
     rclpy.try_shutdown()
 
 
+class Inbox(list):
+    """A subscription callback that keeps every message it gets, in order."""
+
+    def __call__(self, msg):
+        self.append(msg)
+
+
 def spin_until(node, predicate, timeout: float) -> bool:
     import rclpy
     end = time.monotonic() + timeout

@@ -22,6 +22,7 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", "93")
 
 import numpy as np  # noqa: E402
+from node_procs import cpu_seconds, node, stop  # noqa: E402  (bench/ is the script's directory)
 
 REPO = Path(__file__).resolve().parents[1]
 ECHO = r'''
@@ -69,28 +70,6 @@ print(" ".join(f"{k}={v}" for k, v in last.items()))
 '''
 
 
-def node(module: str, name: str, *params: str) -> subprocess.Popen:
-    args = [sys.executable, "-m", module, "--ros-args"] + [a for p in params for a in ("-p", p)]
-    return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-
-
-def stop(*procs: subprocess.Popen) -> None:
-    for p in procs:
-        if p.poll() is None:
-            os.killpg(p.pid, signal.SIGINT)
-    for p in procs:
-        try:
-            p.wait(10)
-        except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGKILL)
-            p.wait()
-
-
-def cpu_seconds(pid: int) -> float:
-    with open(f"/proc/{pid}/stat") as f:
-        parts = f.read().rsplit(")", 1)[1].split()
-    return (int(parts[11]) + int(parts[12])) / os.sysconf("SC_CLK_TCK")
-
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
@@ -98,7 +77,7 @@ def main() -> None:
     args = ap.parse_args()
     warm = 5.0
 
-    plant = node("hydrodamp_plant.plant_node", "plant")
+    plant = node("hydrodamp_plant.plant_node")
     echo = subprocess.Popen([sys.executable, "-c", ECHO], stdout=subprocess.PIPE, text=True, start_new_session=True)
     try:
         time.sleep(args.seconds / 2 + warm)
@@ -108,9 +87,9 @@ def main() -> None:
         stop(plant)
     base = np.array([float(x) for x in out.split()]) if out.strip() else np.zeros(1)
 
-    plant = node("hydrodamp_plant.plant_node", "plant")
-    est = node("hydrodamp_estimator.estimator_node", "estimator")
-    ctl = node("hydrodamp_controller.controller_node", "controller")
+    plant = node("hydrodamp_plant.plant_node")
+    est = node("hydrodamp_estimator.estimator_node")
+    ctl = node("hydrodamp_controller.controller_node")
     probe = subprocess.Popen([sys.executable, "-c", PROBE, str(args.seconds + warm)], stdout=subprocess.PIPE, text=True)
     time.sleep(warm)
     c0 = {p.pid: cpu_seconds(p.pid) for p in (plant, est, ctl)}

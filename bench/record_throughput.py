@@ -14,8 +14,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import signal
-import subprocess
 import sys
 import tempfile
 import time
@@ -24,31 +22,13 @@ from pathlib import Path
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", "94")
 
+from node_procs import cpu_seconds, node, stop  # noqa: E402  (bench/ is the script's directory)
+
 TOPICS = ["/hydrodamp/main_boom/pressure/raise", "/hydrodamp/main_boom/pressure/lower",
           "/hydrodamp/outer_boom/pressure/raise", "/hydrodamp/outer_boom/pressure/lower",
           "/hydrodamp/supply/pressure", "/hydrodamp/tank/pressure", "/hydrodamp/outer_boom_tip/imu",
           "/hydrodamp/sim/joint_states", "/hydrodamp/sim/supply_power"]
 
-
-def node(module: str, *params: str) -> subprocess.Popen:
-    args = [sys.executable, "-m", module, "--ros-args"] + [a for p in params for a in ("-p", p)]
-    return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-
-
-def cpu_seconds(pid: int) -> float:
-    with open(f"/proc/{pid}/stat") as f:
-        parts = f.read().rsplit(")", 1)[1].split()
-    return (int(parts[11]) + int(parts[12])) / os.sysconf("SC_CLK_TCK")
-
-
-def stop(p: subprocess.Popen, timeout: float = 30.0) -> None:
-    if p.poll() is None:
-        os.killpg(p.pid, signal.SIGINT)
-        try:
-            p.wait(timeout)
-        except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGKILL)
-            p.wait()
 
 
 def main() -> None:
@@ -75,10 +55,8 @@ def main() -> None:
         print(f"... {time.monotonic() - t0:.0f} / {args.seconds:.0f} s", file=sys.stderr, flush=True)
     dt = time.monotonic() - t0
     cpu = {n: (cpu_seconds(p.pid) - c0[n]) / dt for n, p in procs.items()}
-    stop(procs["recorder"])
-    for n in ("controller", "estimator", "plant"):
-        if n in procs:
-            stop(procs[n])
+    stop(procs["recorder"], timeout=30.0)
+    stop(*(procs[n] for n in ("controller", "estimator", "plant") if n in procs), timeout=30.0)
 
     with AnyReader([bag]) as r:
         conns = [c for c in r.connections if c.topic in TOPICS or c.topic == "/diagnostics"]

@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from conftest import CONFIG, REPO, spin_until
+from conftest import CONFIG, Inbox, REPO, spin_until
 
 rclpy = pytest.importorskip("rclpy")
 from builtin_interfaces.msg import Time  # noqa: E402
@@ -19,10 +19,6 @@ from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
 SECTIONS = ("main_boom", "outer_boom")
 TOPICS = [f"/hydrodamp/{s}/pressure/{side}" for side in ("raise", "lower") for s in SECTIONS]
 
-
-class Inbox(list):
-    def __call__(self, m):
-        self.append(m)
 
 
 def ctl_status(diag, section="outer_boom"):

@@ -4,7 +4,7 @@ import time
 
 import pytest
 
-from conftest import spin_until
+from conftest import Inbox, spin_until
 
 rclpy = pytest.importorskip("rclpy")
 from builtin_interfaces.msg import Time  # noqa: E402
@@ -14,10 +14,6 @@ from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
 SECTIONS = ("main_boom", "outer_boom")
 TOPICS = [f"/hydrodamp/{s}/pressure/{side}" for side in ("raise", "lower") for s in SECTIONS]
 
-
-class Inbox(list):
-    def __call__(self, m):
-        self.append(m)
 
 
 def est_diag(diag):

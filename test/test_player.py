@@ -1,7 +1,7 @@
 """The player in its own process: a recorded bag comes back on its topics, in order, with its timing."""
 import pytest
 
-from conftest import spin_until
+from conftest import Inbox, spin_until
 
 rclpy = pytest.importorskip("rclpy")
 from rosbags.typesys import Stores, get_typestore  # noqa: E402
@@ -12,10 +12,6 @@ from hydrodamp_bringup.bag_writer import BagWriter  # noqa: E402
 
 TS = get_typestore(Stores.ROS2_JAZZY)
 
-
-class Inbox(list):
-    def __call__(self, m):
-        self.append(m)
 
 
 def make_bag(path, n=1000):

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO, spin_until
+from conftest import Inbox, REPO, spin_until
 
 rclpy = pytest.importorskip("rclpy")
 from rosbags.highlevel import AnyReader  # noqa: E402
@@ -16,10 +16,6 @@ from sensor_msgs.msg import FluidPressure  # noqa: E402
 
 TOPIC = "/hydrodamp/outer_boom/pressure/raise"
 
-
-class Inbox(list):
-    def __call__(self, m):
-        self.append(m)
 
 
 def stamp(m):

@@ -24,7 +24,7 @@ from hydrodamp_plant.machine import config_dir
 from hydrodamp_plant.operator_profile import load_profiles
 
 from .launcher import NodeSpec, Suite
-from .report import plot, read_episode, table
+from .report import read_episode, write
 
 CONDITIONS = [("raise_step", "seed_7_3_raise_step", "crane"),
               ("stop_after_raise", "seed_7_4_stop_after_raise", "crane"),
@@ -123,10 +123,7 @@ def main(argv: list[str] | None = None) -> int:
             el = time.monotonic() - t0
             print(f"[{done}/{total}] {name}: done, {episodes[-1].commands} valve commands recorded; "
                   f"eta {el / done * (total - done):.0f} s", file=sys.stderr, flush=True)
-    text = table(episodes)
-    (out / "table.md").write_text(text + "\n")
-    plot(episodes, out / "conditions.png")
-    print(text)
+    print(write(episodes, out, "conditions.png"))
     print(f"\nbags in {bags}; table {out / 'table.md'}; plot {out / 'conditions.png'}")
     return 0
 

@@ -161,18 +161,22 @@ def plot(episodes: list[Episode], path: Path) -> None:
     plt.close(fig)
 
 
+def write(episodes: list[Episode], out: Path, png_name: str) -> str:
+    """table.md and the PNG into ``out``; returns the table's text (the demo and `report` both)."""
+    out.mkdir(parents=True, exist_ok=True)
+    text = table(episodes)
+    (out / "table.md").write_text(text + "\n")
+    plot(episodes, out / png_name)
+    return text
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("bags", nargs="+")
     ap.add_argument("--out", default="out/report")
     a = ap.parse_args(argv)
-    eps = [read_episode(b) for b in a.bags]
     out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    text = table(eps)
-    (out / "table.md").write_text(text + "\n")
-    plot(eps, out / "episodes.png")
-    print(text)
+    print(write([read_episode(b) for b in a.bags], out, "episodes.png"))
     print(f"\nwrote {out / 'table.md'} and {out / 'episodes.png'}")
     return 0
 

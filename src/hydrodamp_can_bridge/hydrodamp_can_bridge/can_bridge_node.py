@@ -269,8 +269,8 @@ class CanBridgeNode(Node):
 
     def check_stale(self) -> None:
         now = time.time()
-        stale = sorted({f"{s.message}.{s.signal}" for i, s in enumerate(self.mapping.sensors)
-                        if i in set(self.decoder.stale(now))})
+        sensors = self.mapping.sensors
+        stale = sorted({f"{sensors[i].message}.{sensors[i].signal}" for i in self.decoder.stale(now)})
         if stale != self.last_stale:
             self.last_stale = stale
             self.publish_diagnostics()

@@ -67,6 +67,7 @@ class DampingController:
         self.overrides: dict[tuple[str, str], np.ndarray] = {}
         self.status = [SectionStatus(Mode.FALLBACK, s.reason) for s in self.supervisors]
         self._direction = ["raise"] * len(sections)
+        self._labels = [(f"{n} raise pressure", f"{n} lower pressure") for n in sections]   # not per sample
         self._point = np.zeros(4)
         self.needs_load = any("load_kg" in t.axes for d in schedule.tables.values() for t in d.values())
         self.feedback = schedule.feedback
@@ -95,9 +96,10 @@ class DampingController:
             load_fault = input_fault("load mass", load_mass, load_age, lim.load_timeout_s, 0.0, lim.load_max)
         for k, name in enumerate(self.sections):
             c = float(command[k])
-            fault = (input_fault(f"{name} raise pressure", p_raise[k], pressure_age[k], lim.timeout_s,
+            raise_label, lower_label = self._labels[k]
+            fault = (input_fault(raise_label, p_raise[k], pressure_age[k], lim.timeout_s,
                                  lim.pressure_min, lim.pressure_max)
-                     or input_fault(f"{name} lower pressure", p_lower[k], pressure_age[k], lim.timeout_s,
+                     or input_fault(lower_label, p_lower[k], pressure_age[k], lim.timeout_s,
                                     lim.pressure_min, lim.pressure_max)
                      or load_fault)
             if self.feedback == "pressure":

@@ -51,7 +51,7 @@ def seconds_of(stamp: TimeMsg) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-def make_executor(kind: str | None = None, default: str = "single"):
+def make_executor(kind: str | None = None):
     """'single' (SingleThreadedExecutor, the default) or 'events' (rclpy's experimental C++
     EventsExecutor), chosen by HYDRODAMP_EXECUTOR.
 
@@ -61,7 +61,7 @@ def make_executor(kind: str | None = None, default: str = "single"):
     published no diagnostics for seconds, and reported a state it had left (timers starved behind
     the subscriptions, as far as we can tell), and its spin() stalled after a few 500 Hz timer
     ticks: a staleness watchdog that can starve is not a safe default."""
-    kind = kind or os.environ.get("HYDRODAMP_EXECUTOR", default)
+    kind = kind or os.environ.get("HYDRODAMP_EXECUTOR", "single")
     if kind == "events":
         from rclpy.experimental import EventsExecutor
         return EventsExecutor()
@@ -71,21 +71,20 @@ def make_executor(kind: str | None = None, default: str = "single"):
     return SingleThreadedExecutor()
 
 
-def spin_node(factory, args=None, executor: str = "single") -> int:
+def spin_node(factory, args=None) -> int:
     """Init, spin until SIGINT/SIGTERM or external shutdown, clean up. Returns a process exit code.
 
     rclpy's own SIGINT handling lets KeyboardInterrupt land anywhere, including inside the C++
     message conversion of ``take_message`` or numba's unpickler, where it surfaces as a RuntimeError
     or SystemError and the process exits 1 on a normal stop (seen in CI). Here the signal only sets
-    a flag; the loop ends between callbacks and the node is torn down in order. ``executor``: the
-    node's default executor kind (HYDRODAMP_EXECUTOR overrides it).
+    a flag; the loop ends between callbacks and the node is torn down in order.
     """
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     stop = threading.Event()
     node = None
     try:
         node = factory()
-        ex = make_executor(default=executor)
+        ex = make_executor()
         ex.add_node(node)
 
         def request_stop(signum, frame) -> None:

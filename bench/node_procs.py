@@ -1,0 +1,33 @@
+"""What the multi-process benchmarks share: start a node in its own process group, stop it, CPU time."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+
+
+def node(module: str, *params: str) -> subprocess.Popen:
+    """``python -m module --ros-args -p ...`` in its own process group, output discarded."""
+    args = [sys.executable, "-m", module, "--ros-args"] + [a for p in params for a in ("-p", p)]
+    return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+
+
+def stop(*procs: subprocess.Popen, timeout: float = 10.0) -> None:
+    """SIGINT to every group at once, then wait; SIGKILL whatever has not ended after ``timeout``."""
+    for p in procs:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGINT)
+    for p in procs:
+        try:
+            p.wait(timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a live process, s (/proc/<pid>/stat)."""
+    with open(f"/proc/{pid}/stat") as f:
+        parts = f.read().rsplit(")", 1)[1].split()
+    return (int(parts[11]) + int(parts[12])) / os.sysconf("SC_CLK_TCK")
