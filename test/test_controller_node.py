@@ -46,13 +46,14 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
     pubs = [ros_node.create_publisher(FluidPressure, t, 10) for t in TOPICS]
     joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
     load = ros_node.create_publisher(Float64, "/hydrodamp/estimator/load_mass", 10)   # the shipped schedule is over M_L
+    est = ros_node.create_publisher(JointState, "/hydrodamp/estimator/joint_states", 10)   # ... and the boom angle
     cmd, diag = Inbox(), Inbox()
     ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 200)
     ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 200)
     client = ros_node.create_client(SetParameters, "/hydrodamp_controller/set_parameters")
     k = [0]
 
-    def send(seconds, lever=0.6, p_raise=None):
+    def send(seconds, lever=0.6, p_raise=None, angles=True):
         end = time.monotonic() + seconds
         while time.monotonic() < end:
             k[0] += 1
@@ -69,6 +70,9 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
             joy.publish(j)
             if k[0] % 5 == 0:
                 load.publish(Float64(data=500.0))
+            if angles:      # strokes, then the joint angles theta, psi
+                est.publish(JointState(name=["main_boom_cylinder", "outer_boom_cylinder", "theta", "psi"],
+                                       position=[0.3, 0.4, 0.8, math.radians(115)]))
             rclpy.spin_once(ros_node, timeout_sec=0.002)
 
     deadline = time.monotonic() + 30
@@ -106,6 +110,12 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
     send(0.8)                                                           # recovers after the hold
     assert values(ctl_status(diag, "main_boom")[-1])["mode"] == "damping"
 
+    send(0.4, angles=False)                                             # the estimator's angle goes stale
+    st = ctl_status(diag)[-1]
+    assert values(st)["mode"] == "fallback" and "joint angle" in st.message and "stale" in st.message
+    send(0.8)
+    assert values(ctl_status(diag)[-1])["mode"] == "damping"
+
     n = len(cmd)                                                        # the pressures stop: stale
     end = time.monotonic() + 0.6
     while time.monotonic() < end:
@@ -121,12 +131,15 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
 
 
 def test_a_malformed_schedule_is_refused_at_start(tmp_path):
+    import yaml
+    d = yaml.safe_load((CONFIG / "gain_schedule_crane.yaml").read_text())
+    d["sections"]["outer_boom"]["raise"]["P"] = d["sections"]["outer_boom"]["raise"]["P"][:1]   # one row short
     bad = tmp_path / "bad_schedule.yaml"
-    bad.write_text((CONFIG / "gain_schedule_crane.yaml").read_text().replace("P: [-0.03, -0.03]", "P: [-0.03]", 1))
+    bad.write_text(yaml.safe_dump(d))
     r = subprocess.run([sys.executable, "-m", "hydrodamp_controller.controller_node", "--ros-args",
                         "-p", f"schedule:={bad}"], capture_output=True, text=True, timeout=60, cwd=REPO)
     assert r.returncode == 2
-    assert "sections.main_boom.raise.P" in r.stderr and "shape" in r.stderr
+    assert "sections.outer_boom.raise.P" in r.stderr and "shape" in r.stderr
 
 
 def test_closed_loop_moves_the_simulated_boom(processes, ros_node):

@@ -1,7 +1,9 @@
 """The controller core on the simulated machine, in-process: what the tuner and the grid search run.
 
 Each sample: the plant's sensor readings -> DampingController -> valve currents held for one sample.
-The same cores run in the nodes; here there is no DDS and no executor jitter.
+The same cores run in the nodes; here there is no DDS and no executor jitter. ``delay_samples``
+holds each command back that many samples more, to model a graph's sample-to-command latency
+(bench/loop_latency.py measures it) when a result must carry over to the nodes.
 """
 from __future__ import annotations
 
@@ -26,14 +28,19 @@ class LoopRun:
     currents: np.ndarray      # (k, N) valve currents sent
     p_wr: np.ndarray          # (k, N) Pa, readings
     p_wl: np.ndarray
-    supply_energy: np.ndarray
+    supply_energy: np.ndarray  # J since the start
+    accelerometers: np.ndarray  # (k, A, 3) readings [f_along, f_across, omega] per accelerometer
+    supply_power: np.ndarray   # W
 
 
 def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSchedule | None,
                     load: float = 0.0, dt: float = 0.002, noise: bool = True, seed: int = 1,
-                    supervisor: SupervisorConfig | None = None) -> LoopRun:
-    """``schedule`` None: open loop (the valve gets the lever). The load mass is given to the
-    controller as known (the estimator's job is tested on its own)."""
+                    supervisor: SupervisorConfig | None = None, delay_samples: int = 0,
+                    overrides: dict[tuple[str, str], np.ndarray] | None = None) -> LoopRun:
+    """``schedule`` None: open loop (the valve gets the lever). The load mass and the cylinder
+    strokes are given to the controller as known (the estimator's job is tested on its own); the
+    acceleration feedback gets the first accelerometer's across-boom reading. ``overrides``:
+    gains per (section, direction) in place of the schedule's, as the node's live parameters."""
     m = machine.with_load(load)
     sim = Simulator(m, seed=seed, noise=noise, initial_angles=profile.initial_angles or None)
     names = m.section_names
@@ -41,18 +48,33 @@ def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSc
     if schedule is not None:
         sup = supervisor or SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0)
         ctl = DampingController(names, dt, schedule, sup)
+        for (sec, direction), g in (overrides or {}).items():
+            ctl.set_override(sec, direction, g)
     n = int(round(profile.duration / dt))
     k = len(names)
-    t, energy = np.empty(n), np.empty(n)
+    t, energy, power = np.empty(n), np.empty(n), np.empty(n)
     ang, cmd, cur, pwr, pwl = (np.empty((n, k)) for _ in range(5))
+    acc = np.empty((n, len(m.sensors.accelerometers), 3))
     ages = np.zeros(k)
+    pending = [np.zeros(k)] * delay_samples
+    tr = sim.truth()
     for i in range(n):
         c = profile.command(i * dt, names)
         rd = sim.read_sensors()
-        u = c if ctl is None else ctl.step(c, rd.p_wr, rd.p_wl, ages, load, 0.0)
+        if ctl is None:
+            u = c
+        else:
+            stroke = np.array([s.stroke for s in tr.sections])
+            a = float(rd.accelerometers[0, 1]) if len(rd.accelerometers) else float("nan")
+            u = ctl.step(c, rd.p_wr, rd.p_wl, ages, load, 0.0, stroke, 0.0, True, a, 0.0,
+                         angles=[s.angle for s in tr.sections])
+        if delay_samples:
+            pending.append(u)
+            u = pending.pop(0)
         sim.step(u, dt)
         tr = sim.truth()
-        t[i], energy[i] = sim.time, tr.supply_energy
+        t[i], energy[i], power[i] = sim.time, tr.supply_energy, tr.supply_power
         ang[i] = [s.angle for s in tr.sections]
         cmd[i], cur[i], pwr[i], pwl[i] = c, u, rd.p_wr, rd.p_wl
-    return LoopRun(t, ang, cmd, cur, pwr, pwl, energy)
+        acc[i] = rd.accelerometers
+    return LoopRun(t, ang, cmd, cur, pwr, pwl, energy, acc, power)

@@ -9,7 +9,7 @@ Feedback signal y per section (the schedule's ``feedback``), in the units the ga
 | acceleration | the across-boom specific force of the tip accelerometer (the variant of seed 4.6) | m/s^2 |
 
 The gains P*, I*, D* come from the gain schedule (Eq. 4.16) at the operating point (M_L, p_WR,
-p_WL, |C_n|), raise or lower table by the sign of the operator command (the last non-zero sign while
+p_WL, |C_n|, joint angle when the lever last left zero), raise or lower table by the sign of the operator command (the last non-zero sign while
 it is zero, so the stop after a raise keeps the raise gains); a gain set live overrides the table.
 Every section's output goes through its :class:`SectionSupervisor`.
 """
@@ -68,8 +68,11 @@ class DampingController:
         self.status = [SectionStatus(Mode.FALLBACK, s.reason) for s in self.supervisors]
         self._direction = ["raise"] * len(sections)
         self._labels = [(f"{n} raise pressure", f"{n} lower pressure") for n in sections]   # not per sample
-        self._point = np.zeros(4)
+        self._point = np.zeros(5)
         self.needs_load = any("load_kg" in t.axes for d in schedule.tables.values() for t in d.values())
+        self.needs_angle = any("angle_deg" in t.axes for d in schedule.tables.values() for t in d.values())
+        self._latched_angle = np.full(len(sections), math.nan)
+        self._last_command = np.zeros(len(sections))
         self.feedback = schedule.feedback
         self.scale = FEEDBACK_SCALE[self.feedback]
         # load the compiled lookup now: its first call reads numba's cache (up to a second in a new
@@ -87,8 +90,12 @@ class DampingController:
 
     def step(self, command, p_raise, p_lower, pressure_age, load_mass: float = 0.0, load_age: float = math.inf,
              stroke=None, estimate_age: float = math.inf, estimate_valid: bool = False,
-             accel: float = math.nan, accel_age: float = math.inf, open_loop: bool = False) -> np.ndarray:
-        """One control period. Arrays are per section (SI); ages in s since the input's sample."""
+             accel: float = math.nan, accel_age: float = math.inf, open_loop: bool = False,
+             angles=None) -> np.ndarray:
+        """One control period. Arrays are per section (SI); ages in s since the input's sample.
+
+        ``angles``: the sections' joint angles (rad, the estimator's, as old as ``estimate_age``),
+        needed only by a schedule over ``angle_deg``."""
         lim = self.limits
         out = np.empty(len(self.sections))
         load_fault = None
@@ -102,6 +109,14 @@ class DampingController:
                      or input_fault(lower_label, p_lower[k], pressure_age[k], lim.timeout_s,
                                     lim.pressure_min, lim.pressure_max)
                      or load_fault)
+            if self.needs_angle and fault is None:
+                ang = math.nan if angles is None else float(angles[k])
+                fault = input_fault("estimated joint angle", ang, estimate_age, lim.timeout_s, -2 * math.pi, 2 * math.pi)
+                # the angle axis is the angle at which the lever left zero, held through the motion
+                # and the stop after it: the gains tuned for a motion from there (tuner episodes)
+                if fault is None and (c != 0.0 and self._last_command[k] == 0.0 or self._latched_angle[k] != self._latched_angle[k]):
+                    self._latched_angle[k] = ang
+            self._last_command[k] = c
             if self.feedback == "pressure":
                 y = (p_raise[k] - p_lower[k]) * self.scale
             elif self.feedback == "rod":
@@ -113,11 +128,16 @@ class DampingController:
             else:
                 fault = fault or input_fault("tip acceleration", accel, accel_age, lim.timeout_s, -lim.accel_max, lim.accel_max)
                 y = accel
+            previous = self._direction[k]
             if c > 0.0:
                 self._direction[k] = "raise"
             elif c < 0.0:
                 self._direction[k] = "lower"
             direction = self._direction[k]
+            # a new motion takes its table's gains at once (the supervisor's slew limit keeps the
+            # correction continuous): ramping from the other direction's gains would run the
+            # motion's first 0.2 s, where most of its vibration is, on gains nobody tuned for it
+            starts = direction != previous
             st = self.status[k]
             comp = self.compensators[k]
             if fault is None:
@@ -127,10 +147,12 @@ class DampingController:
                     self._point[1] = p_raise[k]
                     self._point[2] = p_lower[k]
                     self._point[3] = abs(c)
+                    if self.needs_angle:
+                        self._point[4] = self._latched_angle[k]
                     gains, st.in_table = self.schedule.tables[name][direction].lookup(self._point)
                 else:
                     gains, st.in_table = over, True
-                comp.set_gains(gains, immediately=not self.supervisors[k].healthy)
+                comp.set_gains(gains, immediately=starts or not self.supervisors[k].healthy)
                 u = comp.step(y)
             else:
                 comp.reset()

@@ -23,6 +23,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # n
 from rcl_interfaces.msg import SetParametersResult  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rclpy.serialization import deserialize_message  # noqa: E402
 from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
 from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
 
@@ -33,6 +34,9 @@ from .supervisor import Mode, SupervisorConfig  # noqa: E402
 MODES = ("damping", "open_loop")
 LEVEL = {Mode.DAMPING: DiagnosticStatus.OK, Mode.OPEN_LOOP: DiagnosticStatus.OK,
          Mode.RECOVERING: DiagnosticStatus.WARN, Mode.FALLBACK: DiagnosticStatus.ERROR}
+
+
+ANGLE_PARSE_S = 0.02     # s: how old the scheduling angle may be at most
 
 
 class ControllerNode(Node):
@@ -82,6 +86,8 @@ class ControllerNode(Node):
         self.p_raise, self.p_lower = np.full(n, math.nan), np.full(n, math.nan)
         self.t_pressure = -math.inf
         self.stroke, self.t_estimate, self.estimate_valid = np.full(n, math.nan), -math.inf, False
+        self.angles = np.full(n, math.nan)
+        self.last_command = np.zeros(n)
         self.load_mass, self.t_load = 0.0, -math.inf
         self.accel, self.t_accel = math.nan, -math.inf
         self.counts = {"samples": 0, "watchdog_steps": 0}
@@ -102,6 +108,13 @@ class ControllerNode(Node):
         fb = self.schedule.feedback
         if fb == "rod":
             self.create_subscription(JointState, f"{ns}/estimator/joint_states", self.on_estimate, SENSOR_QOS)
+        elif self.ctl.needs_angle:
+            # only the angle at which a lever leaves zero is used: keep the raw message and convert
+            # it at most every ANGLE_PARSE_S (the conversion at 500 Hz costs ~10 % of a core, which a
+            # loaded 2-core machine pays in stale pressure samples)
+            self._raw_estimate, self._t_parsed = None, -math.inf
+            self.create_subscription(JointState, f"{ns}/estimator/joint_states", self.on_estimate_raw,
+                                     SENSOR_QOS, raw=True)
         if self.ctl.needs_load:
             self.create_subscription(Float64, f"{ns}/estimator/load_mass", self.on_load, SENSOR_QOS)
         accs = [a.name for a in self.machine.sensors.accelerometers]
@@ -162,9 +175,22 @@ class ControllerNode(Node):
 
     def on_estimate(self, msg: JointState) -> None:
         n = len(self.names)
-        if len(msg.position) >= n:
+        if len(msg.position) >= 2 * n:        # the strokes, then the joint angles (README topic table)
             self.stroke[:] = msg.position[:n]
+            self.angles[:] = msg.position[n:2 * n]
             self.t_estimate = time.monotonic()
+
+    def on_estimate_raw(self, data: bytes) -> None:
+        now = time.monotonic()
+        self._raw_estimate = data
+        if now - self._t_parsed >= ANGLE_PARSE_S:
+            self._parse_estimate(now)
+        self.t_estimate = now           # the estimator is alive; the angle held is <= ANGLE_PARSE_S old
+
+    def _parse_estimate(self, now: float) -> None:
+        if self._raw_estimate is not None:
+            self.on_estimate(deserialize_message(self._raw_estimate, JointState))
+            self._raw_estimate, self._t_parsed = None, now
 
     def on_estimator_imu(self, msg: Imu) -> None:
         self.estimate_valid = msg.linear_acceleration_covariance[0] >= 0.0
@@ -198,10 +224,13 @@ class ControllerNode(Node):
     def step(self, key=None) -> None:
         now = time.monotonic()
         command = self.command if now - self.t_command <= self.command_timeout else np.zeros(len(self.names))
+        if self.ctl.needs_angle and self.schedule.feedback != "rod" and np.any((command != 0.0) & (self.last_command == 0.0)):
+            self._parse_estimate(now)         # a lever leaves zero: the schedule latches the newest angle
+        self.last_command[:] = command
         age = np.full(len(self.names), now - self.t_pressure)
         out = self.ctl.step(command, self.p_raise, self.p_lower, age, self.load_mass, now - self.t_load,
                             self.stroke, now - self.t_estimate, self.estimate_valid,
-                            self.accel, now - self.t_accel, self.open_loop)
+                            self.accel, now - self.t_accel, self.open_loop, self.angles)
         self.msg_cmd.data = out.tolist()
         self.pub_cmd.publish(self.msg_cmd)
         if key is not None:

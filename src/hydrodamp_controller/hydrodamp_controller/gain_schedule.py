@@ -8,6 +8,10 @@ subset of the scheduling axes, always in this order:
     p_raise_bar  raise workport pressure p_WR
     p_lower_bar  lower workport pressure p_WL
     current      |i_n|, the operator's normalised command
+    angle_deg    the section's own joint angle (psi for the outer boom; the estimator's, H8) when
+                 its lever last left zero: the boom position a motion starts from, which the
+                 seed's pressures stand in for; held through the motion and the stop after it, as
+                 the tuner tunes one set of gains per motion (seed Table 3)
 
 Inside the grid the gains are multilinear interpolations; outside they are clamped to the edge and
 the lookup says so (the controller reports it on /diagnostics). The file format is the one the tuner
@@ -17,6 +21,7 @@ corners: scipy's RegularGridInterpolator gives the same numbers (the tests check
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,8 +31,9 @@ from numba import njit
 
 from hydrodamp_plant.machine import ConfigError, read_yaml
 
-AXES = ("load_kg", "p_raise_bar", "p_lower_bar", "current")
-AXIS_SCALE = {"load_kg": 1.0, "p_raise_bar": 1e5, "p_lower_bar": 1e5, "current": 1.0}  # to SI
+AXES = ("load_kg", "p_raise_bar", "p_lower_bar", "current", "angle_deg")
+AXIS_SCALE = {"load_kg": 1.0, "p_raise_bar": 1e5, "p_lower_bar": 1e5, "current": 1.0,
+              "angle_deg": math.pi / 180.0}  # to SI
 DIRECTIONS = ("raise", "lower")
 GAIN_NAMES = ("P", "I", "D")
 FEEDBACKS = ("pressure", "rod", "acceleration")
@@ -94,7 +100,7 @@ class GainTable:
         self._pick = [AXES.index(a) for a in self.axes]
 
     def lookup(self, operating_point: np.ndarray) -> tuple[np.ndarray, bool]:
-        """Gains [P, I, D] at the operating point (all four axes, SI); and whether it was inside."""
+        """Gains [P, I, D] at the operating point (all of AXES, SI); and whether it was inside."""
         if not self.axes:
             return self.values.reshape(3).copy(), True
         for j, a in enumerate(self._pick):
@@ -110,6 +116,7 @@ class GainSchedule:
     tables: dict[str, dict[str, GainTable]]     # section -> direction -> table
     machine: str = ""
     source: str = ""
+    tuning: dict | None = None      # the tuner's record of every point (not used by the lookup)
 
     def lookup(self, section: str, current: float, operating_point: np.ndarray) -> tuple[np.ndarray, bool]:
         return self.tables[section]["raise" if current >= 0.0 else "lower"].lookup(operating_point)
@@ -126,7 +133,9 @@ class GainSchedule:
                 t = dirs[name]
                 d[name] = {gn: t.values[..., i].tolist() for i, gn in enumerate(GAIN_NAMES)}
             out["sections"][sec] = d
-        return yaml.safe_dump(out, sort_keys=False)
+        if self.tuning is not None:
+            out["tuning"] = self.tuning
+        return yaml.safe_dump(out, sort_keys=False, default_flow_style=None, width=110)
 
 
 def _table(values, shape: tuple[int, ...], key: str) -> np.ndarray:
@@ -146,7 +155,7 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
     try:
         if not isinstance(data, dict):
             raise ConfigError("file", type(data).__name__, "top level must be a mapping")
-        unknown = set(data) - {"machine", "feedback", "hp_cutoff_hz", "sections"}
+        unknown = set(data) - {"machine", "feedback", "hp_cutoff_hz", "sections", "tuning"}
         if unknown:
             raise ConfigError(sorted(unknown)[0], data[sorted(unknown)[0]], "unknown key")
         feedback = data.get("feedback", "pressure")
@@ -192,7 +201,10 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
         missing = [s for s in (sections or []) if s not in tables]
         if missing:
             raise ConfigError("sections", sorted(tables), f"has no tables for section {missing[0]}")
-        return GainSchedule(feedback, float(hp), tables, str(data.get("machine", "")), source)
+        tuning = data.get("tuning")
+        if tuning is not None and not isinstance(tuning, dict):
+            raise ConfigError("tuning", tuning, "must be the tuner's mapping of point records")
+        return GainSchedule(feedback, float(hp), tables, str(data.get("machine", "")), source, tuning)
     except ConfigError as e:
         if source and not e.source:
             raise ConfigError(e.key, e.value, e.reason, source) from None

@@ -1,0 +1,57 @@
+# Tuning plan of the simulated crane's outer-boom gain schedule (hydrodamp_tuner, seed 4.5 / 7.2).
+#
+# Every load_kg x angle_deg of `axes`, for the raise and the lower table, is one scheduling point,
+# tuned on its own episode by extremum seeking from zero gains. Run (about 3 minutes on 2 cores):
+#     tuner offline tuning_crane --out out/tuning --write config/gain_schedule_crane.yaml
+description: >-
+  Outer boom of the crane, pressure feedback (p_WR - p_WL, MPa), at the full lever: every episode is
+  the seed's Fig. 30 input, a lever step 0 -> 100 % (raise) or 0 -> -100 % (lower) held for 1.5 s,
+  for loads 0 / 500 / 1000 kg from two boom positions (psi 100 and 130 deg; lowering from lower
+  angles reaches the end stop psi_min = 57 deg within the episode). The controller schedules over
+  the angle at which the lever left zero, so each episode runs exactly the gains of its point. Target output: the tip
+  accelerometer (seed 4.5: "the undesired vibration is the one measured by the accelerometer at the
+  end of the boom"), cost Eq. 9.3 on its across-boom reading high-passed at 0.5 Hz, so the share of
+  g that changes with the boom angle is not counted as vibration; plus a penalty on lost travel
+  (bleeding flow off damps too, by slowing the boom down, which an operator would not accept). Sudden stops are not in these
+  episodes: with the lever at zero the open-centre valve's dead band (42 %) leaves the controller no
+  authority (see README, "Tuner").
+machine: crane
+section: outer_boom
+feedback: pressure
+hp_cutoff_hz: 1.0
+supervisor: {authority: 0.3, slew_rate: 20.0}
+# sample-to-command latency of the node graph: 1 sample (2 ms) more than in-process
+delay_samples: 1
+gains:                       # normalised current per MPa (P*), per MPa/s (D*); start 0
+  P: {lower: -0.2, upper: 0.2}
+  D: {lower: -0.004, upper: 0.004}
+extremum_seeking: {alpha: 0.4, gamma: 2.0, phi: -0.3, alpha_decay: 0.97, alpha_min: 0.03, max_step: 0.15}
+iterations: {max: 150, min: 40, window: 20, tolerance: 0.01}
+# vibration (Eq. 9.3 on the tip accelerometer) plus the motion lost beyond 5 % (the controller
+# issue's "no more than 5 % longer"): a controller that damps by slowing the boom pays 10 x the
+# excess, so 10 % slower costs as much as half the open-loop vibration
+cost:
+  kind: weighted
+  terms:
+  - [1.0, {kind: integral_abs, target: accelerometer, highpass_hz: 0.5}]
+  - [10.0, {kind: travel_loss, target: psi, tolerance: 0.05}]
+axes:
+  load_kg: [0, 500, 1000]
+  angle_deg: [100, 130]
+episodes:
+  raise_100:
+    direction: raise
+    angle_deg: 100
+    profile: {duration_s: 1.8, commands: {outer_boom: [[0.0, 0.0], [0.3, 1.0]]}, initial_deg: {main_boom: 45}}
+  raise_130:
+    direction: raise
+    angle_deg: 130
+    profile: {duration_s: 1.8, commands: {outer_boom: [[0.0, 0.0], [0.3, 1.0]]}, initial_deg: {main_boom: 45}}
+  lower_100:
+    direction: lower
+    angle_deg: 100
+    profile: {duration_s: 1.8, commands: {outer_boom: [[0.0, 0.0], [0.3, -1.0]]}, initial_deg: {main_boom: 45}}
+  lower_130:
+    direction: lower
+    angle_deg: 130
+    profile: {duration_s: 1.8, commands: {outer_boom: [[0.0, 0.0], [0.3, -1.0]]}, initial_deg: {main_boom: 45}}

@@ -1,0 +1,234 @@
+"""``tuner``: tune a gain schedule offline or live, or re-evaluate a gain file on a plan's episodes.
+
+    tuner offline PLAN --out DIR [--write SCHEDULE] [--jobs N] [--points REGEX] [--max-iterations N]
+    tuner evaluate PLAN SCHEDULE --out DIR [--points REGEX]
+    tuner live PLAN --out DIR [--points REGEX] [--iterations N] [--vibration-limit X] ...
+
+PLAN is a tuning plan (``config/tuning_crane.yaml``, a name in config/ or a path). ``offline`` runs
+the plant and controller cores in-process, the points in parallel over ``--jobs`` processes, and
+writes ``schedule.yaml`` (or ``--write``), ``<point>.csv`` (iteration history), ``<point>.png`` (seed
+Fig. 30) and ``<point>_response.png`` (Fig. 53) into DIR; Ctrl-C keeps the finished points (the
+schedule is rewritten after each). ``--bag BAG`` replaces every episode's lever input by the operator
+commands recorded in a bag. ``live`` tunes over ROS against running nodes (see
+:mod:`hydrodamp_tuner.live`). Exit code 0 when every point was tuned, 1 when one failed or was
+interrupted, 2 for a bad plan.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import multiprocessing
+import re
+import sys
+import threading
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+from pathlib import Path
+
+from hydrodamp_controller.gain_schedule import load_schedule
+from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
+
+from .episode import profile_from_bag, signals, with_start
+from .offline import PointResult, QueueProgress, evaluate_schedule, run_episode, tune_plan
+from .plan import TuningPlan, load_plan
+from .results import plot_history, plot_response, schedule_from_results, table, write_history, write_schedule
+
+
+class ProgressBar:
+    """One status line per point (points done, iteration, current J/J_ol), redrawn in place on a
+    terminal and every few seconds otherwise (a log)."""
+
+    def __init__(self, total_points: int, max_iterations: int, out=sys.stderr):
+        self.total, self.max_it, self.out = total_points, max_iterations, out
+        self.done = 0
+        self.current: dict[str, tuple[int, float]] = {}
+        self.t0 = time.monotonic()
+        self._last = 0.0
+        self.tty = hasattr(out, "isatty") and out.isatty()
+
+    def update(self, name: str, k: int, n: int, cost: float) -> None:
+        self.current[name] = (k, cost)
+        self._draw()
+
+    def finished(self, r: PointResult) -> None:
+        self.done += 1
+        self.current.pop(r.episode.name, None)
+        status = f"failed: {r.error}" if r.error else (f"J {r.reduction_pct:.0f} % below open loop, "
+                                                       f"{r.iterations} iterations" + ("" if r.converged else ", not converged"))
+        self._line(f"point {self.done}/{self.total} {r.episode.name}: {status}", final=True)
+
+    def _draw(self) -> None:
+        now = time.monotonic()
+        if now - self._last < (0.2 if self.tty else 5.0):
+            return
+        self._last = now
+        parts = [f"{n} it {k}/{self.max_it} J/J_ol {c:.3f}" for n, (k, c) in sorted(self.current.items())]
+        bar_n = int(20 * self.done / max(1, self.total))
+        self._line(f"[{'#' * bar_n}{'.' * (20 - bar_n)}] {self.done}/{self.total} points, "
+                   f"{now - self.t0:.0f} s | " + " | ".join(parts))
+
+    def _line(self, text: str, final: bool = False) -> None:
+        if self.tty:
+            self.out.write("\r\033[K" + text + ("\n" if final else ""))
+        else:
+            self.out.write(text + "\n")
+        self.out.flush()
+
+
+def _select(plan: TuningPlan, pattern: str | None):
+    eps = [e for e in plan.episodes if not pattern or re.search(pattern, e.name)]
+    if not eps:
+        raise ConfigError("--points", pattern, f"matches no point of the plan ({', '.join(e.name for e in plan.episodes)})")
+    return eps
+
+
+def _with_bag(plan: TuningPlan, bag: str) -> TuningPlan:
+    machine = load_machine(resolve_config(plan.machine))
+    prof = profile_from_bag(bag, machine.section_names, [s.joint.angle_name for s in machine.sections])
+    eps = []
+    for e in plan.episodes:
+        p = replace(prof, initial_angles={**e.profile.initial_angles, **prof.initial_angles})
+        eps.append(replace(e, profile=with_start(p, e.section, e.angle_deg, e.load)))
+    return replace(plan, episodes=eps)
+
+
+def _response_plot(plan: TuningPlan, r: PointResult, out: Path) -> None:
+    machine = load_machine(resolve_config(plan.machine))
+    ep = r.episode
+    k = machine.section_names.index(ep.section)
+    ol = run_episode(plan, machine, ep, None)
+    cl = run_episode(plan, machine, ep, r.gains)
+    s_ol = signals(ol.time, ol.angles, ol.p_wr, ol.p_wl, ol.accelerometers, k)
+    s_cl = signals(cl.time, cl.angles, cl.p_wr, cl.p_wl, cl.accelerometers, k)
+    plot_response(out / f"{ep.name}_response.png", r, ol.time, s_ol, s_cl, ep.cost.target)
+
+
+def offline(args) -> int:
+    plan = load_plan(args.plan)
+    if args.max_iterations:
+        plan = replace(plan, max_iterations=args.max_iterations, min_iterations=min(plan.min_iterations, args.max_iterations))
+    if args.bag:
+        plan = _with_bag(plan, args.bag)
+    eps = _select(plan, args.points)
+    machine = load_machine(resolve_config(plan.machine))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    sched_path = Path(args.write) if args.write else out / "schedule.yaml"
+    header = (f"# Gain schedule written by hydrodamp_tuner (offline, in-process) from {Path(plan.source).name}.\n"
+              f"# Tuned: {', '.join(b.name + '*' for b in plan.gains)} of {plan.section} by extremum seeking from zero gains;\n"
+              f"# the 'tuning' record lists every point's cost, open-loop cost, iterations and convergence.\n")
+    bar = ProgressBar(len(eps), plan.max_iterations)
+    finished: list[PointResult] = []
+
+    def save() -> None:
+        write_schedule(sched_path, schedule_from_results(plan, machine.section_names, machine.name, finished), header)
+
+    def on_result(r: PointResult) -> None:
+        finished.append(r)
+        save()                       # first: an interrupt during the plots must not lose the point
+        if not r.error:
+            write_history(out / f"{r.episode.name}.csv", r)
+        bar.finished(r)
+        if not r.error:
+            plot_history(out / f"{r.episode.name}.png", r)
+            _response_plot(plan, r, out)
+
+    interrupted = False
+    t0 = time.monotonic()
+    try:
+        if args.jobs > 1 and len(eps) > 1:
+            with multiprocessing.Manager() as mgr:
+                q = mgr.Queue()
+                stop = threading.Event()
+
+                def pump() -> None:
+                    while not stop.is_set():
+                        try:
+                            bar.update(*q.get(timeout=0.2))
+                        except Exception:       # queue.Empty, or the manager going away at the end
+                            pass
+                th = threading.Thread(target=pump, daemon=True)
+                th.start()
+                ctx = multiprocessing.get_context("forkserver")
+                with ProcessPoolExecutor(max_workers=args.jobs, mp_context=ctx) as ex:
+                    tune_plan(plan, ex, QueueProgress(q), on_result, eps)
+                stop.set()
+                th.join()
+        else:
+            tune_plan(plan, None, bar.update, on_result, eps)
+    except KeyboardInterrupt:
+        interrupted = True
+        save()
+        print(f"\ninterrupted: {len(finished)} finished point(s) kept in {sched_path}", file=sys.stderr)
+    order = {e.name: i for i, e in enumerate(eps)}
+    finished.sort(key=lambda r: order[r.episode.name])
+    print(table(finished))
+    print(f"\n{len(finished)}/{len(eps)} points in {time.monotonic() - t0:.0f} s; schedule: {sched_path}", file=sys.stderr)
+    ok = not interrupted and len(finished) == len(eps) and not any(r.error for r in finished)
+    return 0 if ok else 1
+
+
+def evaluate(args) -> int:
+    """Score a gain schedule on the plan's episodes (see ``offline.evaluate_schedule``)."""
+    plan = load_plan(args.plan)
+    machine = load_machine(resolve_config(plan.machine))
+    sched = load_schedule(resolve_config(args.schedule), machine.section_names)
+    rows = ["| point | J open loop | J with schedule | reduction % | final angle diff deg |", "|---|---|---|---|---|"]
+    results = evaluate_schedule(plan, sched, _select(plan, args.points))
+    for r in results:
+        rows.append(f"| {r.episode.name} | {r.open_loop_cost:.4g} | {r.cost:.4g} | {r.reduction_pct:.1f} | "
+                    f"{r.final_angle_diff_deg:+.2f} |")
+    print("\n".join(rows))
+    print(f"worst_point_reduction_pct: {min(r.reduction_pct for r in results):.1f}")
+    return 0
+
+
+def live(args) -> int:
+    from .live import main as live_main   # rclpy only for this sub-command
+    return live_main(args)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="tuner", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    o = sub.add_parser("offline", help="tune in-process on the simulator cores")
+    o.add_argument("plan")
+    o.add_argument("--out", default="out/tuning")
+    o.add_argument("--write", default="", help="write the schedule here (default: OUT/schedule.yaml)")
+    o.add_argument("--jobs", type=int, default=max(1, multiprocessing.cpu_count()))
+    o.add_argument("--points", default=None, help="regular expression of the point names to tune")
+    o.add_argument("--max-iterations", type=int, default=0)
+    o.add_argument("--bag", default="", help="replay the operator commands of this bag as every episode's input")
+    o.set_defaults(func=offline)
+    e = sub.add_parser("evaluate", help="score a gain schedule on the plan's episodes")
+    e.add_argument("plan")
+    e.add_argument("schedule")
+    e.add_argument("--points", default=None)
+    e.set_defaults(func=evaluate)
+    li = sub.add_parser("live", help="tune over ROS against running nodes (simulator or machine)")
+    li.add_argument("plan")
+    li.add_argument("--out", default="out/tuning_live")
+    li.add_argument("--points", default=None)
+    li.add_argument("--iterations", type=int, default=0, help="iterations per point (default: the plan's)")
+    li.add_argument("--controller", default="/hydrodamp_controller", help="the controller node's name")
+    li.add_argument("--reset", choices=("sim", "operator"), default="sim",
+                    help="sim: call /hydrodamp/sim/reset before each episode; operator: wait for Enter")
+    li.add_argument("--vibration-limit", type=float, default=math.inf,
+                    help="abort an episode when |target| exceeds this (target's unit) and restore the last safe gains")
+    li.add_argument("--timeout", type=float, default=30.0, help="s to wait for the nodes and services")
+    li.set_defaults(func=live)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as e:
+        print(f"tuner: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,112 @@
+"""Episodes: what one tuning iteration runs (seed Table 3, step 2), and the target output it yields.
+
+An episode is a scheduling point (load M_L, the tuned section's starting angle, the direction of its
+lever) with an input (the operator's lever profile C_n(t)), a duration and a cost on a target
+output. Its input comes from ``config/cycles.yaml`` (a named profile), from the plan file itself, or
+from a recorded bag: the operator commands recorded on ``/hydrodamp/operator/joy`` are replayed as
+the episode's lever profile (:func:`profile_from_bag`), with the angles and load of the recording.
+
+Target outputs (``TARGETS``), each an array over the episode's samples:
+
+| name | signal | unit |
+|---|---|---|
+| ``psi`` | the tuned section's joint angle (simulator truth or the machine's angle sensor) | deg |
+| ``accelerometer`` | the first accelerometer's across-boom specific force | m/s^2 |
+| ``p_raise``, ``p_lower`` | the tuned section's workport pressures (the sensors) | bar |
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from hydrodamp_plant.operator_profile import OperatorProfile
+
+from .costs import CostSpec
+
+TARGETS = ("psi", "accelerometer", "p_raise", "p_lower")
+DIRECTIONS = ("raise", "lower")
+
+
+@dataclass(frozen=True)
+class Episode:
+    name: str
+    section: str                 # the tuned section
+    direction: str               # raise | lower: which table of the schedule the point belongs to
+    load: float                  # kg
+    angle_deg: float             # the schedule's angle_deg coordinate of this point (the start: profile)
+    profile: OperatorProfile     # lever input, duration, initial angles of all sections (rad)
+    cost: CostSpec
+
+    def __post_init__(self) -> None:
+        if self.direction not in DIRECTIONS:
+            raise ValueError(f"episode {self.name}: direction {self.direction!r} must be raise or lower")
+        for t in self.cost.targets():
+            if t not in TARGETS:
+                raise ValueError(f"episode {self.name}: cost target {t!r} must be one of {', '.join(TARGETS)}")
+
+    @property
+    def t_step(self) -> float:
+        """The first time the tuned section's lever leaves zero (t1 of Eq. 6.41 by default)."""
+        bp = self.profile.commands.get(self.section)
+        if bp is None:
+            return 0.0
+        moving = np.nonzero(bp[:, 1] != 0.0)[0]
+        return float(bp[moving[0], 0]) if len(moving) else 0.0
+
+
+def with_start(profile: OperatorProfile, section: str, angle_deg: float, load: float) -> OperatorProfile:
+    """The profile started with ``section`` at ``angle_deg`` and carrying ``load``."""
+    init = dict(profile.initial_angles)
+    init[section] = math.radians(angle_deg)
+    return replace(profile, initial_angles=init, load=load)
+
+
+def signals(t: np.ndarray, angles: np.ndarray, p_wr: np.ndarray, p_wl: np.ndarray,
+            accelerometers: np.ndarray | None, k: int) -> dict[str, np.ndarray]:
+    """The target outputs of section k from an episode's arrays (SI in, TARGETS units out)."""
+    out = {"psi": np.degrees(angles[:, k]), "p_raise": p_wr[:, k] / 1e5, "p_lower": p_wl[:, k] / 1e5}
+    if accelerometers is not None and accelerometers.ndim == 3 and accelerometers.shape[1]:
+        out["accelerometer"] = accelerometers[:, 0, 1]
+    return out
+
+
+def profile_from_bag(bag: str | Path, sections: list[str], angle_names: list[str], name: str | None = None,
+                     joy_topic: str = "/hydrodamp/operator/joy") -> OperatorProfile:
+    """The operator's lever commands of a recorded bag as a step-and-hold profile.
+
+    Every Joy message is a breakpoint (``axes[k]`` = lever of section k, README topic table); time
+    runs from the first message. The initial angles are the first ``/hydrodamp/sim/joint_states``
+    (simulator) or ``/hydrodamp/joint_states`` (machine angle sensors) sample, the load the last
+    ``/hydrodamp/estimator/load_mass`` if recorded. ``angle_names``: the sections' joint names
+    (the machine description's ``joint.angle_name``)."""
+    from rosbags.highlevel import AnyReader   # only this entry point needs the bag reader
+
+    bag = Path(bag)
+    joy, first_angles, load = [], None, None
+    with AnyReader([bag]) as r:
+        want = {joy_topic, "/hydrodamp/sim/joint_states", "/hydrodamp/joint_states", "/hydrodamp/estimator/load_mass"}
+        conns = [c for c in r.connections if c.topic in want]
+        for c, t_ns, raw in r.messages(connections=conns):
+            m = r.deserialize(raw, c.msgtype)
+            if c.topic == joy_topic:
+                ax = list(m.axes)[:len(sections)]
+                joy.append([t_ns * 1e-9] + ax + [0.0] * (len(sections) - len(ax)))
+            elif c.topic.endswith("joint_states") and first_angles is None:
+                names = list(m.name)
+                first_angles = {s: m.position[names.index(a)] for s, a in zip(sections, angle_names)
+                                if a in names}
+            elif c.topic == "/hydrodamp/estimator/load_mass":
+                load = float(m.data)
+    if not joy:
+        raise ValueError(f"{bag}: no {joy_topic} messages recorded, nothing to replay")
+    arr = np.array(joy)
+    arr[:, 0] -= arr[0, 0]
+    keep = np.concatenate([[True], np.any(np.diff(arr[:, 1:], axis=0) != 0.0, axis=1)])   # changes only
+    arr = arr[keep]
+    commands = {s: np.column_stack([arr[:, 0], np.clip(arr[:, 1 + k], -1.0, 1.0)]) for k, s in enumerate(sections)}
+    duration = float(np.array(joy)[-1, 0] - joy[0][0]) + 0.5
+    return OperatorProfile(name or bag.name, duration, commands, load, first_angles or {},
+                           description=f"operator commands replayed from {bag}")

@@ -1,0 +1,232 @@
+"""The in-process backend: seed Table 3 on the plant and controller cores, no DDS.
+
+Iteration 1 runs the episode with zero gains (the machine without control): it fixes the cost's
+reference (psi_D of Eq. 6.41) and the open-loop cost J_ol that every later cost is divided by, so
+the extremum seeker sees J(k) / J_ol, about 1 at the start whatever the point. Iterations 2.. run
+the gains the seeker asks for, until theta^ has moved less than ``tolerance`` (normalised) over
+``window`` iterations or ``max_iterations`` ran. The point's result is the better of theta^ (run
+once more) and the best gains any iteration ran: in-process episodes are repeatable (the sensor
+noise is seeded), so the best iteration's cost is a true cost of those gains.
+
+The points of a plan are independent: :func:`tune_plan` maps :func:`tune_point` over any
+``concurrent.futures.Executor`` (a ``ProcessPoolExecutor`` on this machine, a cluster's executor,
+for example Dask's ``Client.get_executor()``, for a large machine family).
+"""
+from __future__ import annotations
+
+import math
+from concurrent.futures import Executor, Future, as_completed
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from hydrodamp_controller.closed_loop import LoopRun, run_closed_loop
+from hydrodamp_controller.gain_schedule import GAIN_NAMES, constant_schedule
+from hydrodamp_plant.machine import Machine, load_machine, resolve_config
+
+from .costs import Cost
+from .episode import Episode, signals
+from .extremum_seeking import ExtremumSeeker
+from .plan import TuningPlan
+
+# progress(point name, iteration, max iterations, normalised cost of that iteration)
+Progress = Callable[[str, int, int, float], None]
+
+
+class QueueProgress:
+    """A Progress that puts its calls on a queue (picklable with a ``multiprocessing.Manager``
+    queue): how worker processes report iterations to the parent's progress bar."""
+
+    def __init__(self, queue):
+        self.queue = queue
+
+    def __call__(self, name: str, k: int, n: int, cost: float) -> None:
+        self.queue.put((name, k, n, cost))
+
+
+@dataclass
+class Iteration:
+    k: int
+    gains: np.ndarray            # theta(k), in the plan's gain order
+    cost: float                  # J(k) / J_ol
+    estimate: np.ndarray         # theta^(k) after the update
+
+
+@dataclass
+class PointResult:
+    episode: Episode
+    gain_names: list[str]
+    gains: np.ndarray            # the gains written to the schedule
+    cost: float                  # J at those gains (the cost's own unit)
+    open_loop_cost: float        # J at zero gains (iteration 1)
+    iterations: int              # episodes the search ran (without iteration 1 and the final check)
+    converged: bool
+    history: list[Iteration] = field(default_factory=list)
+    error: str = ""              # why the point failed, if it did
+    note: str = ""               # why it is not converged, if the search can tell
+
+    @property
+    def reduction_pct(self) -> float:
+        return 100.0 * (1.0 - self.cost / self.open_loop_cost) if self.open_loop_cost > 0 else float("nan")
+
+    def gain(self, name: str) -> float:
+        return float(self.gains[self.gain_names.index(name)]) if name in self.gain_names else 0.0
+
+
+def gains_tuple(names: list[str], values) -> tuple[float, float, float]:
+    g = dict(zip(names, (float(v) for v in values)))
+    return tuple(g.get(n, 0.0) for n in GAIN_NAMES)
+
+
+def run_episode(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> LoopRun:
+    """One episode with ``gains`` (plan order) on the tuned section, in both directions' tables so
+    the point's gains act whatever the lever does; None runs open loop (the valve gets the lever)."""
+    if gains is None:
+        schedule = None
+    else:
+        g = gains_tuple([b.name for b in plan.gains], gains)
+        schedule = constant_schedule(machine.section_names, {episode.section: {"raise": g, "lower": g}},
+                                     plan.feedback, plan.hp_cutoff_hz)
+    return run_closed_loop(machine, episode.profile, schedule, episode.load, noise=plan.noise,
+                           supervisor=plan.supervisor, delay_samples=plan.delay_samples)
+
+
+class EpisodeScorer:
+    """J of an episode's run against the reference its open-loop run (iteration 1) fixed."""
+
+    def __init__(self, plan: TuningPlan, machine: Machine, episode: Episode):
+        self.plan, self.machine, self.episode = plan, machine, episode
+        self.k = machine.section_names.index(episode.section)
+        zero = np.zeros(len(plan.gains))
+        run = run_episode(plan, machine, episode, zero)
+        t, sig = self._signals(run)
+        self.cost = Cost(episode.cost, t, sig, episode.t_step)
+        self.open_loop_cost = self.cost(t, sig)
+        self.open_loop_run = run
+        if not self.open_loop_cost > 0.0:
+            raise ValueError(f"{episode.name}: the open-loop cost is {self.open_loop_cost}: nothing to damp")
+
+    def _signals(self, run: LoopRun):
+        return run.time, signals(run.time, run.angles, run.p_wr, run.p_wl, run.accelerometers, self.k)
+
+    def __call__(self, gains) -> float:
+        """J (the cost's unit) of the episode with these gains."""
+        return self.score(run_episode(self.plan, self.machine, self.episode, gains))
+
+    def score(self, run: LoopRun) -> float:
+        t, sig = self._signals(run)
+        j = self.cost(t, sig)
+        return j if math.isfinite(j) else math.inf
+
+
+def converged(history: list[Iteration], window: int, tolerance: float, scale: np.ndarray) -> bool:
+    """theta^ moved less than ``tolerance`` (normalised) over the last ``window`` iterations."""
+    if len(history) <= window:
+        return False
+    a, b = history[-1 - window].estimate, history[-1].estimate
+    return bool(np.max(np.abs(b - a) / scale) < tolerance)
+
+
+FLAT = 0.01     # J/J_ol spread below this over every iteration: the dither never left a plateau
+
+
+def flat(history: list[Iteration]) -> bool:
+    """The cost did not change with the gains the search ran: a saturated valve (no authority at this
+    point within the dither) looks like this, and a 'converged' estimate there means nothing."""
+    c = [it.cost for it in history]
+    return len(c) > 1 and max(c) - min(c) < FLAT
+
+
+def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = None) -> PointResult:
+    """Seed Table 3 for one scheduling point."""
+    names = [b.name for b in plan.gains]
+    try:
+        machine = load_machine(resolve_config(plan.machine))
+        score = EpisodeScorer(plan, machine, episode)
+    except (ValueError, KeyError) as e:
+        return PointResult(episode, names, np.zeros(len(names)), math.nan, math.nan, 0, False, error=str(e))
+    j_ol = score.open_loop_cost
+    es = ExtremumSeeker(plan.gains, plan.es)
+    scale = np.array([0.5 * (b.upper - b.lower) for b in plan.gains])
+    history: list[Iteration] = []
+    best_g, best_j = np.zeros(len(names)), j_ol
+    if progress:
+        progress(episode.name, 0, plan.max_iterations, 1.0)
+    is_converged = False
+    for k in range(1, plan.max_iterations + 1):
+        g = es.gains()
+        j = score(g)
+        jn = min(j / j_ol, 1e3)             # a diverging episode must not wreck the filter's state
+        es.update(jn)
+        history.append(Iteration(k, g, jn, es.estimate()))
+        if j < best_j:
+            best_g, best_j = g.copy(), j
+        if progress:
+            progress(episode.name, k, plan.max_iterations, jn)
+        if k >= plan.min_iterations and converged(history, plan.window, plan.tolerance, scale):
+            is_converged = True
+            break
+    est = es.estimate()
+    j_est = score(est)
+    gains, j = (est, j_est) if j_est <= best_j else (best_g, best_j)
+    note = ""
+    if flat(history):
+        is_converged, note = False, f"cost flat within {100 * FLAT:g} % over every iteration: no gradient seen"
+    return PointResult(episode, names, gains, j, j_ol, len(history), is_converged, history, note=note)
+
+
+def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Progress | None = None,
+              on_result: Callable[[PointResult], None] | None = None,
+              episodes: list[Episode] | None = None) -> list[PointResult]:
+    """Tune every point of the plan (or ``episodes``); results in the plan's order.
+
+    With an executor, points run in parallel; ``progress`` must then be picklable (a
+    :class:`QueueProgress` on a ``multiprocessing.Manager`` queue is), or None. ``on_result`` is called in this process
+    as each point finishes, so a caller can save finished points before an interrupt."""
+    eps = episodes if episodes is not None else plan.episodes
+    if executor is None:
+        out = []
+        for ep in eps:
+            r = tune_point(plan, ep, progress)
+            if on_result:
+                on_result(r)
+            out.append(r)
+        return out
+    futures: list[Future] = [executor.submit(tune_point, plan, ep, progress) for ep in eps]
+    try:
+        for f in as_completed(futures):
+            if on_result:
+                on_result(f.result())
+    except BaseException:            # Ctrl-C: the finished points were handed out, drop the rest
+        for f in futures:
+            f.cancel()
+        raise
+    return [f.result() for f in futures]
+
+
+@dataclass
+class Evaluation:
+    episode: Episode
+    open_loop_cost: float
+    cost: float
+    final_angle_diff_deg: float      # tuned minus open loop, at the end of the episode
+
+    @property
+    def reduction_pct(self) -> float:
+        return 100.0 * (1.0 - self.cost / self.open_loop_cost)
+
+
+def evaluate_schedule(plan: TuningPlan, schedule, episodes: list[Episode] | None = None) -> list[Evaluation]:
+    """Each episode with the schedule as the controller uses it (table lookup at the episode's load
+    and the boom's angle as it moves) against open loop, scored by the plan's cost."""
+    machine = load_machine(resolve_config(plan.machine))
+    out = []
+    for ep in episodes if episodes is not None else plan.episodes:
+        score = EpisodeScorer(plan, machine, ep)
+        run = run_closed_loop(machine, ep.profile, schedule, ep.load, noise=plan.noise, supervisor=plan.supervisor,
+                              delay_samples=plan.delay_samples)
+        k = machine.section_names.index(ep.section)
+        fd = math.degrees(run.angles[-1, k] - score.open_loop_run.angles[-1, k])
+        out.append(Evaluation(ep, score.open_loop_cost, score.score(run), fd))
+    return out

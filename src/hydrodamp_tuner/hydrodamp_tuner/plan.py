@@ -1,0 +1,213 @@
+"""The tuning plan: which gain schedule to tune, over which points, with which episodes (YAML).
+
+The plan's grid is the schedule's: every ``load_kg`` times every ``angle_deg`` of ``axes``, for the
+raise and the lower table, is one scheduling point, tuned on its own episode (seed 4.5: "one tuning
+per scheduling point"). ``episodes`` gives, per direction and starting angle, the lever input; the
+load comes from the grid. The controller schedules over the angle at which the lever left zero
+(``controller``), so an episode that starts at its grid angle runs the gains the schedule will use.
+See ``config/tuning_crane.yaml`` for a documented example.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from hydrodamp_controller.gain_schedule import FEEDBACKS, GAIN_NAMES
+from hydrodamp_controller.supervisor import SupervisorConfig
+from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, read_yaml, resolve_config
+from hydrodamp_plant.operator_profile import _profile, load_profiles
+
+from .costs import COST_KINDS, CostSpec
+from .episode import DIRECTIONS, TARGETS, Episode, with_start
+from .extremum_seeking import ESConfig, GainBounds
+
+PLAN_AXES = ("load_kg", "angle_deg")
+
+
+@dataclass
+class TuningPlan:
+    machine: str                          # machine description (config name or path)
+    section: str                          # the tuned section; the others keep zero gains
+    feedback: str
+    hp_cutoff_hz: float
+    supervisor: SupervisorConfig
+    gains: list[GainBounds]               # the tuned gains (P, D and I when enabled)
+    es: ESConfig
+    axes: dict[str, list[float]]          # load_kg, and angle_deg if the schedule is over position
+    episodes: list[Episode]               # one per scheduling point
+    max_iterations: int = 150
+    min_iterations: int = 30
+    tolerance: float = 0.01               # converged: theta^ moved less than this (normalised) ...
+    window: int = 20                      # ... over this many iterations
+    delay_samples: int = 0                # sample-to-command latency of the graph the gains are for
+    noise: bool = True
+    source: str = ""
+    extra: dict = field(default_factory=dict)
+
+
+def _num(d: dict, key: str, default, lo: float, hi: float, where: str, source: str) -> float:
+    v = d.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (lo <= v <= hi) or not math.isfinite(v):
+        raise ConfigError(f"{where}{key}", v, f"must be a number in [{lo:g}, {hi:g}]", source)
+    return float(v)
+
+
+def _cost(d, where: str, source: str) -> CostSpec:
+    if not isinstance(d, dict):
+        raise ConfigError(where, d, "must be a mapping with kind, target, ...", source)
+    allowed = {"kind", "target", "t1_s", "t2_s", "f1_hz", "f2_hz", "highpass_hz", "end_tol_deg", "tolerance", "terms"}
+    for k in d:
+        if k not in allowed:
+            raise ConfigError(f"{where}.{k}", d[k], f"unknown key; allowed: {', '.join(sorted(allowed))}", source)
+    kind = d.get("kind", "j_psi")
+    if kind not in COST_KINDS:
+        raise ConfigError(f"{where}.kind", kind, f"must be one of {', '.join(COST_KINDS)}", source)
+    target = d.get("target", "psi")
+    if kind != "weighted" and target not in TARGETS:
+        raise ConfigError(f"{where}.target", target, f"must be one of {', '.join(TARGETS)}", source)
+    terms = []
+    if kind == "weighted":
+        raw = d.get("terms")
+        if not isinstance(raw, list) or not raw:
+            raise ConfigError(f"{where}.terms", raw, "must be a list of [weight, {kind: ..., target: ...}]", source)
+        for i, term in enumerate(raw):
+            if not (isinstance(term, list) and len(term) == 2 and isinstance(term[0], (int, float))):
+                raise ConfigError(f"{where}.terms[{i}]", term, "must be [weight, {cost}]", source)
+            terms.append((float(term[0]), _cost(term[1], f"{where}.terms[{i}]", source)))
+    opt = {k: d.get(k) for k in ("t1_s", "t2_s", "highpass_hz")}
+    for k, v in opt.items():
+        if v is not None and (not isinstance(v, (int, float)) or v < 0):
+            raise ConfigError(f"{where}.{k}", v, "must be a non-negative number", source)
+    tol = d.get("tolerance", 0.0)
+    if not isinstance(tol, (int, float)) or not 0.0 <= tol < 1.0:
+        raise ConfigError(f"{where}.tolerance", tol, "must be a fraction in [0, 1)", source)
+    return CostSpec(kind, target, opt["t1_s"], opt["t2_s"], float(d.get("f1_hz", 0.0)), float(d.get("f2_hz", 8.0)),
+                    opt["highpass_hz"], float(d.get("end_tol_deg", 0.1)), float(tol), terms)
+
+
+def load_plan(path: str | Path) -> TuningPlan:
+    """Read and check a plan; ConfigError names the key, the value and the reason."""
+    path = Path(resolve_config(path) if not Path(path).exists() else path)
+    src = str(path)
+    d = read_yaml(path)
+    if not isinstance(d, dict):
+        raise ConfigError("file", type(d).__name__, "top level must be a mapping", src)
+    allowed = {"machine", "section", "feedback", "hp_cutoff_hz", "supervisor", "gains", "extremum_seeking",
+               "iterations", "cost", "axes", "episodes", "delay_samples", "sensor_noise", "description"}
+    for k in d:
+        if k not in allowed:
+            raise ConfigError(k, d[k], f"unknown key; allowed: {', '.join(sorted(allowed))}", src)
+    machine_name = d.get("machine", "crane")
+    machine = load_machine(resolve_config(machine_name))
+    section = d.get("section")
+    if section not in machine.section_names:
+        raise ConfigError("section", section, f"must be a section of {machine.name}: {', '.join(machine.section_names)}", src)
+    feedback = d.get("feedback", "pressure")
+    if feedback not in FEEDBACKS:
+        raise ConfigError("feedback", feedback, f"must be one of {', '.join(FEEDBACKS)}", src)
+    hp = _num(d, "hp_cutoff_hz", 1.0, 0.01, 50.0, "", src)
+
+    sup_d = d.get("supervisor") or {}
+    if not isinstance(sup_d, dict):
+        raise ConfigError("supervisor", sup_d, "must be a mapping", src)
+    sup = SupervisorConfig(authority=_num(sup_d, "authority", 0.3, 0.0, 1.0, "supervisor.", src),
+                           slew_rate=_num(sup_d, "slew_rate", 20.0, 0.0, 1e6, "supervisor.", src),
+                           recovery_hold_s=0.0, recovery_ramp_s=0.0)
+
+    gains_d = d.get("gains")
+    if not isinstance(gains_d, dict) or not gains_d:
+        raise ConfigError("gains", gains_d, "must map P, I, D to their bounds {lower, upper[, start]}", src)
+    bounds = []
+    for g in GAIN_NAMES:                         # in P, I, D order whatever the file's order
+        if g not in gains_d:
+            continue
+        b = gains_d[g]
+        if not isinstance(b, dict):
+            raise ConfigError(f"gains.{g}", b, "must be {lower: ..., upper: ...}", src)
+        lo, hi = _num(b, "lower", None, -1e6, 1e6, f"gains.{g}.", src), _num(b, "upper", None, -1e6, 1e6, f"gains.{g}.", src)
+        if not lo < hi:
+            raise ConfigError(f"gains.{g}", b, "lower must be below upper", src)
+        # the seed starts from zero gains, the machine without control; zero outside the bounds: the nearest
+        start = _num(b, "start", min(max(0.0, lo), hi), lo, hi, f"gains.{g}.", src)
+        bounds.append(GainBounds(g, lo, hi, start))
+    bad = [g for g in gains_d if g not in GAIN_NAMES]
+    if bad:
+        raise ConfigError(f"gains.{bad[0]}", gains_d[bad[0]], "unknown gain (P, I, D)", src)
+
+    es_d = d.get("extremum_seeking") or {}
+    try:
+        es = ESConfig(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in es_d.items()})
+    except TypeError as e:
+        raise ConfigError("extremum_seeking", es_d, f"unknown setting ({e})", src) from None
+    except ValueError as e:
+        raise ConfigError("extremum_seeking", es_d, str(e), src) from None
+    it = d.get("iterations") or {}
+    cost = _cost(d.get("cost", {}), "cost", src)
+
+    axes_d = d.get("axes")
+    if not isinstance(axes_d, dict) or "load_kg" not in axes_d:
+        raise ConfigError("axes", axes_d, "must give load_kg (and optionally angle_deg) grid values", src)
+    axes = {}
+    for a, v in axes_d.items():
+        if a not in PLAN_AXES:
+            raise ConfigError(f"axes.{a}", v, f"unknown axis; the tuner schedules over {', '.join(PLAN_AXES)}", src)
+        if not isinstance(v, list) or not v or any(not isinstance(x, (int, float)) for x in v) or sorted(set(v)) != v:
+            raise ConfigError(f"axes.{a}", v, "must be a list of strictly increasing numbers", src)
+        axes[a] = [float(x) for x in v]
+
+    profiles = load_profiles(config_dir() / "cycles.yaml")
+    eps_d = d.get("episodes")
+    if not isinstance(eps_d, dict) or not eps_d:
+        raise ConfigError("episodes", eps_d, "must map episode names to {direction, angle_deg, profile}", src)
+    templates: dict[tuple[str, float | None], tuple[str, object, CostSpec]] = {}
+    for name, e in eps_d.items():
+        w = f"episodes.{name}"
+        if not isinstance(e, dict):
+            raise ConfigError(w, e, "must be a mapping", src)
+        direction = e.get("direction")
+        if direction not in DIRECTIONS:
+            raise ConfigError(f"{w}.direction", direction, "must be raise or lower", src)
+        prof = e.get("profile")
+        if isinstance(prof, str):
+            if prof not in profiles:
+                raise ConfigError(f"{w}.profile", prof, f"not a profile of config/cycles.yaml ({', '.join(sorted(profiles))})", src)
+            profile = profiles[prof]
+        elif isinstance(prof, dict):
+            profile = _profile(name, prof, src)
+        else:
+            raise ConfigError(f"{w}.profile", prof, "must name a profile of config/cycles.yaml or give one inline", src)
+        try:
+            profile.check_against(machine)
+        except ConfigError as err:
+            raise ConfigError(f"{w}.{err.key}", err.value, err.reason, src) from None
+        if "angle_deg" in axes:
+            ang = e.get("angle_deg")
+            if ang not in axes["angle_deg"]:
+                raise ConfigError(f"{w}.angle_deg", ang, f"must be one of axes.angle_deg {axes['angle_deg']}", src)
+        else:
+            ang = None
+        ep_cost = _cost(e["cost"], f"{w}.cost", src) if "cost" in e else cost
+        if (direction, ang) in templates:
+            raise ConfigError(w, name, f"a second episode for {direction} at angle {ang}", src)
+        templates[(direction, ang)] = (name, profile, ep_cost)
+    angles = axes.get("angle_deg", [None])
+    episodes = []
+    for direction in DIRECTIONS:
+        for ang in angles:
+            if (direction, ang) not in templates:
+                raise ConfigError("episodes", sorted(eps_d), f"no episode for {direction} at angle_deg {ang}", src)
+            name, profile, ep_cost = templates[(direction, ang)]
+            for load in axes["load_kg"]:
+                a = ang if ang is not None else math.degrees(profile.initial_angles.get(section, math.nan))
+                episodes.append(Episode(f"{name}_{load:g}kg", section, direction, load, a,
+                                        with_start(profile, section, a, load), ep_cost))
+    return TuningPlan(
+        machine=str(machine_name), section=section, feedback=feedback, hp_cutoff_hz=hp, supervisor=sup,
+        gains=bounds, es=es, axes=axes, episodes=episodes,
+        max_iterations=int(_num(it, "max", 150, 2, 100000, "iterations.", src)),
+        min_iterations=int(_num(it, "min", 30, 1, 100000, "iterations.", src)),
+        tolerance=_num(it, "tolerance", 0.01, 0.0, 1.0, "iterations.", src),
+        window=int(_num(it, "window", 20, 2, 10000, "iterations.", src)),
+        delay_samples=int(_num(d, "delay_samples", 0, 0, 1000, "", src)),
+        noise=bool(d.get("sensor_noise", True)), source=src)

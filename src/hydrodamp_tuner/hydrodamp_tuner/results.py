@@ -1,0 +1,160 @@
+"""What a tuning run leaves behind: the gain-schedule YAML, a CSV per point, PNGs like seed Fig. 30 / 53.
+
+The schedule has the plan's axes (load_kg, angle_deg) for the tuned section, raise and lower tables,
+zero gains for the other sections, and a ``tuning`` record the controller ignores: per point its
+gains, final cost, open-loop cost, iterations, whether it converged (or why it failed, or that it was
+not tuned because the run was interrupted).
+"""
+from __future__ import annotations
+
+import csv
+import itertools
+from pathlib import Path
+
+import numpy as np
+
+from hydrodamp_controller.gain_schedule import AXIS_SCALE, DIRECTIONS, GAIN_NAMES, GainSchedule, GainTable
+from hydrodamp_plant.machine import config_dir
+
+from .offline import PointResult, gains_tuple
+from .plan import TuningPlan
+
+
+def point_record(r: PointResult) -> dict:
+    ep = r.episode
+    rec = {"episode": ep.name, "direction": ep.direction, "load_kg": ep.load, "angle_deg": round(ep.angle_deg, 3),
+           "gains": {n: float(v) for n, v in zip(r.gain_names, r.gains)},
+           "cost": float(r.cost), "open_loop_cost": float(r.open_loop_cost),
+           "reduction_pct": round(r.reduction_pct, 2), "iterations": r.iterations, "converged": r.converged}
+    if r.error:
+        rec["error"] = r.error
+    if r.note:
+        rec["note"] = r.note
+    return rec
+
+
+def schedule_from_results(plan: TuningPlan, sections: list[str], machine_name: str,
+                          results: list[PointResult]) -> GainSchedule:
+    """The gain schedule of the plan's grid; a point without a result keeps zero gains (``tuned: false``)."""
+    axes = [a for a in ("load_kg", "angle_deg") if a in plan.axes]
+    grids = [np.array(plan.axes[a]) * AXIS_SCALE[a] for a in axes]
+    shape = tuple(len(plan.axes[a]) for a in axes)
+    by_key = {(r.episode.direction, r.episode.load, round(r.episode.angle_deg, 6)): r for r in results}
+    # the tuned section over the plan's grid; the others without axes, zero gains
+    tables = {s: {d: (GainTable(tuple(axes), grids, np.zeros(shape + (3,))) if s == plan.section
+                      else GainTable((), [], np.zeros(3))) for d in DIRECTIONS} for s in sections}
+    records = []
+    for d in DIRECTIONS:
+        values = tables[plan.section][d].values
+        for idx in itertools.product(*(range(n) for n in shape)):
+            coord = {a: plan.axes[a][i] for a, i in zip(axes, idx)}
+            ep = next(e for e in plan.episodes if e.direction == d and e.load == coord["load_kg"]
+                      and ("angle_deg" not in coord or abs(e.angle_deg - coord["angle_deg"]) < 1e-9))
+            r = by_key.get((d, ep.load, round(ep.angle_deg, 6)))
+            if r is None or r.error:
+                records.append({"episode": ep.name, "direction": d, "load_kg": ep.load,
+                                "angle_deg": round(ep.angle_deg, 3), "tuned": False,
+                                **({"error": r.error} if r is not None else {})})
+                continue
+            values[idx] = gains_tuple(r.gain_names, r.gains)
+            records.append({**point_record(r), "tuned": True})
+    for s in sections:                            # GainTable caches its flat table at construction
+        for d in DIRECTIONS:
+            t = tables[s][d]
+            tables[s][d] = GainTable(t.axes, t.grids, t.values)
+    tuning = {"plan": _short(plan.source), "section": plan.section,
+              "cost": {"kind": plan.episodes[0].cost.kind, "targets": sorted(plan.episodes[0].cost.targets())},
+              "tuned_gains": [b.name for b in plan.gains], "delay_samples": plan.delay_samples,
+              "authority": plan.supervisor.authority, "points": records}
+    return GainSchedule(plan.feedback, plan.hp_cutoff_hz, tables, machine_name, tuning=tuning)
+
+
+def _short(path: str) -> str:
+    """A plan in config/ by its name (the record must not depend on where the repository lives)."""
+    p = Path(path)
+    return p.name if p.parent.resolve() == config_dir().resolve() else str(p)
+
+
+def write_schedule(path: Path, schedule: GainSchedule, header: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(header + schedule.to_yaml())
+    tmp.replace(path)                       # a Ctrl-C mid-write never leaves half a schedule
+
+
+def write_history(path: Path, r: PointResult) -> None:
+    """Iteration history: k, theta(k) per gain, J(k)/J_ol, theta^(k) per gain."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["k", *r.gain_names, "cost_normalised", *(f"{n}_estimate" for n in r.gain_names)])
+        w.writerow([0, *([0.0] * len(r.gain_names)), 1.0, *([0.0] * len(r.gain_names))])
+        for it in r.history:
+            w.writerow([it.k, *(f"{g:.6g}" for g in it.gains), f"{it.cost:.6g}", *(f"{g:.6g}" for g in it.estimate)])
+
+
+def plot_history(path: Path, r: PointResult) -> None:
+    """Seed Fig. 30: the gains and the cost against the iteration."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    n = len(r.gain_names)
+    fig, axes = plt.subplots(n + 1, 1, figsize=(8, 2.2 * (n + 1)), sharex=True)
+    k = np.array([0] + [it.k for it in r.history])
+    for i, name in enumerate(r.gain_names):
+        g = np.array([0.0] + [it.gains[i] for it in r.history])
+        e = np.array([0.0] + [it.estimate[i] for it in r.history])
+        axes[i].plot(k, g, lw=0.8, label=f"{name}* run (with dither)")
+        axes[i].plot(k, e, lw=1.5, label=f"{name}* estimate")
+        axes[i].set_ylabel(f"{name}*")
+        axes[i].legend(loc="best", fontsize=8)
+        axes[i].grid(alpha=0.3)
+    axes[-1].plot(k, [1.0] + [it.cost for it in r.history], color="k", lw=1)
+    axes[-1].set_ylabel("J / J open loop")
+    axes[-1].set_xlabel("iteration k")
+    axes[-1].grid(alpha=0.3)
+    ep = r.episode
+    fig.suptitle(f"{ep.name}: {ep.direction}, M_L {ep.load:g} kg, {ep.angle_deg:g} deg; "
+                 f"J {r.reduction_pct:.0f} % below open loop" + ("" if r.converged else " (not converged)"))
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def plot_response(path: Path, r: PointResult, t: np.ndarray, open_loop: dict, tuned: dict, target: str) -> None:
+    """Seed Fig. 53: the target output and the raise pressure, open loop against the tuned gains."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    keys = [target] + [k for k in ("psi", "p_raise") if k != target]
+    fig, axes = plt.subplots(len(keys), 1, figsize=(9, 2.6 * len(keys)), sharex=True)
+    units = {"psi": "deg", "accelerometer": "m/s^2", "p_raise": "bar", "p_lower": "bar"}
+    for ax, key in zip(axes, keys):
+        ax.plot(t, open_loop[key], color="0.5", label="open loop (undamped)")
+        ax.plot(t, tuned[key], label="tuned " + ", ".join(f"{n}*={g:.3g}" for n, g in zip(r.gain_names, r.gains)))
+        ax.set_ylabel(f"{key}, {units.get(key, '')}")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="best", fontsize=8)
+    axes[-1].set_xlabel("time, s")
+    fig.suptitle(f"{r.episode.name}: J {r.cost:.4g} vs open loop {r.open_loop_cost:.4g} ({r.reduction_pct:.0f} % lower)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def table(results: list[PointResult]) -> str:
+    head = ("| point | dir | M_L kg | angle deg | " + " | ".join(f"{n}*" for n in GAIN_NAMES if any(n in r.gain_names for r in results))
+            + " | J open loop | J tuned | reduction % | iterations | converged |")
+    names = [n for n in GAIN_NAMES if any(n in r.gain_names for r in results)]
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in results:
+        ep = r.episode
+        if r.error:
+            lines.append(f"| {ep.name} | {ep.direction} | {ep.load:g} | {ep.angle_deg:g} | " + " | ".join("-" for _ in names)
+                         + f" | failed: {r.error} | | | | |")
+            continue
+        lines.append(f"| {ep.name} | {ep.direction} | {ep.load:g} | {ep.angle_deg:g} | "
+                     + " | ".join(f"{r.gain(n):.4g}" for n in names)
+                     + f" | {r.open_loop_cost:.4g} | {r.cost:.4g} | {r.reduction_pct:.1f} | {r.iterations} | "
+                     + ("yes" if r.converged else "no") + " |")
+    return "\n".join(lines)

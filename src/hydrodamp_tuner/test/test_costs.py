@@ -1,0 +1,71 @@
+"""Cost functions on synthetic signals with known values."""
+import numpy as np
+import pytest
+
+from hydrodamp_tuner.costs import Cost, CostSpec, fft_band, integral_abs
+
+T = np.arange(0.0, 10.0, 0.002)
+
+
+def test_integral_abs_of_a_sine_is_2a_over_pi_per_second():
+    y = 3.0 * np.sin(2 * np.pi * 2.0 * T)
+    assert integral_abs(T, y, 0.0, 9.0) == pytest.approx(2 * 3.0 / np.pi * 9.0, rel=1e-3)
+
+
+def test_highpass_removes_a_slow_share_of_g():
+    slow = 9.81 * np.cos(0.2 * T)                 # the boom turning: not vibration
+    vib = 0.5 * np.sin(2 * np.pi * 3.0 * T)
+    j = integral_abs(T, slow + vib, 1.0, 9.0, highpass_hz=0.5)
+    assert j == pytest.approx(2 * 0.5 / np.pi * 8.0, rel=0.03)
+
+
+def test_fft_band_counts_what_is_in_the_band_only():
+    inside = np.sin(2 * np.pi * 3.0 * T)
+    outside = np.sin(2 * np.pi * 12.0 * T)
+    j_in = fft_band(T, inside, 0.0, T[-1], 0.0, 8.0)
+    assert fft_band(T, outside, 0.0, T[-1], 0.0, 8.0) < 0.01 * j_in
+    assert fft_band(T, 2 * inside, 0.0, T[-1], 0.0, 8.0) == pytest.approx(2 * j_in, rel=1e-6)
+    # a sine on a bin: amplitude A spread by the trapezoid over one bin width each side
+    assert j_in == pytest.approx(1.0 / T[-1], rel=0.05)
+
+
+def test_j_psi_is_zero_for_the_reference_itself_and_grows_with_the_oscillation():
+    psi1 = 57 + 15 * T + 1.0 * np.exp(-T) * np.sin(2 * np.pi * 3 * T)
+    cost = Cost(CostSpec("j_psi"), T, {"psi": psi1}, t_step=0.0)
+    smooth = cost.reference(T)
+    assert cost(T, {"psi": smooth}) == pytest.approx(0.0, abs=1e-9)
+    j1 = cost(T, {"psi": psi1})
+    half = smooth + 0.5 * (psi1 - smooth)
+    assert cost(T, {"psi": half}) == pytest.approx(0.5 * j1, rel=1e-6)
+
+
+def test_weighted_cost_normalises_each_term_by_iteration_one():
+    a = np.sin(2 * np.pi * 2 * T)
+    p = 100 + 50 * np.sin(2 * np.pi * 2 * T)
+    spec = CostSpec("weighted", terms=[(0.7, CostSpec("integral_abs", "accelerometer")),
+                                       (0.3, CostSpec("integral_abs", "p_raise", highpass_hz=0.5))])
+    cost = Cost(spec, T, {"accelerometer": a, "p_raise": p})
+    assert cost(T, {"accelerometer": a, "p_raise": p}) == pytest.approx(1.0)
+    assert cost(T, {"accelerometer": 0.5 * a, "p_raise": p}) == pytest.approx(0.7 * 0.5 + 0.3, rel=1e-3)
+
+
+def test_bad_specs_say_why():
+    with pytest.raises(ValueError, match="must be one of"):
+        CostSpec("rms")
+    with pytest.raises(ValueError, match="needs terms"):
+        CostSpec("weighted")
+    with pytest.raises(ValueError, match="fewer than 10 samples"):
+        integral_abs(T, T, 20.0, 30.0)
+
+
+def test_travel_loss_is_the_fraction_of_the_motion_lost():
+    psi1 = 100 + 15 * np.clip(T - 1.0, 0.0, None)          # 15 deg/s from t = 1 s
+    cost = Cost(CostSpec("travel_loss", "psi", t1=1.0, t2=3.0), T, {"psi": psi1})
+    assert cost(T, {"psi": psi1}) == 0.0
+    slower = 100 + 12 * np.clip(T - 1.0, 0.0, None)
+    assert cost(T, {"psi": slower}) == pytest.approx(0.2, rel=1e-3)
+    tolerant = Cost(CostSpec("travel_loss", "psi", t1=1.0, t2=3.0, tolerance=0.05), T, {"psi": psi1})
+    assert tolerant(T, {"psi": slower}) == pytest.approx(0.15, rel=1e-3)
+    assert tolerant(T, {"psi": 100 + 14.5 * np.clip(T - 1.0, 0.0, None)}) == 0.0      # 3 % slower: free
+    with pytest.raises(ValueError, match="does not move"):
+        Cost(CostSpec("travel_loss", "psi"), T, {"psi": np.full_like(T, 100.0)})

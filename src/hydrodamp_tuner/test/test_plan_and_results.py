@@ -1,0 +1,94 @@
+"""Tuning plans are checked with clear errors; results become a schedule the controller loads."""
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from hydrodamp_controller.gain_schedule import load_schedule
+from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, resolve_config
+from hydrodamp_tuner.offline import PointResult
+from hydrodamp_tuner.plan import load_plan
+from hydrodamp_tuner.results import schedule_from_results, write_history, write_schedule
+
+PLAN = config_dir() / "tuning_crane.yaml"
+
+
+def write_plan(tmp_path, **changes):
+    d = yaml.safe_load(PLAN.read_text())
+    for k, v in changes.items():
+        if v is None:
+            d.pop(k)
+        else:
+            d[k] = v
+    p = tmp_path / "plan.yaml"
+    p.write_text(yaml.safe_dump(d))
+    return p
+
+
+def test_shipped_plan_covers_every_grid_point():
+    plan = load_plan(PLAN)
+    keys = {(e.direction, e.load, e.angle_deg) for e in plan.episodes}
+    assert len(keys) == len(plan.episodes) == 2 * len(plan.axes["load_kg"]) * len(plan.axes["angle_deg"])
+    for e in plan.episodes:
+        assert math.degrees(e.profile.initial_angles[e.section]) == pytest.approx(e.angle_deg)
+        assert e.profile.load == e.load
+        assert e.t_step == 0.3
+    assert [b.name for b in plan.gains] == ["P", "D"] and all(b.start == 0.0 for b in plan.gains)
+
+
+@pytest.mark.parametrize("change, key, reason", [
+    ({"section": "stick"}, "section", "must be a section"),
+    ({"gains": {"P": {"lower": 1.0, "upper": -1.0}}}, "gains.P", "lower must be below upper"),
+    ({"gains": {"K": {"lower": 0, "upper": 1}}}, "gains.K", "unknown gain"),
+    ({"cost": {"kind": "rms"}}, "cost.kind", "must be one of"),
+    ({"cost": {"kind": "integral_abs", "target": "strain"}}, "cost.target", "must be one of"),
+    ({"axes": {"load_kg": [500, 0]}}, "axes.load_kg", "strictly increasing"),
+    ({"axes": {"load_kg": [0], "boom_deg": [1]}}, "axes.boom_deg", "unknown axis"),
+    ({"extremum_seeking": {"phi": 2.0}}, "extremum_seeking", "unit circle"),
+    ({"extremum_seeking": {"speed": 2.0}}, "extremum_seeking", "unknown setting"),
+    ({"iterations": {"max": 0}}, "iterations.max", "must be a number"),
+    ({"colour": "red"}, "colour", "unknown key"),
+])
+def test_bad_plans_are_refused_with_key_and_reason(tmp_path, change, key, reason):
+    with pytest.raises(ConfigError) as e:
+        load_plan(write_plan(tmp_path, **change))
+    assert e.value.key == key and reason in e.value.reason and "plan.yaml" in str(e.value)
+
+
+def test_a_missing_episode_is_named(tmp_path):
+    d = yaml.safe_load(PLAN.read_text())
+    del d["episodes"]["lower_130"]
+    p = tmp_path / "plan.yaml"
+    p.write_text(yaml.safe_dump(d))
+    with pytest.raises(ConfigError, match="no episode for lower at angle_deg 130"):
+        load_plan(p)
+
+
+def test_results_round_trip_through_the_controllers_loader(tmp_path):
+    plan = load_plan(PLAN)
+    machine = load_machine(resolve_config(plan.machine))
+    results = []
+    for i, ep in enumerate(plan.episodes[:-1]):      # the last point "interrupted": not tuned
+        results.append(PointResult(ep, ["P", "D"], np.array([-0.01 * (i + 1), 1e-4 * i]), 0.5 + i, 1.0 + i, 40 + i, i % 2 == 0))
+    sched = schedule_from_results(plan, machine.section_names, machine.name, results)
+    path = tmp_path / "schedule.yaml"
+    write_schedule(path, sched, "# test\n")
+    loaded = load_schedule(path, machine.section_names)
+    for r in results:
+        ep = r.episode
+        point = np.array([ep.load, 0.0, 0.0, 1.0, math.radians(ep.angle_deg)])
+        gains, inside = loaded.tables[ep.section][ep.direction].lookup(point)
+        assert inside
+        assert gains == pytest.approx([r.gains[0], 0.0, r.gains[1]])
+    gains, _ = loaded.tables["main_boom"]["raise"].lookup(np.array([500.0, 0, 0, 1, 1.5]))
+    assert np.all(gains == 0.0)
+    recs = loaded.tuning["points"]
+    assert len(recs) == len(plan.episodes)
+    missing = [r for r in recs if not r["tuned"]]
+    assert [m["episode"] for m in missing] == [plan.episodes[-1].name]
+    first = next(r for r in recs if r["episode"] == results[0].episode.name)
+    assert first["cost"] == 0.5 and first["open_loop_cost"] == 1.0 and first["reduction_pct"] == 50.0
+    assert first["iterations"] == 40 and first["converged"] is True
+    write_history(tmp_path / "h.csv", results[0])
+    assert (tmp_path / "h.csv").read_text().splitlines()[0] == "k,P,D,cost_normalised,P_estimate,D_estimate"
