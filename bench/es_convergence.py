@@ -8,7 +8,7 @@ Then both methods again with measurement noise on the cost (``--noise``, a fract
 cost, as a real machine's episodes never repeat exactly): scipy's Nelder-Mead (bounded, same budget
 of episodes) and the extremum seeker; each one's end point is scored without noise.
 
-    python bench/es_convergence.py [--grid 25 13] [--jobs 2] [--noise 0.03]
+    python bench/es_convergence.py [--grid 41 21] [--jobs 2] [--noise 0.03]
 
 Prints ``name: value`` lines; the last is ``iterations_to_5pct``: the first iteration whose episode
 cost was within 5 % of the grid's best.
@@ -79,7 +79,7 @@ def nelder_mead_noisy(plan, ep, noise: float, seed: int, budget: int) -> tuple[n
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--plan", default="tuning_crane")
-    ap.add_argument("--grid", type=int, nargs=2, default=[25, 13], metavar=("NP", "ND"))
+    ap.add_argument("--grid", type=int, nargs=2, default=[41, 21], metavar=("NP", "ND"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--noise", type=float, default=0.03)
     ap.add_argument("--seed", type=int, default=1)

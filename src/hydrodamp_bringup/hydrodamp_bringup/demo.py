@@ -40,10 +40,12 @@ def episode_specs(machine: str, profile: str, mode: str, bag: Path, initial_deg:
         NodeSpec("controller", "hydrodamp_controller.controller_node",
                  {"machine": machine, "mode": mode, "input_timeout_s": 0.3}),
         NodeSpec("recorder", "hydrodamp_bringup.recorder_node", {"output": str(bag)}),
-        # starts once the controller and the recorder listen to the lever and the simulator runs
+        # starts once the controller and the recorder listen to the lever and the estimator's output
+        # flows (so the simulator runs too): the controller needs its load and angle before the
+        # step, or the episode starts in fallback (seen: the estimator took 5 s to come up)
         NodeSpec("operator", "hydrodamp_plant.operator_node",
                  {"machine": machine, "profile": profile, "min_subscribers": 2, "start_delay_s": 3.0,
-                  "wait_for_topic": "/hydrodamp/sim/joint_states"}),
+                  "wait_for_topic": "/hydrodamp/estimator/joint_states"}),
     ]
 
 
