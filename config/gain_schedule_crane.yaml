@@ -12,33 +12,52 @@ sections:
   outer_boom:
     axes:
       load_kg: [0.0, 500.0, 1000.0]
+      current: [0.8, 1.0]
       angle_deg: [100.0, 130.0]
     raise:
       P:
-      - [-0.06363890854867253, -0.020872397581751967]
-      - [-0.026106561692534898, -0.011202732324244298]
-      - [-0.03477968834560362, -0.009312811849830219]
+      - - [0.0, -0.0078990026281561]
+        - [-0.06363890854867253, -0.020872397581751967]
+      - - [0.0, 0.0]
+        - [-0.026106561692534898, -0.011202732324244298]
+      - - [0.0, 0.0]
+        - [-0.03477968834560362, -0.009312811849830219]
       I:
-      - [0.0, 0.0]
-      - [0.0, 0.0]
-      - [0.0, 0.0]
+      - - [0.0, 0.0]
+        - [0.0, 0.0]
+      - - [0.0, 0.0]
+        - [0.0, 0.0]
+      - - [0.0, 0.0]
+        - [0.0, 0.0]
       D:
-      - [-0.0016075477209309894, 0.0015567499190290639]
-      - [-0.0035136366393257014, 0.0016866280307230393]
-      - [-0.003337611532250942, -0.0003394829565680675]
+      - - [0.0, -0.0006047284243932893]
+        - [-0.0016075477209309894, 0.0015567499190290639]
+      - - [0.0, 0.0]
+        - [-0.0035136366393257014, 0.0016866280307230393]
+      - - [0.0, 0.0]
+        - [-0.003337611532250942, -0.0003394829565680675]
     lower:
       P:
-      - [-0.07073608081240577, -0.08727669015669653]
-      - [-0.07936692242347963, -0.10564699533480366]
-      - [-0.10747823236163237, -0.1469003393606599]
+      - - [-0.009111032744719406, 0.0]
+        - [-0.07073608081240577, -0.08727669015669653]
+      - - [-0.012366005596384134, 0.0]
+        - [-0.07936692242347963, -0.10564699533480366]
+      - - [-0.013481870127883233, 0.0]
+        - [-0.10747823236163237, -0.1469003393606599]
       I:
-      - [0.0, 0.0]
-      - [0.0, 0.0]
-      - [0.0, 0.0]
+      - - [0.0, 0.0]
+        - [0.0, 0.0]
+      - - [0.0, 0.0]
+        - [0.0, 0.0]
+      - - [0.0, 0.0]
+        - [0.0, 0.0]
       D:
-      - [-0.003561027336864713, -0.0014474376585265185]
-      - [-0.0034989621086141238, 0.0016363133431199987]
-      - [0.0027615711396718947, 0.0023427767854136204]
+      - - [-0.0009129800304947197, 0.0]
+        - [-0.003561027336864713, -0.0014474376585265185]
+      - - [-0.00027814568708108776, 0.0]
+        - [-0.0034989621086141238, 0.0016363133431199987]
+      - - [-0.0007532717366289927, 0.0]
+        - [0.0027615711396718947, 0.0023427767854136204]
 tuning:
   plan: tuning_crane.yaml
   section: outer_boom
@@ -49,9 +68,50 @@ tuning:
   delay_samples: 1
   authority: 0.3
   points:
-  - episode: raise_100_0kg
+  - episode: raise_100_80pct_0kg
     direction: raise
     load_kg: 0.0
+    current: 0.8
+    angle_deg: 100.0
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
+    open_loop_cost: 1.0
+    reduction_pct: 0.0
+    iterations: 150
+    converged: false
+    stability:
+      lever: 0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.0
+      open_loop: {f_hz: 2.711, zeta: 0.1076}
+      closed_loop: {f_hz: 2.711, zeta: 0.1076}
+    flagged: false
+    tuned: true
+  - episode: raise_130_80pct_0kg
+    direction: raise
+    load_kg: 0.0
+    current: 0.8
+    angle_deg: 130.0
+    gains: {P: -0.0078990026281561, D: -0.0006047284243932893}
+    cost: 0.9653208639810147
+    open_loop_cost: 1.0
+    reduction_pct: 3.47
+    iterations: 150
+    converged: false
+    stability:
+      lever: 0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.000116
+      open_loop: {f_hz: 3.807, zeta: 0.0402}
+      closed_loop: {f_hz: 14.38, zeta: 0.0836}
+    flagged: false
+    tuned: true
+  - episode: raise_100_100pct_0kg
+    direction: raise
+    load_kg: 0.0
+    current: 1.0
     angle_deg: 100.0
     gains: {P: -0.06363890854867253, D: -0.0016075477209309894}
     cost: 0.2706548302939834
@@ -59,10 +119,19 @@ tuning:
     reduction_pct: 72.93
     iterations: 78
     converged: true
+    stability:
+      lever: 1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.0
+      open_loop: {f_hz: 2.712, zeta: 0.1034}
+      closed_loop: {f_hz: 2.712, zeta: 0.1034}
+    flagged: false
     tuned: true
-  - episode: raise_130_0kg
+  - episode: raise_130_100pct_0kg
     direction: raise
     load_kg: 0.0
+    current: 1.0
     angle_deg: 130.0
     gains: {P: -0.020872397581751967, D: 0.0015567499190290639}
     cost: 0.3382578351428852
@@ -70,10 +139,59 @@ tuning:
     reduction_pct: 66.17
     iterations: 140
     converged: true
+    stability:
+      lever: 1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.00007
+      open_loop: {f_hz: 3.722, zeta: 0.0348}
+      closed_loop: {f_hz: 3.722, zeta: 0.0348}
+    flagged: false
     tuned: true
-  - episode: raise_100_500kg
+  - episode: raise_100_80pct_500kg
     direction: raise
     load_kg: 500.0
+    current: 0.8
+    angle_deg: 100.0
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
+    open_loop_cost: 1.0
+    reduction_pct: 0.0
+    iterations: 141
+    converged: true
+    stability:
+      lever: 0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.0
+      open_loop: {f_hz: 8.502, zeta: 0.1249}
+      closed_loop: {f_hz: 8.502, zeta: 0.1249}
+    flagged: false
+    tuned: true
+  - episode: raise_130_80pct_500kg
+    direction: raise
+    load_kg: 500.0
+    current: 0.8
+    angle_deg: 130.0
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
+    open_loop_cost: 1.0
+    reduction_pct: 0.0
+    iterations: 79
+    converged: true
+    stability:
+      lever: 0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.000311
+      open_loop: {f_hz: 1.794, zeta: 0.1242}
+      closed_loop: {f_hz: 1.794, zeta: 0.1242}
+    flagged: false
+    tuned: true
+  - episode: raise_100_100pct_500kg
+    direction: raise
+    load_kg: 500.0
+    current: 1.0
     angle_deg: 100.0
     gains: {P: -0.026106561692534898, D: -0.0035136366393257014}
     cost: 0.6389720724376987
@@ -81,10 +199,19 @@ tuning:
     reduction_pct: 36.1
     iterations: 78
     converged: true
+    stability:
+      lever: 1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.000028
+      open_loop: {f_hz: 2.79, zeta: 0.0438}
+      closed_loop: {f_hz: 2.79, zeta: 0.0438}
+    flagged: false
     tuned: true
-  - episode: raise_130_500kg
+  - episode: raise_130_100pct_500kg
     direction: raise
     load_kg: 500.0
+    current: 1.0
     angle_deg: 130.0
     gains: {P: -0.011202732324244298, D: 0.0016866280307230393}
     cost: 0.5396227358947501
@@ -92,10 +219,59 @@ tuning:
     reduction_pct: 46.04
     iterations: 74
     converged: true
+    stability:
+      lever: 1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.000343
+      open_loop: {f_hz: 1.779, zeta: 0.1187}
+      closed_loop: {f_hz: 1.779, zeta: 0.1187}
+    flagged: false
     tuned: true
-  - episode: raise_100_1000kg
+  - episode: raise_100_80pct_1000kg
     direction: raise
     load_kg: 1000.0
+    current: 0.8
+    angle_deg: 100.0
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
+    open_loop_cost: 1.0
+    reduction_pct: 0.0
+    iterations: 96
+    converged: true
+    stability:
+      lever: 0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.000047
+      open_loop: {f_hz: 1.576, zeta: 0.0996}
+      closed_loop: {f_hz: 1.576, zeta: 0.0996}
+    flagged: false
+    tuned: true
+  - episode: raise_130_80pct_1000kg
+    direction: raise
+    load_kg: 1000.0
+    current: 0.8
+    angle_deg: 130.0
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
+    open_loop_cost: 1.0
+    reduction_pct: 0.0
+    iterations: 86
+    converged: true
+    stability:
+      lever: 0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.000164
+      open_loop: {f_hz: 1.299, zeta: 0.072}
+      closed_loop: {f_hz: 1.299, zeta: 0.072}
+    flagged: false
+    tuned: true
+  - episode: raise_100_100pct_1000kg
+    direction: raise
+    load_kg: 1000.0
+    current: 1.0
     angle_deg: 100.0
     gains: {P: -0.03477968834560362, D: -0.003337611532250942}
     cost: 0.6549775619823486
@@ -103,10 +279,19 @@ tuning:
     reduction_pct: 34.5
     iterations: 76
     converged: true
+    stability:
+      lever: 1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.529741
+      open_loop: {f_hz: 1.565, zeta: 0.0947}
+      closed_loop: {f_hz: 1.565, zeta: 0.0947}
+    flagged: false
     tuned: true
-  - episode: raise_130_1000kg
+  - episode: raise_130_100pct_1000kg
     direction: raise
     load_kg: 1000.0
+    current: 1.0
     angle_deg: 130.0
     gains: {P: -0.009312811849830219, D: -0.0003394829565680675}
     cost: 0.9898096701867088
@@ -114,10 +299,59 @@ tuning:
     reduction_pct: 1.02
     iterations: 65
     converged: true
+    stability:
+      lever: 1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.00018
+      open_loop: {f_hz: 1.297, zeta: 0.0702}
+      closed_loop: {f_hz: 1.297, zeta: 0.0702}
+    flagged: false
     tuned: true
-  - episode: lower_100_0kg
+  - episode: lower_100_80pct_0kg
     direction: lower
     load_kg: 0.0
+    current: 0.8
+    angle_deg: 100.0
+    gains: {P: -0.009111032744719406, D: -0.0009129800304947197}
+    cost: 0.6491772724895359
+    open_loop_cost: 1.0
+    reduction_pct: 35.08
+    iterations: 83
+    converged: true
+    stability:
+      lever: -0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.000091
+      open_loop: {f_hz: 4.42, zeta: 0.0373}
+      closed_loop: {f_hz: 11.881, zeta: 0.132}
+    flagged: false
+    tuned: true
+  - episode: lower_130_80pct_0kg
+    direction: lower
+    load_kg: 0.0
+    current: 0.8
+    angle_deg: 130.0
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
+    open_loop_cost: 1.0
+    reduction_pct: 0.0
+    iterations: 94
+    converged: true
+    stability:
+      lever: -0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.000525
+      open_loop: {f_hz: 4.249, zeta: -0.0098}
+      closed_loop: {f_hz: 4.249, zeta: -0.0098}
+    flagged: false
+    tuned: true
+  - episode: lower_100_100pct_0kg
+    direction: lower
+    load_kg: 0.0
+    current: 1.0
     angle_deg: 100.0
     gains: {P: -0.07073608081240577, D: -0.003561027336864713}
     cost: 0.37322115692482766
@@ -125,10 +359,19 @@ tuning:
     reduction_pct: 62.68
     iterations: 121
     converged: true
+    stability:
+      lever: -1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.000136
+      open_loop: {f_hz: 9.005, zeta: 0.1932}
+      closed_loop: {f_hz: 9.005, zeta: 0.1932}
+    flagged: false
     tuned: true
-  - episode: lower_130_0kg
+  - episode: lower_130_100pct_0kg
     direction: lower
     load_kg: 0.0
+    current: 1.0
     angle_deg: 130.0
     gains: {P: -0.08727669015669653, D: -0.0014474376585265185}
     cost: 0.33785232843029217
@@ -136,10 +379,60 @@ tuning:
     reduction_pct: 66.21
     iterations: 88
     converged: true
+    stability:
+      lever: -1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.0
+      open_loop: {f_hz: 4.381, zeta: 0.0035}
+      closed_loop: {f_hz: 4.381, zeta: 0.0035}
+    flagged: false
     tuned: true
-  - episode: lower_100_500kg
+  - episode: lower_100_80pct_500kg
     direction: lower
     load_kg: 500.0
+    current: 0.8
+    angle_deg: 100.0
+    gains: {P: -0.012366005596384134, D: -0.00027814568708108776}
+    cost: 0.47764414862639054
+    open_loop_cost: 1.0
+    reduction_pct: 52.24
+    iterations: 150
+    converged: false
+    stability:
+      lever: -0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.00018
+      open_loop: {f_hz: 2.535, zeta: 0.0715}
+      closed_loop: {f_hz: 2.435, zeta: 0.213}
+    flagged: false
+    tuned: true
+  - episode: lower_130_80pct_500kg
+    direction: lower
+    load_kg: 500.0
+    current: 0.8
+    angle_deg: 130.0
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
+    open_loop_cost: 1.0
+    reduction_pct: 0.0
+    iterations: 150
+    converged: false
+    note: 'every good candidate was flagged by the stability check: zero gains written'
+    stability:
+      lever: -0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.000059
+      open_loop: {f_hz: 2.272, zeta: 0.0643}
+      closed_loop: {f_hz: 2.272, zeta: 0.0643}
+    flagged: false
+    tuned: true
+  - episode: lower_100_100pct_500kg
+    direction: lower
+    load_kg: 500.0
+    current: 1.0
     angle_deg: 100.0
     gains: {P: -0.07936692242347963, D: -0.0034989621086141238}
     cost: 0.41402138724358556
@@ -147,10 +440,19 @@ tuning:
     reduction_pct: 58.6
     iterations: 76
     converged: true
+    stability:
+      lever: -1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.000219
+      open_loop: {f_hz: 2.537, zeta: 0.0799}
+      closed_loop: {f_hz: 2.537, zeta: 0.0799}
+    flagged: false
     tuned: true
-  - episode: lower_130_500kg
+  - episode: lower_130_100pct_500kg
     direction: lower
     load_kg: 500.0
+    current: 1.0
     angle_deg: 130.0
     gains: {P: -0.10564699533480366, D: 0.0016363133431199987}
     cost: 0.18659654142041698
@@ -158,10 +460,60 @@ tuning:
     reduction_pct: 81.34
     iterations: 62
     converged: true
+    stability:
+      lever: -1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.000034
+      open_loop: {f_hz: 9.174, zeta: 0.054}
+      closed_loop: {f_hz: 9.174, zeta: 0.054}
+    flagged: false
     tuned: true
-  - episode: lower_100_1000kg
+  - episode: lower_100_80pct_1000kg
     direction: lower
     load_kg: 1000.0
+    current: 0.8
+    angle_deg: 100.0
+    gains: {P: -0.013481870127883233, D: -0.0007532717366289927}
+    cost: 0.6906511147521719
+    open_loop_cost: 1.0
+    reduction_pct: 30.93
+    iterations: 150
+    converged: false
+    stability:
+      lever: -0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.000146
+      open_loop: {f_hz: 2.093, zeta: 0.0293}
+      closed_loop: {f_hz: 1.941, zeta: 0.112}
+    flagged: false
+    tuned: true
+  - episode: lower_130_80pct_1000kg
+    direction: lower
+    load_kg: 1000.0
+    current: 0.8
+    angle_deg: 130.0
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
+    open_loop_cost: 1.0
+    reduction_pct: 0.0
+    iterations: 150
+    converged: false
+    note: 'every good candidate was flagged by the stability check: zero gains written'
+    stability:
+      lever: -0.8
+      stable: true
+      flagged: false
+      max_abs_z: 1.000005
+      open_loop: {f_hz: 4.457, zeta: 0.306}
+      closed_loop: {f_hz: 4.457, zeta: 0.306}
+    flagged: false
+    tuned: true
+  - episode: lower_100_100pct_1000kg
+    direction: lower
+    load_kg: 1000.0
+    current: 1.0
     angle_deg: 100.0
     gains: {P: -0.10747823236163237, D: 0.0027615711396718947}
     cost: 0.23776142990555518
@@ -169,10 +521,19 @@ tuning:
     reduction_pct: 76.22
     iterations: 90
     converged: true
+    stability:
+      lever: -1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.000157
+      open_loop: {f_hz: 2.107, zeta: 0.0347}
+      closed_loop: {f_hz: 2.107, zeta: 0.0347}
+    flagged: false
     tuned: true
-  - episode: lower_130_1000kg
+  - episode: lower_130_100pct_1000kg
     direction: lower
     load_kg: 1000.0
+    current: 1.0
     angle_deg: 130.0
     gains: {P: -0.1469003393606599, D: 0.0023427767854136204}
     cost: 0.16358921323192976
@@ -180,4 +541,12 @@ tuning:
     reduction_pct: 83.64
     iterations: 70
     converged: true
+    stability:
+      lever: -1.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.000097
+      open_loop: {f_hz: 4.417, zeta: 0.2879}
+      closed_loop: {f_hz: 4.417, zeta: 0.2879}
+    flagged: false
     tuned: true

@@ -1,7 +1,7 @@
 # Tuning plan of the simulated crane's outer-boom gain schedule (hydrodamp_tuner, seed 4.5 / 7.2).
 #
 # Every load_kg x angle_deg of `axes`, for the raise and the lower table, is one scheduling point,
-# tuned on its own episode by extremum seeking from zero gains. Run (about 3 minutes on 2 cores):
+# tuned on its own episode by extremum seeking from zero gains. Run (about 5 minutes on 2 cores):
 #     tuner offline tuning_crane --out out/tuning --write config/gain_schedule_crane.yaml
 description: >-
   Outer boom of the crane, pressure feedback (p_WR - p_WL, MPa), at the full lever: every episode is
@@ -27,6 +27,9 @@ gains:                       # normalised current per MPa (P*), per MPa/s (D*); 
   D: {lower: -0.004, upper: 0.004}
 extremum_seeking: {alpha: 0.4, gamma: 2.0, phi: -0.3, alpha_decay: 0.97, alpha_min: 0.03, max_step: 0.15}
 iterations: {max: 150, min: 40, window: 20, tolerance: 0.01}
+# a point whose gains the stability check flags (unstable, or less damped than open loop, at the
+# point's lever): 'safe' writes the best gains of its search that pass, 'keep' writes them flagged
+on_flagged: safe
 # vibration (Eq. 9.3 on the tip accelerometer) plus the motion lost beyond 5 % (the controller
 # issue's "no more than 5 % longer"): a controller that damps by slowing the boom pays 10 x the
 # excess, so 10 % slower costs as much as half the open-loop vibration
@@ -35,8 +38,12 @@ cost:
   terms:
   - [1.0, {kind: integral_abs, target: accelerometer, highpass_hz: 0.5}]
   - [10.0, {kind: travel_loss, target: psi, tolerance: 0.05}]
+# current: the lever magnitude |C_n|; each episode's lever is scaled to it. Gains tuned at the full
+# lever alone bleed a part-lever motion to a crawl or make it oscillate (the valve meters steeply
+# between 0.7 and 0.8): the stability check flags them there (README, "Tuner").
 axes:
   load_kg: [0, 500, 1000]
+  current: [0.8, 1.0]
   angle_deg: [100, 130]
 episodes:
   raise_100:

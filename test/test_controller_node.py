@@ -53,7 +53,7 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
     client = ros_node.create_client(SetParameters, "/hydrodamp_controller/set_parameters")
     k = [0]
 
-    def send(seconds, lever=0.6, p_raise=None, angles=True):
+    def send(seconds, lever=1.0, p_raise=None, angles=True):   # full lever: the shipped schedule damps there
         end = time.monotonic() + seconds
         while time.monotonic() < end:
             k[0] += 1
@@ -83,7 +83,7 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
     send(2.0)
     st = ctl_status(diag)[-1]
     assert values(st)["mode"] == "damping", (st.message, processes.log(proc))
-    corr = [m.data[1] - 0.6 for m in cmd[-200:]]
+    corr = [m.data[1] - 1.0 for m in cmd[-200:]]
     assert max(abs(c) for c in corr) > 0.02 and max(abs(c) for c in corr) <= 0.3 + 1e-9   # damping, within authority
     assert all(-1.0 <= v <= 1.0 for m in cmd for v in m.data)
 
@@ -95,7 +95,7 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
     assert set_params(ros_node, client, mode="open_loop") == [True]
     n = len(cmd)
     send(0.5)
-    assert len(cmd) - n > 100 and all(m.data[1] == pytest.approx(0.6, abs=1e-6) for m in cmd[-100:])   # Joy axes are float32
+    assert len(cmd) - n > 100 and all(m.data[1] == pytest.approx(1.0, abs=1e-6) for m in cmd[-100:])   # Joy axes are float32
     assert values(ctl_status(diag)[-1])["mode"] == "open_loop"
     assert set_params(ros_node, client, mode="damping") == [True]
     send(1.0)
@@ -140,6 +140,18 @@ def test_a_malformed_schedule_is_refused_at_start(tmp_path):
                         "-p", f"schedule:={bad}"], capture_output=True, text=True, timeout=60, cwd=REPO)
     assert r.returncode == 2
     assert "sections.outer_boom.raise.P" in r.stderr and "shape" in r.stderr
+
+
+def test_a_schedule_with_a_flagged_point_is_refused_at_start(tmp_path):
+    import yaml
+    d = yaml.safe_load((CONFIG / "gain_schedule_crane.yaml").read_text())
+    d["tuning"]["points"][3]["flagged"] = True          # the tuner's stability check failed there
+    bad = tmp_path / "flagged.yaml"
+    bad.write_text(yaml.safe_dump(d))
+    r = subprocess.run([sys.executable, "-m", "hydrodamp_controller.controller_node", "--ros-args",
+                        "-p", f"schedule:={bad}"], capture_output=True, text=True, timeout=60, cwd=REPO)
+    assert r.returncode == 2
+    assert "tuning.points[3]" in r.stderr and "allow_flagged_gains" in r.stderr
 
 
 def test_closed_loop_moves_the_simulated_boom(processes, ros_node):

@@ -57,12 +57,13 @@ class ControllerNode(Node):
         p("recovery_hold_s", 0.5, describe("inputs healthy this long before damping resumes", 0.0, 60.0))
         p("recovery_ramp_s", 0.5, describe("the correction ramps back in over this time", 0.0, 60.0))
         p("accelerometer", "", describe("IMU name for acceleration feedback; empty = the machine's first"))
+        p("allow_flagged_gains", False, describe("load a schedule with points the tuner's stability check flagged"))
         gp = self.get_parameter
         if gp("mode").value not in MODES:
             raise ConfigError("mode", gp("mode").value, f"must be one of {', '.join(MODES)}")
         self.machine = load_machine(resolve_config(gp("machine").value))
         self.names = self.machine.section_names
-        self.schedule = load_schedule(resolve_config(gp("schedule").value), self.names)
+        self.schedule = load_schedule(resolve_config(gp("schedule").value), self.names, gp("allow_flagged_gains").value)
         self.dt = 1.0 / gp("sample_rate_hz").value
         self.timeout = gp("input_timeout_s").value
         self.command_timeout = gp("command_timeout_s").value
@@ -161,7 +162,7 @@ class ControllerNode(Node):
                 for sup in self.ctl.supervisors:
                     setattr(sup.cfg, prm.name, float(prm.value))
             elif prm.name in ("machine", "schedule", "sample_rate_hz", "input_timeout_s", "command_timeout_s", "load_timeout_s",
-                              "watchdog_hz", "accelerometer"):
+                              "watchdog_hz", "accelerometer", "allow_flagged_gains"):
                 return SetParametersResult(successful=False, reason=f"{prm.name} is read at start-up only")
         if changed:
             self._apply_overrides(changed)

@@ -150,8 +150,12 @@ def _table(values, shape: tuple[int, ...], key: str) -> np.ndarray:
     return arr
 
 
-def parse_schedule(data: dict, sections: list[str] | None = None, source: str = "") -> GainSchedule:
-    """Validate a gain-schedule mapping; raises ConfigError naming the key, the value and why."""
+def parse_schedule(data: dict, sections: list[str] | None = None, source: str = "",
+                   allow_flagged: bool = False) -> GainSchedule:
+    """Validate a gain-schedule mapping; raises ConfigError naming the key, the value and why.
+
+    A point the tuner's stability check flagged (closed loop unstable, or less damped than open
+    loop) refuses the whole schedule unless ``allow_flagged``."""
     try:
         if not isinstance(data, dict):
             raise ConfigError("file", type(data).__name__, "top level must be a mapping")
@@ -204,6 +208,14 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
         tuning = data.get("tuning")
         if tuning is not None and not isinstance(tuning, dict):
             raise ConfigError("tuning", tuning, "must be the tuner's mapping of point records")
+        if tuning is not None and not allow_flagged:
+            for i, rec in enumerate(tuning.get("points") or []):
+                if isinstance(rec, dict) and rec.get("flagged"):
+                    st = rec.get("stability") or {}
+                    raise ConfigError(f"tuning.points[{i}]", rec.get("episode"),
+                                      f"flagged by the tuner's stability check (stable: {st.get('stable')}, "
+                                      f"closed-loop zeta {st.get('closed_loop', {}).get('zeta')} against open-loop "
+                                      f"{st.get('open_loop', {}).get('zeta')}); allow_flagged_gains:=true loads it anyway")
         return GainSchedule(feedback, float(hp), tables, str(data.get("machine", "")), source, tuning)
     except ConfigError as e:
         if source and not e.source:
@@ -211,8 +223,8 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
         raise
 
 
-def load_schedule(path: str | Path, sections: list[str] | None = None) -> GainSchedule:
-    return parse_schedule(read_yaml(path), sections, str(path))
+def load_schedule(path: str | Path, sections: list[str] | None = None, allow_flagged: bool = False) -> GainSchedule:
+    return parse_schedule(read_yaml(path), sections, str(path), allow_flagged)
 
 
 def constant_schedule(sections: list[str], gains: dict[str, dict[str, tuple[float, float, float]]] | None = None,

@@ -1,7 +1,8 @@
 """``tuner``: tune a gain schedule offline or live, or re-evaluate a gain file on a plan's episodes.
 
     tuner offline PLAN --out DIR [--write SCHEDULE] [--jobs N] [--points REGEX] [--max-iterations N]
-    tuner evaluate PLAN SCHEDULE --out DIR [--points REGEX]
+    tuner evaluate PLAN SCHEDULE [--points REGEX]
+    tuner stability SCHEDULE [--out DIR] [--lever X]
     tuner live PLAN --out DIR [--points REGEX] [--iterations N] [--vibration-limit X] ...
 
 PLAN is a tuning plan (``config/tuning_crane.yaml``, a name in config/ or a path). ``offline`` runs
@@ -184,6 +185,45 @@ def evaluate(args) -> int:
     return 0
 
 
+def stability(args) -> int:
+    """Seed 6.3 for every point of a tuned schedule: modes open against closed loop, root loci."""
+    from .stability import check_point, plot_root_locus, root_locus
+    from hydrodamp_plant.machine import read_yaml
+    path = resolve_config(args.schedule)
+    d = read_yaml(path)
+    tuning = d.get("tuning") if isinstance(d, dict) else None
+    if not tuning or not tuning.get("points"):
+        raise ConfigError("tuning", None, f"{path} has no tuner record to check (points, their loads and angles)")
+    machine = load_machine(resolve_config(args.machine))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    section = tuning["section"]
+    k = machine.section_names.index(section)
+    rows = ["| point | lever | open loop f Hz / zeta | closed loop f Hz / zeta | max abs z | stable | flagged |",
+            "|---|---|---|---|---|---|---|"]
+    flagged = 0
+    for p in tuning["points"]:
+        if not p.get("tuned", True):
+            continue
+        ang = {n: math.radians(a) for n, a in zip(machine.section_names, args.angles_deg)}
+        ang[machine.section_names[k]] = math.radians(p["angle_deg"])
+        g = (p["gains"].get("P", 0.0), p["gains"].get("I", 0.0), p["gains"].get("D", 0.0))
+        lever = p.get("current", 1.0) if args.lever is None else args.lever
+        r = check_point(machine, section, p["load_kg"], ang, p["direction"], g, d.get("hp_cutoff_hz", 1.0),
+                        d.get("feedback", "pressure"), tuning.get("delay_samples", 0), lever)
+        rec = r.record()
+        flagged += rec["flagged"]
+        rows.append(f"| {p['episode']} | {rec['lever']:+.2f} | {rec['open_loop']['f_hz']:.2f} / {rec['open_loop']['zeta']:.3f} | "
+                    f"{rec['closed_loop']['f_hz']:.2f} / {rec['closed_loop']['zeta']:.3f} | {rec['max_abs_z']:.5f} | "
+                    f"{'yes' if rec['stable'] else 'NO'} | {'FLAGGED' if rec['flagged'] else 'no'} |")
+        locus = root_locus(machine, section, p["load_kg"], ang, p["direction"], g, d.get("hp_cutoff_hz", 1.0),
+                           tuning.get("delay_samples", 0), lever)
+        plot_root_locus(out / f"{p['episode']}_root_locus.png", locus, f"{p['episode']} at lever {lever:+.2f}")
+    print("\n".join(rows))
+    print(f"flagged_points: {flagged}")
+    return 1 if flagged else 0
+
+
 def live(args) -> int:
     from .live import main as live_main   # rclpy only for this sub-command
     return live_main(args)
@@ -206,6 +246,14 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("schedule")
     e.add_argument("--points", default=None)
     e.set_defaults(func=evaluate)
+    st = sub.add_parser("stability", help="poles open against closed loop at every point of a tuned schedule")
+    st.add_argument("schedule")
+    st.add_argument("--machine", default="crane")
+    st.add_argument("--out", default="out/stability")
+    st.add_argument("--lever", type=float, default=None, help="linearise at this lever instead of each point's")
+    st.add_argument("--angles-deg", type=float, nargs="+", default=[45.0, 90.0],
+                    help="the other sections' angles (the tuned one comes from the point)")
+    st.set_defaults(func=stability)
     li = sub.add_parser("live", help="tune over ROS against running nodes (simulator or machine)")
     li.add_argument("plan")
     li.add_argument("--out", default="out/tuning_live")

@@ -39,6 +39,7 @@ class Episode:
     angle_deg: float             # the schedule's angle_deg coordinate of this point (the start: profile)
     profile: OperatorProfile     # lever input, duration, initial angles of all sections (rad)
     cost: CostSpec
+    current: float = 1.0         # |C_n| of the motion: the schedule's current coordinate
 
     def __post_init__(self) -> None:
         if self.direction not in DIRECTIONS:
@@ -62,6 +63,15 @@ def with_start(profile: OperatorProfile, section: str, angle_deg: float, load: f
     init = dict(profile.initial_angles)
     init[section] = math.radians(angle_deg)
     return replace(profile, initial_angles=init, load=load)
+
+
+def scale_lever(profile: OperatorProfile, section: str, current: float) -> OperatorProfile:
+    """The profile with ``section``'s lever scaled by ``current`` (a profile written for +-100 %)."""
+    cmds = dict(profile.commands)
+    bp = cmds[section].copy()
+    bp[:, 1] *= current
+    cmds[section] = bp
+    return replace(profile, commands=cmds)
 
 
 def signals(t: np.ndarray, angles: np.ndarray, p_wr: np.ndarray, p_wl: np.ndarray,

@@ -65,6 +65,11 @@ class PointResult:
     history: list[Iteration] = field(default_factory=list)
     error: str = ""              # why the point failed, if it did
     note: str = ""               # why it is not converged, if the search can tell
+    stability: dict | None = None   # stability.StabilityResult.record() of the written gains
+
+    @property
+    def flagged(self) -> bool:
+        return bool(self.stability and self.stability.get("flagged"))
 
     @property
     def reduction_pct(self) -> float:
@@ -173,7 +178,43 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
     note = ""
     if flat(history):
         is_converged, note = False, f"cost flat within {100 * FLAT:g} % over every iteration: no gradient seen"
-    return PointResult(episode, names, gains, j, j_ol, len(history), is_converged, history, note=note)
+    stab = stability_record(plan, machine, episode, gains)
+    if stab is not None and stab["flagged"] and plan.on_flagged == "safe":
+        gains, j, stab, why = safe_candidate(plan, machine, episode, history, j_ol)
+        note = (note + "; " if note else "") + why
+    return PointResult(episode, names, gains, j, j_ol, len(history), is_converged, history, note=note,
+                       stability=stab)
+
+
+SAFE_CANDIDATES = 12
+
+
+def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history: list[Iteration], j_ol: float):
+    """The best gains the search ran that the stability check passes (in-process episodes repeat, so
+    an iteration's cost is the cost of its gains); zero gains, the machine without control, if none
+    of the ``SAFE_CANDIDATES`` best does."""
+    for it in sorted(history, key=lambda it: it.cost)[:SAFE_CANDIDATES]:
+        if it.cost >= 1.0:
+            break
+        stab = stability_record(plan, machine, episode, it.gains)
+        if not stab["flagged"]:
+            return it.gains.copy(), it.cost * j_ol, stab, (f"the best gains were flagged by the stability check: "
+                                                           f"iteration {it.k}'s, the best that passes, written")
+    zero = np.zeros(len(plan.gains))
+    return zero, j_ol, stability_record(plan, machine, episode, zero), \
+        "every good candidate was flagged by the stability check: zero gains written"
+
+
+def stability_record(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> dict | None:
+    """Seed 6.3's check of the written gains at the point's lever (``stability``); None if the
+    plan's feedback is not modelled there."""
+    from .stability import check_point
+    if plan.feedback != "pressure":
+        return None
+    r = check_point(machine, episode.section, episode.load, episode.profile.initial_angles, episode.direction,
+                    gains_tuple([b.name for b in plan.gains], gains), plan.hp_cutoff_hz, plan.feedback,
+                    plan.delay_samples, lever=episode.current)
+    return r.record()
 
 
 def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Progress | None = None,

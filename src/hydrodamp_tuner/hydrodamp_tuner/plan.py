@@ -1,7 +1,8 @@
 """The tuning plan: which gain schedule to tune, over which points, with which episodes (YAML).
 
 The plan's grid is the schedule's: every ``load_kg`` times every ``angle_deg`` of ``axes``, for the
-raise and the lower table, is one scheduling point, tuned on its own episode (seed 4.5: "one tuning
+raise and the lower table (and every ``current``, the lever magnitude, if given: the episode's lever
+is scaled to it), is one scheduling point, tuned on its own episode (seed 4.5: "one tuning
 per scheduling point"). ``episodes`` gives, per direction and starting angle, the lever input; the
 load comes from the grid. The controller schedules over the angle at which the lever left zero
 (``controller``), so an episode that starts at its grid angle runs the gains the schedule will use.
@@ -19,10 +20,10 @@ from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, read_
 from hydrodamp_plant.operator_profile import _profile, load_profiles
 
 from .costs import COST_KINDS, CostSpec
-from .episode import DIRECTIONS, TARGETS, Episode, with_start
+from .episode import DIRECTIONS, TARGETS, Episode, scale_lever, with_start
 from .extremum_seeking import ESConfig, GainBounds
 
-PLAN_AXES = ("load_kg", "angle_deg")
+PLAN_AXES = ("load_kg", "current", "angle_deg")   # in the gain schedule's axis order
 
 
 @dataclass
@@ -34,7 +35,7 @@ class TuningPlan:
     supervisor: SupervisorConfig
     gains: list[GainBounds]               # the tuned gains (P, D and I when enabled)
     es: ESConfig
-    axes: dict[str, list[float]]          # load_kg, and angle_deg if the schedule is over position
+    axes: dict[str, list[float]]          # load_kg; current (|C_n|) and angle_deg if the schedule is over them
     episodes: list[Episode]               # one per scheduling point
     max_iterations: int = 150
     min_iterations: int = 30
@@ -42,6 +43,7 @@ class TuningPlan:
     window: int = 20                      # ... over this many iterations
     delay_samples: int = 0                # sample-to-command latency of the graph the gains are for
     noise: bool = True
+    on_flagged: str = "safe"              # safe: write the best gains the stability check passes; keep: write them flagged
     source: str = ""
     extra: dict = field(default_factory=dict)
 
@@ -94,7 +96,7 @@ def load_plan(path: str | Path) -> TuningPlan:
     if not isinstance(d, dict):
         raise ConfigError("file", type(d).__name__, "top level must be a mapping", src)
     allowed = {"machine", "section", "feedback", "hp_cutoff_hz", "supervisor", "gains", "extremum_seeking",
-               "iterations", "cost", "axes", "episodes", "delay_samples", "sensor_noise", "description"}
+               "iterations", "cost", "axes", "episodes", "delay_samples", "sensor_noise", "description", "on_flagged"}
     for k in d:
         if k not in allowed:
             raise ConfigError(k, d[k], f"unknown key; allowed: {', '.join(sorted(allowed))}", src)
@@ -147,7 +149,7 @@ def load_plan(path: str | Path) -> TuningPlan:
 
     axes_d = d.get("axes")
     if not isinstance(axes_d, dict) or "load_kg" not in axes_d:
-        raise ConfigError("axes", axes_d, "must give load_kg (and optionally angle_deg) grid values", src)
+        raise ConfigError("axes", axes_d, "must give load_kg (and optionally current, angle_deg) grid values", src)
     axes = {}
     for a, v in axes_d.items():
         if a not in PLAN_AXES:
@@ -155,6 +157,8 @@ def load_plan(path: str | Path) -> TuningPlan:
         if not isinstance(v, list) or not v or any(not isinstance(x, (int, float)) for x in v) or sorted(set(v)) != v:
             raise ConfigError(f"axes.{a}", v, "must be a list of strictly increasing numbers", src)
         axes[a] = [float(x) for x in v]
+    if "current" in axes and not all(0.0 < c <= 1.0 for c in axes["current"]):
+        raise ConfigError("axes.current", axes_d["current"], "lever magnitudes must lie in (0, 1]", src)
 
     profiles = load_profiles(config_dir() / "cycles.yaml")
     eps_d = d.get("episodes")
@@ -192,18 +196,27 @@ def load_plan(path: str | Path) -> TuningPlan:
             raise ConfigError(w, name, f"a second episode for {direction} at angle {ang}", src)
         templates[(direction, ang)] = (name, profile, ep_cost)
     angles = axes.get("angle_deg", [None])
+    currents = axes.get("current", [None])
     episodes = []
     for direction in DIRECTIONS:
         for ang in angles:
             if (direction, ang) not in templates:
                 raise ConfigError("episodes", sorted(eps_d), f"no episode for {direction} at angle_deg {ang}", src)
             name, profile, ep_cost = templates[(direction, ang)]
-            for load in axes["load_kg"]:
-                a = ang if ang is not None else math.degrees(profile.initial_angles.get(section, math.nan))
-                episodes.append(Episode(f"{name}_{load:g}kg", section, direction, load, a,
-                                        with_start(profile, section, a, load), ep_cost))
+            for cur in currents:
+                # the current axis scales the episode's lever (written for the full lever)
+                prof = profile if cur is None else scale_lever(profile, section, cur)
+                for load in axes["load_kg"]:
+                    a = ang if ang is not None else math.degrees(profile.initial_angles.get(section, math.nan))
+                    tag = "" if cur is None else f"_{round(100 * cur):d}pct"
+                    episodes.append(Episode(f"{name}{tag}_{load:g}kg", section, direction, load, a,
+                                            with_start(prof, section, a, load), ep_cost,
+                                            1.0 if cur is None else cur))
+    on_flagged = d.get("on_flagged", "safe")
+    if on_flagged not in ("safe", "keep"):
+        raise ConfigError("on_flagged", on_flagged, "must be 'safe' (best gains that pass the stability check) or 'keep'", src)
     return TuningPlan(
-        machine=str(machine_name), section=section, feedback=feedback, hp_cutoff_hz=hp, supervisor=sup,
+        on_flagged=on_flagged, machine=str(machine_name), section=section, feedback=feedback, hp_cutoff_hz=hp, supervisor=sup,
         gains=bounds, es=es, axes=axes, episodes=episodes,
         max_iterations=int(_num(it, "max", 150, 2, 100000, "iterations.", src)),
         min_iterations=int(_num(it, "min", 30, 1, 100000, "iterations.", src)),

@@ -22,7 +22,8 @@ from .plan import TuningPlan
 
 def point_record(r: PointResult) -> dict:
     ep = r.episode
-    rec = {"episode": ep.name, "direction": ep.direction, "load_kg": ep.load, "angle_deg": round(ep.angle_deg, 3),
+    rec = {"episode": ep.name, "direction": ep.direction, "load_kg": ep.load, "current": ep.current,
+           "angle_deg": round(ep.angle_deg, 3),
            "gains": {n: float(v) for n, v in zip(r.gain_names, r.gains)},
            "cost": float(r.cost), "open_loop_cost": float(r.open_loop_cost),
            "reduction_pct": round(r.reduction_pct, 2), "iterations": r.iterations, "converged": r.converged}
@@ -30,16 +31,19 @@ def point_record(r: PointResult) -> dict:
         rec["error"] = r.error
     if r.note:
         rec["note"] = r.note
+    if r.stability is not None:
+        rec["stability"] = r.stability
+        rec["flagged"] = r.flagged
     return rec
 
 
 def schedule_from_results(plan: TuningPlan, sections: list[str], machine_name: str,
                           results: list[PointResult]) -> GainSchedule:
     """The gain schedule of the plan's grid; a point without a result keeps zero gains (``tuned: false``)."""
-    axes = [a for a in ("load_kg", "angle_deg") if a in plan.axes]
+    axes = [a for a in ("load_kg", "current", "angle_deg") if a in plan.axes]
     grids = [np.array(plan.axes[a]) * AXIS_SCALE[a] for a in axes]
     shape = tuple(len(plan.axes[a]) for a in axes)
-    by_key = {(r.episode.direction, r.episode.load, round(r.episode.angle_deg, 6)): r for r in results}
+    by_key = {(r.episode.direction, r.episode.load, r.episode.current, round(r.episode.angle_deg, 6)): r for r in results}
     # the tuned section over the plan's grid; the others without axes, zero gains
     tables = {s: {d: (GainTable(tuple(axes), grids, np.zeros(shape + (3,))) if s == plan.section
                       else GainTable((), [], np.zeros(3))) for d in DIRECTIONS} for s in sections}
@@ -49,10 +53,11 @@ def schedule_from_results(plan: TuningPlan, sections: list[str], machine_name: s
         for idx in itertools.product(*(range(n) for n in shape)):
             coord = {a: plan.axes[a][i] for a, i in zip(axes, idx)}
             ep = next(e for e in plan.episodes if e.direction == d and e.load == coord["load_kg"]
-                      and ("angle_deg" not in coord or abs(e.angle_deg - coord["angle_deg"]) < 1e-9))
-            r = by_key.get((d, ep.load, round(ep.angle_deg, 6)))
+                      and ("angle_deg" not in coord or abs(e.angle_deg - coord["angle_deg"]) < 1e-9)
+                      and ("current" not in coord or e.current == coord["current"]))
+            r = by_key.get((d, ep.load, ep.current, round(ep.angle_deg, 6)))
             if r is None or r.error:
-                records.append({"episode": ep.name, "direction": d, "load_kg": ep.load,
+                records.append({"episode": ep.name, "direction": d, "load_kg": ep.load, "current": ep.current,
                                 "angle_deg": round(ep.angle_deg, 3), "tuned": False,
                                 **({"error": r.error} if r is not None else {})})
                 continue

@@ -11,7 +11,7 @@ from hydrodamp_tuner.plan import load_plan
 def test_extremum_seeking_damps_the_raise_from_zero_gains():
     plan = load_plan(config_dir() / "tuning_crane.yaml")
     plan = replace(plan, max_iterations=20, min_iterations=20)
-    ep = next(e for e in plan.episodes if e.name == "raise_100_500kg")
+    ep = next(e for e in plan.episodes if e.name == "raise_100_100pct_500kg")
     seen = []
     (r,) = tune_plan(plan, episodes=[ep], progress=lambda *a: seen.append(a))
     assert not r.error

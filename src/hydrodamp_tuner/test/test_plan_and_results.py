@@ -28,12 +28,15 @@ def write_plan(tmp_path, **changes):
 
 def test_shipped_plan_covers_every_grid_point():
     plan = load_plan(PLAN)
-    keys = {(e.direction, e.load, e.angle_deg) for e in plan.episodes}
-    assert len(keys) == len(plan.episodes) == 2 * len(plan.axes["load_kg"]) * len(plan.axes["angle_deg"])
+    keys = {(e.direction, e.load, e.angle_deg, e.current) for e in plan.episodes}
+    assert len(keys) == len(plan.episodes) == (2 * len(plan.axes["load_kg"]) * len(plan.axes["angle_deg"])
+                                               * len(plan.axes["current"]))
     for e in plan.episodes:
         assert math.degrees(e.profile.initial_angles[e.section]) == pytest.approx(e.angle_deg)
         assert e.profile.load == e.load
         assert e.t_step == 0.3
+        lever = e.profile.commands[e.section][-1, 1]
+        assert lever == pytest.approx(e.current if e.direction == "raise" else -e.current)   # scaled to the point
     assert [b.name for b in plan.gains] == ["P", "D"] and all(b.start == 0.0 for b in plan.gains)
 
 
@@ -49,6 +52,8 @@ def test_shipped_plan_covers_every_grid_point():
     ({"extremum_seeking": {"speed": 2.0}}, "extremum_seeking", "unknown setting"),
     ({"iterations": {"max": 0}}, "iterations.max", "must be a number"),
     ({"colour": "red"}, "colour", "unknown key"),
+    ({"on_flagged": "ignore"}, "on_flagged", "must be 'safe'"),
+    ({"axes": {"load_kg": [0], "current": [0.0, 1.0]}}, "axes.current", "must lie in (0, 1]"),
 ])
 def test_bad_plans_are_refused_with_key_and_reason(tmp_path, change, key, reason):
     with pytest.raises(ConfigError) as e:
@@ -77,7 +82,7 @@ def test_results_round_trip_through_the_controllers_loader(tmp_path):
     loaded = load_schedule(path, machine.section_names)
     for r in results:
         ep = r.episode
-        point = np.array([ep.load, 0.0, 0.0, 1.0, math.radians(ep.angle_deg)])
+        point = np.array([ep.load, 0.0, 0.0, ep.current, math.radians(ep.angle_deg)])
         gains, inside = loaded.tables[ep.section][ep.direction].lookup(point)
         assert inside
         assert gains == pytest.approx([r.gains[0], 0.0, r.gains[1]])
