@@ -9,8 +9,9 @@ Feedback signal y per section (the schedule's ``feedback``), in the units the ga
 | acceleration | the across-boom specific force of the tip accelerometer (the variant of seed 4.6) | m/s^2 |
 
 The gains P*, I*, D* come from the gain schedule (Eq. 4.16) at the operating point (M_L, p_WR,
-p_WL, |C_n|, joint angle when the lever last left zero), raise or lower table by the sign of the operator command (the last non-zero sign while
-it is zero, so the stop after a raise keeps the raise gains); a gain set live overrides the table.
+p_WL, |C_n|, joint angle when the lever last left zero), raise or lower table by the sign of the
+operator command (the last non-zero sign while it is zero, so the stop after a raise keeps the raise
+gains); a gain set live overrides the table.
 Every section's output goes through its :class:`SectionSupervisor`.
 """
 from __future__ import annotations
@@ -114,7 +115,8 @@ class DampingController:
                 fault = input_fault("estimated joint angle", ang, estimate_age, lim.timeout_s, -2 * math.pi, 2 * math.pi)
                 # the angle axis is the angle at which the lever left zero, held through the motion
                 # and the stop after it: the gains tuned for a motion from there (tuner episodes)
-                if fault is None and (c != 0.0 and self._last_command[k] == 0.0 or self._latched_angle[k] != self._latched_angle[k]):
+                leaves_zero = c != 0.0 and self._last_command[k] == 0.0
+                if fault is None and (leaves_zero or math.isnan(self._latched_angle[k])):
                     self._latched_angle[k] = ang
             self._last_command[k] = c
             if self.feedback == "pressure":

@@ -97,3 +97,29 @@ def test_the_readme_example_parses_and_gives_the_value_it_claims():
     gains, inside = s.lookup("outer_boom", 0.5, np.array([500.0, 175e5, 0.0, 0.5]))
     assert inside and gains[0] == pytest.approx(-0.04)
     assert "-0.04 (a test reads this example" in text
+
+
+def test_angle_axis_uses_the_angle_at_which_the_lever_left_zero():
+    import math
+    from hydrodamp_controller.controller import DampingController
+    from hydrodamp_controller.supervisor import SupervisorConfig
+    data = {"feedback": "pressure", "hp_cutoff_hz": 1.0, "sections": {
+        "main_boom": {"axes": {}, "raise": {"P": 0.0}, "lower": {"P": 0.0}},
+        "outer_boom": {"axes": {"angle_deg": [100, 130]}, "raise": {"P": [-0.01, -0.05]}, "lower": {"P": [-0.02, -0.04]}}}}
+    ctl = DampingController(list(SECTIONS), 0.002, parse_schedule(data, SECTIONS),
+                            SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0))
+    p = np.array([50e5, 50e5])
+
+    def step(lever, angle_deg):
+        ctl.step(np.array([0.0, lever]), p, p, np.zeros(2), stroke=np.zeros(2), estimate_age=0.0,
+                 angles=np.array([0.5, math.radians(angle_deg)]))
+        return ctl.status[1].gains[0]
+
+    step(0.0, 100.0)
+    assert step(1.0, 100.0) == pytest.approx(-0.01)       # raise from 100 deg: its gains at once
+    assert step(1.0, 125.0) == pytest.approx(-0.01)       # held while the boom moves
+    step(0.0, 130.0)
+    assert step(-1.0, 130.0) == pytest.approx(-0.04)      # a new motion (lower) from 130 deg
+    ctl.step(np.array([0.0, -1.0]), p, p, np.zeros(2), stroke=np.zeros(2), estimate_age=1.0,
+             angles=np.array([0.5, math.radians(130)]))  # the estimate goes stale
+    assert "joint angle" in ctl.status[1].reason and "stale" in ctl.status[1].reason
