@@ -36,6 +36,9 @@ bench: $(STAMP)
 	$(PY) bench/loop_latency.py --seconds 60
 	$(PY) bench/record_throughput.py --seconds 600
 	$(PY) bench/plant_node_rate.py --seconds 60
+	$(PY) bench/es_convergence.py
+	$(PY) bench/schedule_quality.py
+	$(PY) bench/crane_feedback.py
 
 colcon: $(STAMP)
 	cd ros2_ws && ../$(PY) -m colcon build --symlink-install

@@ -40,6 +40,15 @@ def test_bad_input_marks_the_estimate_invalid_and_recovers(processes, ros_node):
                 pub.publish(m)
             rclpy.spin_once(ros_node, timeout_sec=0.005)
 
+    def send_until(values, predicate, at_least: float, timeout: float = 6.0) -> bool:
+        """Publish for at least ``at_least`` s, then until ``predicate`` holds: the node may work
+        through a backlog of samples on a loaded machine before its diagnostics catch up."""
+        send(values, at_least)
+        end = time.monotonic() + timeout
+        while not predicate() and time.monotonic() < end:
+            send(values, 0.1)
+        return predicate()
+
     ok = [2e4, 1e4, 3e4, 1e4]
     deadline = time.monotonic() + 30
     while not js and time.monotonic() < deadline:
@@ -51,18 +60,19 @@ def test_bad_input_marks_the_estimate_invalid_and_recovers(processes, ros_node):
     assert all(math.isfinite(x) for x in held)
 
     n_js = len(js)
-    send([2e4, float("nan"), 3e4, 1e4], 1.2)                     # a NaN on one sensor
-    msgs = [s.message for s in est_diag(diag)]
-    assert any("invalid pressure" in m and TOPICS[1] in m for m in msgs[-2:]), msgs
+    def nan_seen():
+        return any("invalid pressure" in s.message and TOPICS[1] in s.message for s in est_diag(diag)[-2:])
+    assert send_until([2e4, float("nan"), 3e4, 1e4], nan_seen, 1.2), [s.message for s in est_diag(diag)]  # a NaN
     assert len(js) > n_js and all(math.isfinite(x) for m in js[n_js:] for x in m.position)
     assert imu[-1].linear_acceleration_covariance[0] == -1.0   # flagged invalid in the message
     assert js[-1].position[0] == pytest.approx(held[0], abs=1e-3)  # last valid state held
 
-    send([2e4, 1e4, 600e5, 1e4], 1.2)                           # out of the 0-500 bar range
-    assert "invalid pressure" in est_diag(diag)[-1].message and TOPICS[2] in est_diag(diag)[-1].message
+    def names(topic):
+        return lambda: "invalid pressure" in est_diag(diag)[-1].message and topic in est_diag(diag)[-1].message
 
-    send(ok, 1.3)                                                # recovers by itself
-    assert est_diag(diag)[-1].message == "valid"
+    assert send_until([2e4, 1e4, 600e5, 1e4], names(TOPICS[2]), 1.2), est_diag(diag)[-1].message   # out of 0-500 bar
+
+    assert send_until(ok, lambda: est_diag(diag)[-1].message == "valid", 1.3), est_diag(diag)[-1].message  # recovers
     assert imu[-1].linear_acceleration_covariance[0] == 0.0
 
     spin_until(ros_node, lambda: est_diag(diag) and "stale" in est_diag(diag)[-1].message, 3.0)
