@@ -35,12 +35,10 @@ class LoopRun:
 
 def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSchedule | None,
                     load: float = 0.0, dt: float = 0.002, noise: bool = True, seed: int = 1,
-                    supervisor: SupervisorConfig | None = None, delay_samples: int = 0,
-                    overrides: dict[tuple[str, str], np.ndarray] | None = None) -> LoopRun:
+                    supervisor: SupervisorConfig | None = None, delay_samples: int = 0) -> LoopRun:
     """``schedule`` None: open loop (the valve gets the lever). The load mass and the cylinder
     strokes are given to the controller as known (the estimator's job is tested on its own); the
-    acceleration feedback gets the first accelerometer's across-boom reading. ``overrides``:
-    gains per (section, direction) in place of the schedule's, as the node's live parameters."""
+    acceleration feedback gets the first accelerometer's across-boom reading."""
     m = machine.with_load(load)
     sim = Simulator(m, seed=seed, noise=noise, initial_angles=profile.initial_angles or None)
     names = m.section_names
@@ -48,8 +46,6 @@ def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSc
     if schedule is not None:
         sup = supervisor or SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0)
         ctl = DampingController(names, dt, schedule, sup)
-        for (sec, direction), g in (overrides or {}).items():
-            ctl.set_override(sec, direction, g)
     n = int(round(profile.duration / dt))
     k = len(names)
     t, energy, power = np.empty(n), np.empty(n), np.empty(n)

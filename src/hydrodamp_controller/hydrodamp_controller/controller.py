@@ -89,6 +89,12 @@ class DampingController:
         else:
             self.overrides[(section, direction)] = np.asarray(gains, float).copy()
 
+    def leaves_zero(self, command) -> bool:
+        """Whether this command moves a lever off zero: the sample at which a schedule over
+        ``angle_deg`` latches the angle (a node converts its newest estimate just then)."""
+        c = np.asarray(command, float)
+        return bool(np.any((c != 0.0) & (self._last_command == 0.0)))
+
     def step(self, command, p_raise, p_lower, pressure_age, load_mass: float = 0.0, load_age: float = math.inf,
              stroke=None, estimate_age: float = math.inf, estimate_valid: bool = False,
              accel: float = math.nan, accel_age: float = math.inf, open_loop: bool = False,

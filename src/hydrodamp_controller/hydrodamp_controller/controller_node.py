@@ -88,7 +88,6 @@ class ControllerNode(Node):
         self.t_pressure = -math.inf
         self.stroke, self.t_estimate, self.estimate_valid = np.full(n, math.nan), -math.inf, False
         self.angles = np.full(n, math.nan)
-        self.last_command = np.zeros(n)
         self.load_mass, self.t_load = 0.0, -math.inf
         self.accel, self.t_accel = math.nan, -math.inf
         self.counts = {"samples": 0, "watchdog_steps": 0}
@@ -225,9 +224,8 @@ class ControllerNode(Node):
     def step(self, key=None) -> None:
         now = time.monotonic()
         command = self.command if now - self.t_command <= self.command_timeout else np.zeros(len(self.names))
-        if self.ctl.needs_angle and self.schedule.feedback != "rod" and np.any((command != 0.0) & (self.last_command == 0.0)):
+        if self.ctl.needs_angle and self.schedule.feedback != "rod" and self.ctl.leaves_zero(command):
             self._parse_estimate(now)         # a lever leaves zero: the schedule latches the newest angle
-        self.last_command[:] = command
         age = np.full(len(self.names), now - self.t_pressure)
         out = self.ctl.step(command, self.p_raise, self.p_lower, age, self.load_mass, now - self.t_load,
                             self.stroke, now - self.t_estimate, self.estimate_valid,

@@ -100,9 +100,7 @@ def _response_plot(plan: TuningPlan, r: PointResult, out: Path) -> None:
     k = machine.section_names.index(ep.section)
     ol = run_episode(plan, machine, ep, None)
     cl = run_episode(plan, machine, ep, r.gains)
-    s_ol = signals(ol.time, ol.angles, ol.p_wr, ol.p_wl, ol.accelerometers, k)
-    s_cl = signals(cl.time, cl.angles, cl.p_wr, cl.p_wl, cl.accelerometers, k)
-    plot_response(out / f"{ep.name}_response.png", r, ol.time, s_ol, s_cl, ep.cost.target)
+    plot_response(out / f"{ep.name}_response.png", r, ol.time, signals(ol, k), signals(cl, k), ep.cost.target)
 
 
 def offline(args) -> int:

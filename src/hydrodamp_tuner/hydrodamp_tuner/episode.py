@@ -74,12 +74,13 @@ def scale_lever(profile: OperatorProfile, section: str, current: float) -> Opera
     return replace(profile, commands=cmds)
 
 
-def signals(t: np.ndarray, angles: np.ndarray, p_wr: np.ndarray, p_wl: np.ndarray,
-            accelerometers: np.ndarray | None, k: int) -> dict[str, np.ndarray]:
-    """The target outputs of section k from an episode's arrays (SI in, TARGETS units out)."""
-    out = {"psi": np.degrees(angles[:, k]), "p_raise": p_wr[:, k] / 1e5, "p_lower": p_wl[:, k] / 1e5}
-    if accelerometers is not None and accelerometers.ndim == 3 and accelerometers.shape[1]:
-        out["accelerometer"] = accelerometers[:, 0, 1]
+def signals(run, k: int) -> dict[str, np.ndarray]:
+    """The target outputs of section k from an episode's run (``closed_loop.LoopRun``: SI in,
+    TARGETS units out)."""
+    out = {"psi": np.degrees(run.angles[:, k]), "p_raise": run.p_wr[:, k] / 1e5, "p_lower": run.p_wl[:, k] / 1e5}
+    acc = run.accelerometers
+    if acc is not None and acc.ndim == 3 and acc.shape[1]:
+        out["accelerometer"] = acc[:, 0, 1]
     return out
 
 

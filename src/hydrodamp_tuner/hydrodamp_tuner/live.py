@@ -43,7 +43,7 @@ from hydrodamp_plant.ros_runtime import SENSOR_QOS, seconds_of  # noqa: E402
 from .costs import Cost  # noqa: E402
 from .episode import Episode  # noqa: E402
 from .extremum_seeking import ExtremumSeeker  # noqa: E402
-from .offline import FLAT, Iteration, PointResult, converged, flat, gains_tuple  # noqa: E402
+from .offline import Iteration, PointResult, converged, flat_note, gains_tuple  # noqa: E402
 from .plan import TuningPlan  # noqa: E402
 
 RATE_HZ = 500.0
@@ -275,10 +275,8 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr) -> PointResult
             break
     # on a machine an episode is not exactly repeatable: keep the best gains an episode really ran
     node.set_gains(best_g)
-    note = ""
-    if flat(history):
-        is_converged, note = False, f"cost flat within {100 * FLAT:g} % over every iteration: no gradient seen"
-    return PointResult(ep, names, best_g, best_j, j_ol, len(history), is_converged, history, note=note)
+    note = flat_note(history)
+    return PointResult(ep, names, best_g, best_j, j_ol, len(history), is_converged and not note, history, note=note)
 
 
 def main(args) -> int:

@@ -29,6 +29,7 @@ from .costs import Cost
 from .episode import Episode, signals
 from .extremum_seeking import ExtremumSeeker
 from .plan import TuningPlan
+from .stability import check_point
 
 # progress(point name, iteration, max iterations, normalised cost of that iteration)
 Progress = Callable[[str, int, int, float], None]
@@ -113,7 +114,7 @@ class EpisodeScorer:
             raise ValueError(f"{episode.name}: the open-loop cost is {self.open_loop_cost}: nothing to damp")
 
     def _signals(self, run: LoopRun):
-        return run.time, signals(run.time, run.angles, run.p_wr, run.p_wl, run.accelerometers, self.k)
+        return run.time, signals(run, self.k)
 
     def __call__(self, gains) -> float:
         """J (the cost's unit) of the episode with these gains."""
@@ -136,11 +137,13 @@ def converged(history: list[Iteration], window: int, tolerance: float, scale: np
 FLAT = 0.01     # J/J_ol spread below this over every iteration: the dither never left a plateau
 
 
-def flat(history: list[Iteration]) -> bool:
-    """The cost did not change with the gains the search ran: a saturated valve (no authority at this
-    point within the dither) looks like this, and a 'converged' estimate there means nothing."""
+def flat_note(history: list[Iteration]) -> str:
+    """Why the point is not converged if the cost did not change with the gains the search ran (a
+    saturated valve, no authority within the dither, looks like this, and a 'converged' estimate
+    there means nothing); "" otherwise."""
     c = [it.cost for it in history]
-    return len(c) > 1 and max(c) - min(c) < FLAT
+    flat = len(c) > 1 and max(c) - min(c) < FLAT
+    return f"cost flat within {100 * FLAT:g} % over every iteration: no gradient seen" if flat else ""
 
 
 def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = None) -> PointResult:
@@ -175,9 +178,8 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
     est = es.estimate()
     j_est = score(est)
     gains, j = (est, j_est) if j_est <= best_j else (best_g, best_j)
-    note = ""
-    if flat(history):
-        is_converged, note = False, f"cost flat within {100 * FLAT:g} % over every iteration: no gradient seen"
+    note = flat_note(history)
+    is_converged = is_converged and not note
     stab = stability_record(plan, machine, episode, gains)
     if stab is not None and stab["flagged"] and plan.on_flagged == "safe":
         gains, j, stab, why = safe_candidate(plan, machine, episode, history, j_ol)
@@ -208,7 +210,6 @@ def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history
 def stability_record(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> dict | None:
     """Seed 6.3's check of the written gains at the point's lever (``stability``); None if the
     plan's feedback is not modelled there."""
-    from .stability import check_point
     if plan.feedback != "pressure":
         return None
     r = check_point(machine, episode.section, episode.load, episode.profile.initial_angles, episode.direction,

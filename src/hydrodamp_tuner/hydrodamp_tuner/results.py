@@ -43,30 +43,29 @@ def schedule_from_results(plan: TuningPlan, sections: list[str], machine_name: s
     axes = [a for a in ("load_kg", "current", "angle_deg") if a in plan.axes]
     grids = [np.array(plan.axes[a]) * AXIS_SCALE[a] for a in axes]
     shape = tuple(len(plan.axes[a]) for a in axes)
-    by_key = {(r.episode.direction, r.episode.load, r.episode.current, round(r.episode.angle_deg, 6)): r for r in results}
-    # the tuned section over the plan's grid; the others without axes, zero gains
-    tables = {s: {d: (GainTable(tuple(axes), grids, np.zeros(shape + (3,))) if s == plan.section
-                      else GainTable((), [], np.zeros(3))) for d in DIRECTIONS} for s in sections}
+
+    def key(direction: str, load: float, current: float, angle: float) -> tuple:
+        return (direction, load, current if "current" in axes else None, angle if "angle_deg" in axes else None)
+
+    episodes = {key(e.direction, e.load, e.current, e.angle_deg): e for e in plan.episodes}
+    done = {r.episode.name: r for r in results}
+    values = {d: np.zeros(shape + (3,)) for d in DIRECTIONS}
     records = []
     for d in DIRECTIONS:
-        values = tables[plan.section][d].values
         for idx in itertools.product(*(range(n) for n in shape)):
             coord = {a: plan.axes[a][i] for a, i in zip(axes, idx)}
-            ep = next(e for e in plan.episodes if e.direction == d and e.load == coord["load_kg"]
-                      and ("angle_deg" not in coord or abs(e.angle_deg - coord["angle_deg"]) < 1e-9)
-                      and ("current" not in coord or e.current == coord["current"]))
-            r = by_key.get((d, ep.load, ep.current, round(ep.angle_deg, 6)))
+            ep = episodes[key(d, coord["load_kg"], coord.get("current"), coord.get("angle_deg"))]
+            r = done.get(ep.name)
             if r is None or r.error:
                 records.append({"episode": ep.name, "direction": d, "load_kg": ep.load, "current": ep.current,
                                 "angle_deg": round(ep.angle_deg, 3), "tuned": False,
                                 **({"error": r.error} if r is not None else {})})
                 continue
-            values[idx] = gains_tuple(r.gain_names, r.gains)
+            values[d][idx] = gains_tuple(r.gain_names, r.gains)
             records.append({**point_record(r), "tuned": True})
-    for s in sections:                            # GainTable caches its flat table at construction
-        for d in DIRECTIONS:
-            t = tables[s][d]
-            tables[s][d] = GainTable(t.axes, t.grids, t.values)
+    # the tuned section over the plan's grid; the others without axes, zero gains
+    tables = {s: {d: (GainTable(tuple(axes), grids, values[d]) if s == plan.section else GainTable((), [], np.zeros(3)))
+                  for d in DIRECTIONS} for s in sections}
     tuning = {"plan": _short(plan.source), "section": plan.section,
               "cost": {"kind": plan.episodes[0].cost.kind, "targets": sorted(plan.episodes[0].cost.targets())},
               "tuned_gains": [b.name for b in plan.gains], "delay_samples": plan.delay_samples,

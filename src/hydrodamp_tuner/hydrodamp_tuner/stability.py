@@ -46,6 +46,7 @@ BAND_HZ = (0.3, 30.0)          # modes considered oscillatory and relevant
 @dataclass
 class Modes:
     z: np.ndarray                 # discrete poles
+    s: np.ndarray                 # their continuous equivalents ln(z) / dt, 1/s
     wn_hz: np.ndarray
     zeta: np.ndarray
 
@@ -54,10 +55,9 @@ class Modes:
         z = np.linalg.eigvals(a)
         with np.errstate(divide="ignore", invalid="ignore"):   # z = 0 (pure delays): s = -inf
             s = np.log(z.astype(complex)) / dt
-        wn = np.abs(s)
-        with np.errstate(invalid="ignore", divide="ignore"):
+            wn = np.abs(s)
             zeta = np.where(wn > 0, -s.real / np.where(wn > 0, wn, 1.0), 1.0)
-        return cls(z, wn / (2 * math.pi), zeta)
+        return cls(z, s, wn / (2 * math.pi), zeta)
 
     def dominant(self) -> tuple[float, float]:
         """(natural frequency Hz, damping ratio) of the least damped oscillatory mode in BAND_HZ."""
@@ -183,16 +183,21 @@ def closed_loop_matrix(A, B, C, comp) -> np.ndarray:
     return np.vstack([top, bottom])
 
 
+def linearise(machine: Machine, section: str, load: float, angles: dict[str, float], direction: str,
+              lever: float, dt: float = 0.002):
+    """A, B, C of the plant about a steady motion at ``lever`` in ``direction`` (steps 1 and 2)."""
+    signed = lever if direction == "raise" else -lever
+    x0, u0, sim = operating_point(machine, section, load, angles, signed, dt=dt)
+    return signed, plant_linearisation(sim, x0, u0, machine.section_names.index(section), dt)
+
+
 def check_point(machine: Machine, section: str, load: float, angles: dict[str, float], direction: str,
                 gains, hp_cutoff_hz: float, feedback: str = "pressure", delay_samples: int = 0,
                 lever: float = 0.7, dt: float = 0.002) -> StabilityResult:
     """Open- and closed-loop modes of one point (pressure feedback)."""
     if feedback != "pressure":
         raise ValueError(f"the stability check models pressure feedback only, not {feedback!r}")
-    signed = lever if direction == "raise" else -lever
-    x0, u0, sim = operating_point(machine, section, load, angles, signed, dt=dt)
-    k = machine.section_names.index(section)
-    A, B, C = plant_linearisation(sim, x0, u0, k, dt)
+    signed, (A, B, C) = linearise(machine, section, load, angles, direction, lever, dt)
     comp = compensator_state_space(dt, hp_cutoff_hz, gains, delay_samples)
     zero = compensator_state_space(dt, hp_cutoff_hz, (0.0, 0.0, 0.0), delay_samples)
     ol = Modes.of(closed_loop_matrix(A, B, C, zero), dt)
@@ -204,10 +209,7 @@ def root_locus(machine: Machine, section: str, load: float, angles: dict[str, fl
                gains, hp_cutoff_hz: float, delay_samples: int = 0, lever: float = 0.7, dt: float = 0.002,
                scales=np.linspace(0.0, 2.0, 21)) -> list[tuple[float, Modes]]:
     """Closed-loop modes as the point's gains are scaled from 0 (open loop) to twice the tuned."""
-    signed = lever if direction == "raise" else -lever
-    x0, u0, sim = operating_point(machine, section, load, angles, signed, dt=dt)
-    k = machine.section_names.index(section)
-    A, B, C = plant_linearisation(sim, x0, u0, k, dt)
+    _, (A, B, C) = linearise(machine, section, load, angles, direction, lever, dt)
     g = np.asarray(gains, float)
     return [(float(s), Modes.of(closed_loop_matrix(A, B, C, compensator_state_space(dt, hp_cutoff_hz, s * g, delay_samples)), dt))
             for s in scales]
@@ -221,9 +223,8 @@ def plot_root_locus(path, locus: list[tuple[float, Modes]], title: str) -> None:
     fig, ax = plt.subplots(figsize=(7, 5.5))
     cmap = plt.get_cmap("viridis")
     for s, m in locus:
-        z = m.z
-        with np.errstate(divide="ignore", invalid="ignore"):
-            sp = np.log(z.astype(complex)) / 0.002 / (2 * math.pi)
+        with np.errstate(invalid="ignore"):            # the delays' poles at s = -inf
+            sp = m.s / (2 * math.pi)
         keep = (m.wn_hz >= BAND_HZ[0]) & (m.wn_hz <= BAND_HZ[1]) & (sp.imag >= 0)
         mk = "x" if s == 0.0 else ("o" if abs(s - 1.0) < 1e-9 else ".")
         ax.scatter(sp.real[keep], sp.imag[keep], color=cmap(s / 2.0), marker=mk, s=40 if mk != "." else 12)
