@@ -40,7 +40,8 @@ def test_the_player_replays_selected_topics_with_the_recorded_timing(processes, 
     ros_node.create_subscription(Joy, "/hydrodamp/operator/joy", joy, 2000)
     ros_node.create_subscription(Clock, "/clock", clk, 2000)
     proc = processes.node("hydrodamp_bringup.player_node", "player",
-                          {"bag": str(bag), "topics": "^/hydrodamp/operator/joy$", "clock": True, "start_delay_s": 2.0})
+                          {"bag": str(bag), "topics": "^/hydrodamp/operator/joy$", "clock": True, "start_delay_s": 2.0,
+                           "min_subscribers": 1})
     assert spin_until(ros_node, lambda: proc.poll() is not None, 30.0), processes.log(proc)
     spin_until(ros_node, lambda: False, 0.5)
     assert proc.returncode == 0, processes.log(proc)

@@ -34,6 +34,8 @@ class PlayerNode(Node):
         p("rate", 1.0, describe("playback speed: 1 = as recorded", 0.01, 100.0))
         p("clock", False, describe("publish /clock with the bag's time (for use_sim_time)"))
         p("start_delay_s", 1.0, describe("wait before the first message (discovery)", 0.0, 60.0))
+        p("min_subscribers", 0, describe("then wait until every played topic has this many subscribers "
+                                         "(0: do not wait)", 0, 100, 1, integer=True))
         p("loop", False, describe("repeat the bag"))
         p("exit_when_done", True, describe("end the process after the last message (when not looping)"))
         gp = self.get_parameter
@@ -45,6 +47,7 @@ class PlayerNode(Node):
         self.pattern = re.compile(gp("topics").value)
         self.rate, self.clock = gp("rate").value, gp("clock").value
         self.delay, self.loop, self.exit_when_done = gp("start_delay_s").value, gp("loop").value, gp("exit_when_done").value
+        self.min_subscribers = gp("min_subscribers").value
         self.reader = AnyReader([self.bag])
         self.reader.open()
         self.conns = [c for c in self.reader.connections if self.pattern.search(c.topic)]
@@ -73,6 +76,11 @@ class PlayerNode(Node):
 
     def _play(self) -> None:
         time.sleep(self.delay)
+        # a fixed delay is not always enough for discovery on a loaded machine: what was published
+        # before a subscriber matched is lost
+        while self.running.is_set() and any(pub.get_subscription_count() < self.min_subscribers
+                                            for pub in self.pubs.values()):
+            time.sleep(0.05)
         while self.running.is_set():
             t_bag0 = t_wall0 = None
             for conn, t_ns, raw in self.reader.messages(connections=self.conns):
