@@ -89,6 +89,9 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
 
     assert set_params(ros_node, client, **{"gains.outer_boom.raise.P": -0.2}) == [True]
     send(1.0)
+    end = time.monotonic() + 5.0            # diagnostics come at 1 Hz, and a loaded node lags its inputs
+    while float(values(ctl_status(diag)[-1])["P"]) != pytest.approx(-0.2) and time.monotonic() < end:
+        send(0.1)
     assert float(values(ctl_status(diag)[-1])["P"]) == pytest.approx(-0.2)
     assert set_params(ros_node, client, mode="bogus") == [False]
 
