@@ -39,6 +39,7 @@ bench: $(STAMP)
 	$(PY) bench/es_convergence.py
 	$(PY) bench/schedule_quality.py
 	$(PY) bench/crane_feedback.py
+	$(PY) bench/crane_configurations.py
 
 colcon: $(STAMP)
 	cd ros2_ws && ../$(PY) -m colcon build --symlink-install

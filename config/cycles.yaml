@@ -68,3 +68,16 @@ seed_7_4_raise_telescope_extended:
   commands:
     outer_boom: [[0.0, 0.0], [0.5, 1.0], [2.0, 0.0]]
   stops_s: [2.0]
+
+seed_7_4_fig56_cycle:
+  description: >-
+    Seed 7.4 / Fig. 56 working cycle on the outer boom with the rated load (1000 kg): hold, raise at
+    full lever from psi = 100 deg (to about 121 deg), hold, lower at full lever back to about
+    100 deg (step II of Fig. 56, the lowering of Fig. 57), hold. For bench/crane_configurations.py
+    (the four counterbalance / control configurations of Fig. 54).
+  duration_s: 7.3
+  load_kg: 1000
+  initial_deg: {main_boom: 45, outer_boom: 100}
+  commands:
+    outer_boom: [[0.0, 0.0], [0.5, 1.0], [2.5, 0.0], [4.0, -1.0], [5.3, 0.0]]
+  stops_s: [2.5, 5.3]

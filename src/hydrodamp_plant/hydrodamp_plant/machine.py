@@ -390,13 +390,15 @@ def read_yaml(path: str | Path) -> dict:
     return data
 
 
-def _read_yaml(path: Path, seen: tuple = ()) -> dict:
+def read_yaml_extends(path: str | Path, seen: tuple = ()) -> dict:
+    """:func:`read_yaml`, then the file named by its ``extends:`` key (relative to it) merged under it."""
+    path = Path(path)
     if path in seen:
         raise ConfigError("extends", str(path), "circular extends")
     data = read_yaml(path)
     parent = data.pop("extends", None)
     if parent is not None:
-        base = _read_yaml((path.parent / str(parent)).resolve(), seen + (path,))
+        base = read_yaml_extends((path.parent / str(parent)).resolve(), seen + (path,))
         data = _deep_merge(base, data)
     return data
 
@@ -522,7 +524,7 @@ def _validate(m: Machine, source: str) -> None:
 def load_machine(path: str | Path) -> Machine:
     """Load and validate a machine description; raises ConfigError naming key, value and reason."""
     path = Path(path).resolve()
-    data = _read_yaml(path)
+    data = read_yaml_extends(path)
     try:
         m = _build(Machine, data, "")
         _validate(m, str(path))

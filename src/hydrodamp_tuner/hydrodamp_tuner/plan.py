@@ -16,7 +16,7 @@ from pathlib import Path
 
 from hydrodamp_controller.gain_schedule import FEEDBACKS, GAIN_NAMES
 from hydrodamp_controller.supervisor import SupervisorConfig
-from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, read_yaml, resolve_config
+from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, read_yaml_extends, resolve_config
 from hydrodamp_plant.operator_profile import _profile, load_profiles
 
 from .costs import COST_KINDS, CostSpec
@@ -92,7 +92,7 @@ def load_plan(path: str | Path) -> TuningPlan:
     """Read and check a plan; ConfigError names the key, the value and the reason."""
     path = Path(resolve_config(path) if not Path(path).exists() else path)
     src = str(path)
-    d = read_yaml(path)
+    d = read_yaml_extends(path)
     if not isinstance(d, dict):
         raise ConfigError("file", type(d).__name__, "top level must be a mapping", src)
     allowed = {"machine", "section", "feedback", "hp_cutoff_hz", "supervisor", "gains", "extremum_seeking",
