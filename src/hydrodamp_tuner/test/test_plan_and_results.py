@@ -26,6 +26,13 @@ def write_plan(tmp_path, **changes):
     return p
 
 
+def test_a_plan_extends_another_and_overrides_its_keys():
+    base, ee = load_plan(PLAN), load_plan("tuning_crane_energy_efficient")
+    assert (base.machine, ee.machine) == ("crane", "crane_energy_efficient")
+    assert [e.name for e in ee.episodes] == [e.name for e in base.episodes]
+    assert ee.gains == base.gains and ee.delay_samples == base.delay_samples
+
+
 def test_shipped_plan_covers_every_grid_point():
     plan = load_plan(PLAN)
     keys = {(e.direction, e.load, e.angle_deg, e.current) for e in plan.episodes}

@@ -42,8 +42,11 @@ def test_a_destabilising_gain_is_caught():
     assert r.closed_loop.max_abs > 1.05
 
 
-def test_the_shipped_schedule_passes_and_a_flagged_one_is_refused(tmp_path):
-    path = config_dir() / "gain_schedule_crane.yaml"
+@pytest.mark.parametrize("schedule, machine", [("gain_schedule_crane", "crane"),
+                                               ("gain_schedule_crane_energy_efficient", "crane_energy_efficient")])
+def test_the_shipped_schedule_passes_and_a_flagged_one_is_refused(tmp_path, schedule, machine):
+    path = config_dir() / f"{schedule}.yaml"
+    m = load_machine(resolve_config(machine))
     load_schedule(path, MACHINE.section_names)          # refuses a flagged point: this one has none
     d = yaml.safe_load(path.read_text())
     points = d["tuning"]["points"]
@@ -53,7 +56,7 @@ def test_the_shipped_schedule_passes_and_a_flagged_one_is_refused(tmp_path):
     for p in points:                                    # the record is true: check the written gains again
         ang = {"main_boom": math.radians(45), "outer_boom": math.radians(p["angle_deg"])}
         g = (p["gains"]["P"], p["gains"].get("I", 0.0), p["gains"]["D"])
-        r = check_point(MACHINE, "outer_boom", p["load_kg"], ang, p["direction"], g, d["hp_cutoff_hz"],
+        r = check_point(m, "outer_boom", p["load_kg"], ang, p["direction"], g, d["hp_cutoff_hz"],
                         delay_samples=tuning["delay_samples"], lever=p["current"])
         assert not r.flagged, (p["episode"], r.record())
     d["tuning"]["points"][0]["flagged"] = True
