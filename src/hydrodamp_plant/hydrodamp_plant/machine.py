@@ -38,7 +38,7 @@ UNITS: dict[str, float] = {
     "": 1.0, "m": 1.0, "mm": 1e-3, "mm2": 1e-6, "l": 1e-3, "kg": 1.0, "kg_m2": 1.0, "kg_m3": 1.0,
     "bar": 1e5, "pa": 1.0, "pa_s": 1.0, "lpm": 1.0 / 60000.0, "lpm_per_bar": 1.0 / 60000.0 / 1e5,
     "deg": math.pi / 180.0, "hz": 1.0, "rad_s": 1.0, "s": 1.0, "n_s_m": 1.0, "n_m": 1.0,
-    "m_s2": 1.0,
+    "m_s2": 1.0, "kmh": 1.0 / 3.6,
 }
 
 
@@ -416,6 +416,10 @@ def _convert(tp: Any, value: Any, key: str, f: dataclasses.Field | None) -> Any:
         if not isinstance(value, list):
             raise ConfigError(key, value, "must be a list")
         return [_build(get_args(tp)[0], v, f"{key}[{i}]") for i, v in enumerate(value)]
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(key, value, "must be true or false")
+        return value
     if tp is str:
         if not isinstance(value, str) or not value:
             raise ConfigError(key, value, "must be a non-empty string")
@@ -522,10 +526,15 @@ def _validate(m: Machine, source: str) -> None:
 
 
 def load_machine(path: str | Path) -> Machine:
-    """Load and validate a machine description; raises ConfigError naming key, value and reason."""
+    """Load and validate a machine description; raises ConfigError naming key, value and reason.
+
+    ``kind: wheel_loader`` selects the loader's schema (:mod:`hydrodamp_plant.wheel_loader`)."""
     path = Path(path).resolve()
     data = read_yaml_extends(path)
     try:
+        if data.get("kind") == "wheel_loader":
+            from .wheel_loader import build
+            return build(data)
         m = _build(Machine, data, "")
         _validate(m, str(path))
     except ConfigError as e:
