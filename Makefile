@@ -40,6 +40,7 @@ bench: $(STAMP)
 	$(PY) bench/schedule_quality.py
 	$(PY) bench/crane_feedback.py
 	$(PY) bench/crane_configurations.py
+	$(PY) bench/wheel_loader_ride.py
 
 colcon: $(STAMP)
 	cd ros2_ws && ../$(PY) -m colcon build --symlink-install

@@ -81,3 +81,13 @@ seed_7_4_fig56_cycle:
   commands:
     outer_boom: [[0.0, 0.0], [0.5, 1.0], [2.5, 0.0], [4.0, -1.0], [5.3, 0.0]]
   stops_s: [2.5, 5.3]
+
+wheel_loader_drive:
+  description: >-
+    Seed 10.3: the wheel loader drives on the machine description's road (drive.speed_kmh, drive.road)
+    with the boom at the carry angle beta_rel = 70 deg and the lever at zero, 20 s.
+  duration_s: 20.0
+  load_kg: 2250
+  initial_deg: {boom: 70}
+  commands:
+    boom: [[0.0, 0.0]]

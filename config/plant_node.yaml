@@ -11,4 +11,4 @@ hydrodamp_plant:
     sensor_noise: true
     seed: 0
     load_kg: -1.0
-    initial_deg: [0.0]
+    initial_deg: [.nan]

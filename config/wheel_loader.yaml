@@ -8,11 +8,15 @@
 # - boom: 2.9 m pivot to bucket pin, 1.3 t; bucket 1.1 t with the load's centre 3.1 m out;
 #   two 120/65 mm lift cylinders: 57 bar at the carry angle (70 deg) with half load, 85 bar full;
 # - valve: load-sensing pump, post-compensated section (seed 8.1, 9.2.2: flow about linear in the
-#   current), 20 bar margin, 200 l/min at full spool, spool 8 Hz / 0.8 (the nominal valve of 10.3.2);
+#   current), 20 bar margin, 200 l/min at full spool, spool 20 Hz / 0.8 (the nominal valve of 10.3.2:
+#   the seed's "valve bandwidth significantly higher than the undesired dynamics"; with 8 Hz the
+#   boom's own hydraulic mode, 8.5 Hz, goes unstable at any pressure-feedback gain that does something);
 # - ride control (Fig. 68): 4 l accumulator precharged to 40 bar (two thirds of the carry pressure),
 #   Delta p_PRC,2 50 bar (so Delta p_PRC,3 80 bar), A4/A3 1.1; tau_PRC and Delta p_PRC,4 are the
-#   seed's two undetermined parameters: the values here come from the optimisation of the passive
-#   ride (bench/wheel_loader_ride.py, seed 9.2.1);
+#   seed's two undetermined parameters: the values here are the optimum of the passive ride's grid
+#   (bench/wheel_loader_ride.py, seed 9.2.1) - on this road the grid is flat within 0.5 %: with both
+#   pilots on the accumulator (8.3-8.4) the spool stays in 9A, the accumulator's pressure swings a
+#   few bar only;
 # - road: ISO 8608 class C ("average"; D gives 5 m/s^2 RMS in the cab, beyond a drivable 35 km/h),
 #   generated with seed 1; 35 km/h (seed 10.3);
 # - sensors: p_WR / p_WL as the crane's 0-500 bar transducers, +/-3 g MEMS accelerometers in the cab
@@ -61,7 +65,7 @@ boom:
     end_stop_stiffness_n_m: 1.0e9
     end_stop_damping_n_s_m: 5.0e6
   valve:
-    spool_frequency_hz: 8
+    spool_frequency_hz: 20
     spool_damping: 0.8
     supply_to_workport: {max_area_mm2: 70, start: 0.05, end: 1.0, shape: [1.0, 0.0, 0.0, 0.0]}
     workport_to_tank: {max_area_mm2: 90, start: 0.05, end: 1.0, shape: [1.0, 0.0, 0.0, 0.0]}
@@ -84,9 +88,9 @@ ride_control:
   precharge_bar: 40
   polytropic_exponent: 1.4
   dp2_bar: 50
-  dp4_bar: 150
+  dp4_bar: 90
   area_ratio: 1.1
-  time_constant_s: 0.1
+  time_constant_s: 0.02
   area_raise_accumulator_mm2: 30
   area_rod_tank_mm2: 60
   area_check_mm2: 20

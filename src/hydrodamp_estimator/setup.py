@@ -20,6 +20,7 @@ setup(
     entry_points={
         'console_scripts': [
             'estimator_node = hydrodamp_estimator.estimator_node:main',
+            'loader_estimator_node = hydrodamp_estimator.loader_estimator_node:main',
         ],
     },
 )

@@ -23,7 +23,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from hydrodamp_plant.machine import ConfigError, config_dir, read_yaml
+from hydrodamp_plant.machine import resolve_config, ConfigError, config_dir, read_yaml
 
 
 @dataclass
@@ -45,7 +45,8 @@ class NodeSpec:
 
 
 def load_suite(path: str | Path) -> list[NodeSpec]:
-    path = Path(path)
+    """A suite file, by path or by name in config/ (``suite_wheel_loader``)."""
+    path = resolve_config(str(path))
     data = read_yaml(path)
     nodes = data.get("nodes")
     if not isinstance(nodes, list) or not nodes:

@@ -13,7 +13,7 @@ import numpy as np
 
 from hydrodamp_plant.machine import Machine
 from hydrodamp_plant.operator_profile import OperatorProfile
-from hydrodamp_plant.simulator import Simulator
+from hydrodamp_plant.simulator import make_simulator
 
 from .controller import DampingController
 from .gain_schedule import GainSchedule
@@ -31,6 +31,7 @@ class LoopRun:
     supply_energy: np.ndarray  # J since the start
     accelerometers: np.ndarray  # (k, A, 3) readings [f_along, f_across, omega] per accelerometer
     supply_power: np.ndarray   # W
+    accelerometer_names: tuple = ()
 
 
 def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSchedule | None,
@@ -38,9 +39,10 @@ def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSc
                     supervisor: SupervisorConfig | None = None, delay_samples: int = 0) -> LoopRun:
     """``schedule`` None: open loop (the valve gets the lever). The load mass and the cylinder
     strokes are given to the controller as known (the estimator's job is tested on its own); the
-    acceleration feedback gets the first accelerometer's across-boom reading."""
+    acceleration feedback gets the first accelerometer's second reading (across the boom on the crane,
+    vertical on the wheel loader: its cab)."""
     m = machine.with_load(load)
-    sim = Simulator(m, seed=seed, noise=noise, initial_angles=profile.initial_angles or None)
+    sim = make_simulator(m, seed=seed, noise=noise, initial_angles=profile.initial_angles or None)
     names = m.section_names
     ctl = None
     if schedule is not None:
@@ -73,4 +75,5 @@ def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSc
         ang[i] = [s.angle for s in tr.sections]
         cmd[i], cur[i], pwr[i], pwl[i] = c, u, rd.p_wr, rd.p_wl
         acc[i] = rd.accelerometers
-    return LoopRun(t, ang, cmd, cur, pwr, pwl, energy, acc, power)
+    return LoopRun(t, ang, cmd, cur, pwr, pwl, energy, acc, power,
+                   tuple(a.name for a in m.sensors.accelerometers))

@@ -5,6 +5,7 @@ Feedback signal y per section (the schedule's ``feedback``), in the units the ga
 | feedback | y | unit |
 |---|---|---|
 | pressure | p_WR - p_WL, the section's workport pressure difference (the seed's main method) | MPa |
+| raise_pressure | p_WR alone: one sensor is enough where p_WL A_L << p_WR A_R (the wheel loader, 10.1) | MPa |
 | rod | the estimator's cylinder stroke (H9) | m |
 | acceleration | the across-boom specific force of the tip accelerometer (the variant of seed 4.6) | m/s^2 |
 
@@ -12,7 +13,9 @@ The gains P*, I*, D* come from the gain schedule (Eq. 4.16) at the operating poi
 p_WL, |C_n|, joint angle when the lever last left zero), raise or lower table by the sign of the
 operator command (the last non-zero sign while it is zero, so the stop after a raise keeps the raise
 gains); a gain set live overrides the table.
-Every section's output goes through its :class:`SectionSupervisor`.
+A section with a boom angle compensator in the schedule (``angle_hold``, Fig. 80) adds its PI
+correction towards the angle at which its lever returned to zero. Every section's output goes
+through its :class:`SectionSupervisor`.
 """
 from __future__ import annotations
 
@@ -21,21 +24,23 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .boom_angle_compensator import BoomAngleCompensator
 from .compensator import H10Compensator
 from .gain_schedule import GainSchedule
 from .supervisor import Mode, SectionSupervisor, SupervisorConfig, input_fault
 
-FEEDBACK_SCALE = {"pressure": 1e-6, "rod": 1.0, "acceleration": 1.0}
+FEEDBACK_SCALE = {"pressure": 1e-6, "raise_pressure": 1e-6, "rod": 1.0, "acceleration": 1.0}
 # Soft dead band on the high-passed signal (signal units): about 5 sigma of the sensor noise
 # (0.3 bar pressure, 0.05 m/s^2 accelerometer, ~0.1 mm estimated stroke), so noise alone gives
 # exactly zero correction: the boom at rest with a zero command gets zero current.
-FEEDBACK_DEADBAND = {"pressure": 0.15, "rod": 5e-4, "acceleration": 0.25}
+FEEDBACK_DEADBAND = {"pressure": 0.15, "raise_pressure": 0.15, "rod": 5e-4, "acceleration": 0.25}
 
 
 @dataclass(kw_only=True)
 class InputLimits:
     timeout_s: float = 0.05                  # older inputs are stale
     load_timeout_s: float = 0.5              # M_L changes slowly: only a scheduling variable
+    angle_timeout_s: float = 0.2             # the joint angle: latched for the schedule, slow for the angle hold
     pressure_min: float = -1e5               # Pa: the 0-500 bar sensors, with a bar of noise margin
     pressure_max: float = 500e5
     load_max: float = 5000.0                 # kg
@@ -71,7 +76,10 @@ class DampingController:
         self._labels = [(f"{n} raise pressure", f"{n} lower pressure") for n in sections]   # not per sample
         self._point = np.zeros(5)
         self.needs_load = any("load_kg" in t.axes for d in schedule.tables.values() for t in d.values())
-        self.needs_angle = any("angle_deg" in t.axes for d in schedule.tables.values() for t in d.values())
+        self.holds = [BoomAngleCompensator(schedule.angle_hold[s], dt) if schedule.angle_hold and s in schedule.angle_hold
+                      else None for s in sections]
+        self.needs_angle = (any("angle_deg" in t.axes for d in schedule.tables.values() for t in d.values())
+                            or any(h is not None for h in self.holds))
         self._latched_angle = np.full(len(sections), math.nan)
         self._last_command = np.zeros(len(sections))
         self.feedback = schedule.feedback
@@ -111,14 +119,13 @@ class DampingController:
         for k, name in enumerate(self.sections):
             c = float(command[k])
             raise_label, lower_label = self._labels[k]
-            fault = (input_fault(raise_label, p_raise[k], pressure_age[k], lim.timeout_s,
-                                 lim.pressure_min, lim.pressure_max)
-                     or input_fault(lower_label, p_lower[k], pressure_age[k], lim.timeout_s,
-                                    lim.pressure_min, lim.pressure_max)
-                     or load_fault)
+            fault = input_fault(raise_label, p_raise[k], pressure_age[k], lim.timeout_s, lim.pressure_min, lim.pressure_max)
+            if fault is None and self.feedback != "raise_pressure":
+                fault = input_fault(lower_label, p_lower[k], pressure_age[k], lim.timeout_s, lim.pressure_min, lim.pressure_max)
+            fault = fault or load_fault
             if self.needs_angle and fault is None:
                 ang = math.nan if angles is None else float(angles[k])
-                fault = input_fault("estimated joint angle", ang, estimate_age, lim.timeout_s, -2 * math.pi, 2 * math.pi)
+                fault = input_fault("estimated joint angle", ang, estimate_age, lim.angle_timeout_s, -2 * math.pi, 2 * math.pi)
                 # the angle axis is the angle at which the lever left zero, held through the motion
                 # and the stop after it: the gains tuned for a motion from there (tuner episodes)
                 leaves_zero = c != 0.0 and self._last_command[k] == 0.0
@@ -127,6 +134,8 @@ class DampingController:
             self._last_command[k] = c
             if self.feedback == "pressure":
                 y = (p_raise[k] - p_lower[k]) * self.scale
+            elif self.feedback == "raise_pressure":
+                y = p_raise[k] * self.scale
             elif self.feedback == "rod":
                 x = math.nan if stroke is None else float(stroke[k])
                 fault = fault or input_fault("estimated stroke", x, estimate_age, lim.timeout_s, 0.0, lim.stroke_max)
@@ -153,7 +162,7 @@ class DampingController:
                 if over is None:
                     self._point[0] = load_mass
                     self._point[1] = p_raise[k]
-                    self._point[2] = p_lower[k]
+                    self._point[2] = p_lower[k] if self.feedback != "raise_pressure" else 0.0
                     self._point[3] = abs(c)
                     if self.needs_angle:
                         self._point[4] = self._latched_angle[k]
@@ -162,7 +171,11 @@ class DampingController:
                     gains, st.in_table = over, True
                 comp.set_gains(gains, immediately=starts or not self.supervisors[k].healthy)
                 u = comp.step(y)
+                if self.holds[k] is not None:
+                    u += self.holds[k].step(c, float(angles[k]))
             else:
+                # the hold keeps its target through a fault: re-latching after it would ratchet the
+                # carry angle down by whatever the boom sagged meanwhile
                 comp.reset()
                 u = 0.0
             out[k] = self.supervisors[k].step(c, u, fault, open_loop)

@@ -48,6 +48,8 @@ class ControllerNode(Node):
         p("mode", "damping", describe("'damping': operator command + correction; 'open_loop': pass-through"))
         p("sample_rate_hz", 500.0, describe("rate of the pressure samples (the controller's period)", 10.0, 5000.0))
         p("input_timeout_s", 0.05, describe("an input older than this is stale: the section falls back", 0.005, 5.0))
+        p("angle_timeout_s", 0.2, describe("the estimator's joint angle older than this is stale (schedules over "
+                                           "angle_deg, the boom angle compensator)", 0.005, 10.0))
         p("load_timeout_s", 0.5, describe("the estimator's load mass older than this is stale (schedules over M_L)",
                                           0.01, 60.0))
         p("command_timeout_s", 0.2, describe("no operator Joy for this long: the command is neutral (0)", 0.01, 10.0))
@@ -69,6 +71,7 @@ class ControllerNode(Node):
         self.command_timeout = gp("command_timeout_s").value
         pr = self.machine.sensors.pressure
         limits = InputLimits(timeout_s=self.timeout, load_timeout_s=gp("load_timeout_s").value,
+                             angle_timeout_s=gp("angle_timeout_s").value,
                              pressure_min=pr.range_min - 1e5, pressure_max=pr.range_max)
         sup = SupervisorConfig(**{k: gp(k).value for k in ("authority", "slew_rate", "recovery_hold_s", "recovery_ramp_s")})
         self.ctl = DampingController(self.names, self.dt, self.schedule, sup, limits)
@@ -125,6 +128,9 @@ class ControllerNode(Node):
         if fb == "acceleration":
             if not acc:
                 raise ConfigError("accelerometer", acc, "acceleration feedback needs an accelerometer in the machine description")
+            cfg = next((a for a in self.machine.sensors.accelerometers if a.name == acc), None)
+            # the second reading: across the boom on the crane (Imu y), vertical on the loader (Imu z)
+            self.accel_axis = cfg.message_axes[1] if cfg is not None else "y"
             self.create_subscription(Imu, f"{ns}/{acc}/imu", self.on_imu, SENSOR_QOS)
         self.pub_cmd = self.create_publisher(Float64MultiArray, f"{ns}/valve/command", SENSOR_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
@@ -160,7 +166,7 @@ class ControllerNode(Node):
             elif prm.name in ("authority", "slew_rate", "recovery_hold_s", "recovery_ramp_s"):
                 for sup in self.ctl.supervisors:
                     setattr(sup.cfg, prm.name, float(prm.value))
-            elif prm.name in ("machine", "schedule", "sample_rate_hz", "input_timeout_s", "command_timeout_s", "load_timeout_s",
+            elif prm.name in ("machine", "schedule", "sample_rate_hz", "input_timeout_s", "command_timeout_s", "load_timeout_s", "angle_timeout_s",
                               "watchdog_hz", "accelerometer", "allow_flagged_gains"):
                 return SetParametersResult(successful=False, reason=f"{prm.name} is read at start-up only")
         if changed:
@@ -199,7 +205,7 @@ class ControllerNode(Node):
         self.load_mass, self.t_load = msg.data, time.monotonic()
 
     def on_imu(self, msg: Imu) -> None:
-        self.accel, self.t_accel = msg.linear_acceleration.y, time.monotonic()
+        self.accel, self.t_accel = getattr(msg.linear_acceleration, self.accel_axis), time.monotonic()
 
     def on_pressure(self, i: int, msg: FluidPressure) -> None:
         key = (msg.header.stamp.sec, msg.header.stamp.nanosec)

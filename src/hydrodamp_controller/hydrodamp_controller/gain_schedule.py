@@ -31,12 +31,14 @@ from numba import njit
 
 from hydrodamp_plant.machine import ConfigError, read_yaml
 
+from .boom_angle_compensator import AngleHoldConfig
+
 AXES = ("load_kg", "p_raise_bar", "p_lower_bar", "current", "angle_deg")
 AXIS_SCALE = {"load_kg": 1.0, "p_raise_bar": 1e5, "p_lower_bar": 1e5, "current": 1.0,
               "angle_deg": math.pi / 180.0}  # to SI
 DIRECTIONS = ("raise", "lower")
 GAIN_NAMES = ("P", "I", "D")
-FEEDBACKS = ("pressure", "rod", "acceleration")
+FEEDBACKS = ("pressure", "raise_pressure", "rod", "acceleration")
 
 
 @njit(cache=True)
@@ -117,6 +119,7 @@ class GainSchedule:
     machine: str = ""
     source: str = ""
     tuning: dict | None = None      # the tuner's record of every point (not used by the lookup)
+    angle_hold: dict[str, AngleHoldConfig] | None = None   # section -> boom angle compensator (Fig. 80)
 
     def lookup(self, section: str, current: float, operating_point: np.ndarray) -> tuple[np.ndarray, bool]:
         return self.tables[section]["raise" if current >= 0.0 else "lower"].lookup(operating_point)
@@ -133,6 +136,8 @@ class GainSchedule:
                 t = dirs[name]
                 d[name] = {gn: t.values[..., i].tolist() for i, gn in enumerate(GAIN_NAMES)}
             out["sections"][sec] = d
+        if self.angle_hold:
+            out["angle_hold"] = {sec: angle_hold_yaml(c) for sec, c in self.angle_hold.items()}
         if self.tuning is not None:
             out["tuning"] = self.tuning
         return yaml.safe_dump(out, sort_keys=False, default_flow_style=None, width=110)
@@ -159,7 +164,7 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
     try:
         if not isinstance(data, dict):
             raise ConfigError("file", type(data).__name__, "top level must be a mapping")
-        unknown = set(data) - {"machine", "feedback", "hp_cutoff_hz", "sections", "tuning"}
+        unknown = set(data) - {"machine", "feedback", "hp_cutoff_hz", "sections", "tuning", "angle_hold"}
         if unknown:
             raise ConfigError(sorted(unknown)[0], data[sorted(unknown)[0]], "unknown key")
         feedback = data.get("feedback", "pressure")
@@ -216,11 +221,39 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
                                       f"flagged by the tuner's stability check (stable: {st.get('stable')}, "
                                       f"closed-loop zeta {st.get('closed_loop', {}).get('zeta')} against open-loop "
                                       f"{st.get('open_loop', {}).get('zeta')}); allow_flagged_gains:=true loads it anyway")
-        return GainSchedule(feedback, float(hp), tables, str(data.get("machine", "")), source, tuning)
+        hold = parse_angle_hold(data.get("angle_hold"), sorted(tables))
+        return GainSchedule(feedback, float(hp), tables, str(data.get("machine", "")), source, tuning, hold)
     except ConfigError as e:
         if source and not e.source:
             raise ConfigError(e.key, e.value, e.reason, source) from None
         raise
+
+
+def angle_hold_yaml(c: AngleHoldConfig) -> dict:
+    return {"kp_per_deg": c.kp * math.pi / 180.0, "ki_per_deg_s": c.ki * math.pi / 180.0, "limit": c.limit}
+
+
+def parse_angle_hold(d, sections: list[str], key: str = "angle_hold") -> dict[str, AngleHoldConfig] | None:
+    """``{section: {kp_per_deg, ki_per_deg_s, limit}}`` (normalised current per degree of error)."""
+    if d is None:
+        return None
+    if not isinstance(d, dict) or not d:
+        raise ConfigError(key, d, "must map section names to {kp_per_deg, ki_per_deg_s, limit}")
+    out = {}
+    for sec, c in d.items():
+        k = f"{key}.{sec}"
+        if sec not in sections:
+            raise ConfigError(k, sec, f"not a section of the schedule ({', '.join(sections)})")
+        if not isinstance(c, dict) or set(c) - {"kp_per_deg", "ki_per_deg_s", "limit"}:
+            raise ConfigError(k, c, "must be {kp_per_deg, ki_per_deg_s, limit}")
+        vals = {}
+        for name, lo, hi in (("kp_per_deg", 0.0, 10.0), ("ki_per_deg_s", 0.0, 10.0), ("limit", 0.0, 1.0)):
+            v = c.get(name, 0.0)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
+                raise ConfigError(f"{k}.{name}", v, f"must be a number in [{lo:g}, {hi:g}]")
+            vals[name] = float(v)
+        out[sec] = AngleHoldConfig(vals["kp_per_deg"] * 180.0 / math.pi, vals["ki_per_deg_s"] * 180.0 / math.pi, vals["limit"])
+    return out
 
 
 def load_schedule(path: str | Path, sections: list[str] | None = None, allow_flagged: bool = False) -> GainSchedule:
@@ -228,7 +261,8 @@ def load_schedule(path: str | Path, sections: list[str] | None = None, allow_fla
 
 
 def constant_schedule(sections: list[str], gains: dict[str, dict[str, tuple[float, float, float]]] | None = None,
-                      feedback: str = "pressure", hp_cutoff_hz: float = 1.0) -> GainSchedule:
+                      feedback: str = "pressure", hp_cutoff_hz: float = 1.0,
+                      angle_hold: dict[str, AngleHoldConfig] | None = None) -> GainSchedule:
     """A schedule without axes (the same gains everywhere): the grid search and tests start here."""
     tables = {}
     for s in sections:
@@ -236,6 +270,6 @@ def constant_schedule(sections: list[str], gains: dict[str, dict[str, tuple[floa
         for d in DIRECTIONS:
             g = (gains or {}).get(s, {}).get(d, (0.0, 0.0, 0.0))
             tables[s][d] = GainTable((), [], np.array(g, float).reshape(3))
-    return GainSchedule(feedback, hp_cutoff_hz, tables)
+    return GainSchedule(feedback, hp_cutoff_hz, tables, angle_hold=angle_hold)
 
 

@@ -356,6 +356,9 @@ class LoaderSimulator:
         beta = m.boom.initial
         if self.initial_angles and m.boom.name in self.initial_angles:
             beta = self.initial_angles[m.boom.name]
+            if not self.beta_min <= beta <= self.beta_max:
+                raise ValueError(f"initial {m.boom.angle_name} {math.degrees(beta):.1f} deg outside the cylinder's range "
+                                 f"[{math.degrees(self.beta_min):.1f}, {math.degrees(self.beta_max):.1f}] deg")
         if abs(beta - m.boom.initial) > 1e-9:
             m = self.machine = _with_initial(m, beta)
             self.params = pack(m)

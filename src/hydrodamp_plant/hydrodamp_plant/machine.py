@@ -208,6 +208,8 @@ class Accelerometer:
     range: float = num("m_s2", 1, 1000)
     noise: float = num("m_s2", 0, 10)
     resolution: float = num("m_s2", 0, 10)
+    # the reading's two specific forces go to these Imu fields: along the boom x, across y
+    message_axes = ("x", "y")
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -14,7 +14,7 @@ import numpy as np
 
 from .machine import ConfigError, load_machine, resolve_config
 from .ros_runtime import SENSOR_QOS, describe, seconds_of, spin_node, stamp_of  # sets the loopback default first
-from .simulator import Simulator
+from .simulator import make_simulator
 
 import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
@@ -43,7 +43,7 @@ class PlantNode(Node):
         p("sensor_noise", True, describe("add the sensor model's noise and quantisation"))
         p("seed", 0, describe("random seed of the sensor noise", 0, 2**31 - 1, 1, integer=True))
         p("load_kg", -1.0, describe("load at the tip; -1 keeps the machine description's", -1.0, 1e5))
-        p("initial_deg", [0.0], describe("initial published joint angles per section (deg); [0] keeps the description's"))
+        p("initial_deg", [math.nan], describe("initial published joint angles per section (deg); NaN keeps the description's"))
 
         gp = self.get_parameter
         path = resolve_config(gp("machine").value)
@@ -56,8 +56,8 @@ class PlantNode(Node):
         init = list(gp("initial_deg").value)
         angles = None
         if len(init) == len(self.names):
-            angles = {n: math.radians(a) for n, a in zip(self.names, init)}
-        self.sim = Simulator(machine, seed=gp("seed").value, noise=gp("sensor_noise").value, initial_angles=angles)
+            angles = {n: math.radians(a) for n, a in zip(self.names, init) if math.isfinite(a)} or None
+        self.sim = make_simulator(machine, seed=gp("seed").value, noise=gp("sensor_noise").value, initial_angles=angles)
         self.rate = gp("rate_hz").value
         self.period = 1.0 / self.rate
         if gp("clock").value not in ("wall", "sim"):
@@ -72,6 +72,10 @@ class PlantNode(Node):
         self.pub_supply = self.create_publisher(FluidPressure, f"{ns}/supply/pressure", SENSOR_QOS)
         self.pub_tank = self.create_publisher(FluidPressure, f"{ns}/tank/pressure", SENSOR_QOS)
         self.pub_imu = [self.create_publisher(Imu, f"{ns}/{a.name}/imu", SENSOR_QOS) for a in machine.sensors.accelerometers]
+        self.imu_axes = [a.message_axes for a in machine.sensors.accelerometers]
+        # a machine with a boom angle sensor (the wheel loader's beta_rel) publishes what it reads
+        self.pub_angles = (self.create_publisher(JointState, f"{ns}/joint_states", SENSOR_QOS)
+                           if getattr(machine.sensors, "boom_angle", None) is not None else None)
         self.pub_truth = self.create_publisher(JointState, f"{ns}/sim/joint_states", SENSOR_QOS)
         self.pub_power = self.create_publisher(Float64MultiArray, f"{ns}/sim/supply_power", SENSOR_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
@@ -188,11 +192,17 @@ class PlantNode(Node):
             self._pressure(self.pub_lower[k], self.msg_lower[k], stamp, reading.p_wl[k])
         self._pressure(self.pub_supply, self.msg_supply, stamp, reading.p_supply)
         self._pressure(self.pub_tank, self.msg_tank, stamp, reading.p_tank)
-        for pub, m, a in zip(self.pub_imu, self.msg_imu, reading.accelerometers):
+        for pub, m, a, (ax0, ax1) in zip(self.pub_imu, self.msg_imu, reading.accelerometers, self.imu_axes):
             m.header.stamp = stamp
-            m.linear_acceleration.x, m.linear_acceleration.y = float(a[0]), float(a[1])
-            m.angular_velocity.z = float(a[2])
+            setattr(m.linear_acceleration, ax0, float(a[0]))
+            setattr(m.linear_acceleration, ax1, float(a[1]))
+            # the omega of a planar body: about z on the crane (its plane is x-y), about y on the loader (x-z)
+            setattr(m.angular_velocity, "y" if ax1 == "z" else "z", float(a[2]))
             pub.publish(m)
+        if self.pub_angles is not None:
+            self.msg_angles.header.stamp = stamp
+            self.msg_angles.position = [self.sim.measured_angle()]
+            self.pub_angles.publish(self.msg_angles)
         truth = self.sim.truth()
         js = self.msg_truth
         js.header.stamp = stamp
@@ -227,8 +237,12 @@ class PlantNode(Node):
             m = Imu()
             m.header.frame_id = cfg.name
             m.orientation_covariance[0] = -1.0  # no orientation estimate
-            m.linear_acceleration_covariance[0] = m.linear_acceleration_covariance[4] = cfg.noise ** 2
+            for ax in cfg.message_axes:
+                i = "xyz".index(ax)
+                m.linear_acceleration_covariance[4 * i] = cfg.noise ** 2
             self.msg_imu.append(m)
+        self.msg_angles = JointState()
+        self.msg_angles.name = [s.joint.angle_name for s in self.machine.sections]
         self.msg_truth = JointState()
         self.msg_truth.name = [s.joint.angle_name for s in self.machine.sections] + [f"{n}_cylinder" for n in self.names]
         self.msg_power = Float64MultiArray()

@@ -117,3 +117,12 @@ class Simulator:
         idx = np.arange(self.n) * bm.NS
         return self.state[idx + bm.Q] + np.array([geo.angle_offset for geo in self.geometry])
 
+
+
+def make_simulator(machine, seed: int | None = 0, noise: bool = True, initial_angles: dict[str, float] | None = None):
+    """The simulator for a machine description: the crane's :class:`Simulator`, or the wheel loader's
+    :class:`~hydrodamp_plant.loader_dynamics.LoaderSimulator` (same interface)."""
+    if getattr(machine, "kind", "") == "wheel_loader":
+        from .loader_dynamics import LoaderSimulator
+        return LoaderSimulator(machine, seed=seed, noise=noise, initial_angles=initial_angles)
+    return Simulator(machine, seed=seed, noise=noise, initial_angles=initial_angles)

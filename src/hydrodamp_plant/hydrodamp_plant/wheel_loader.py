@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .machine import (ConfigError, Fluid, Integration, Link, Load, MeteringEdge, PressureSensor, _build,
+from .machine import (ConfigError, Fluid, Integration, Joint, Link, Load, MeteringEdge, PressureSensor, _build,
                       _check_edge, num)
 
 
@@ -125,6 +125,8 @@ class VerticalAccelerometer:
     """Vertical acceleration at a point (seed z_cab, z_bkt; Table 7: +/-3 g MEMS)."""
     name: str = field(default="cab", metadata={"doc": "topic /hydrodamp/<name>/imu"})
     body: str = field(default="tractor", metadata={"doc": "tractor or boom"})
+    # the reading's two accelerations go to these Imu fields: forward x, vertical z
+    message_axes = ("x", "z")
     position: list = num("m", -20, 20, "[x, z] in the body's frame")
     range: float = num("m_s2", 1, 1000)
     noise: float = num("m_s2", 0, 10)
@@ -151,6 +153,11 @@ class BoomSection:
     link: Link = None
     cylinder: LiftCylinders = None
     valve: LoadSensingValve = None
+
+    @property
+    def joint(self) -> Joint:
+        """The crane sections' joint record (name, offset, initial angle), for code that asks for it."""
+        return Joint(angle_name=self.angle_name, angle_offset=0.0, initial=self.initial)
 
 
 @dataclass(frozen=True, kw_only=True)

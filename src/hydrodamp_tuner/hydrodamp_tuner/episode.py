@@ -11,7 +11,8 @@ Target outputs (``TARGETS``), each an array over the episode's samples:
 | name | signal | unit |
 |---|---|---|
 | ``psi`` | the tuned section's joint angle (simulator truth or the machine's angle sensor) | deg |
-| ``accelerometer`` | the first accelerometer's across-boom specific force | m/s^2 |
+| ``accelerometer`` | the first accelerometer's second reading (across the boom on the crane) | m/s^2 |
+| ``accelerometer.<name>`` | the named accelerometer's second reading (vertical on the wheel loader: ``accelerometer.cab``, ``accelerometer.bucket``, seed 9.3) | m/s^2 |
 | ``p_raise``, ``p_lower`` | the tuned section's workport pressures (the sensors) | bar |
 """
 from __future__ import annotations
@@ -45,8 +46,9 @@ class Episode:
         if self.direction not in DIRECTIONS:
             raise ValueError(f"episode {self.name}: direction {self.direction!r} must be raise or lower")
         for t in self.cost.targets():
-            if t not in TARGETS:
-                raise ValueError(f"episode {self.name}: cost target {t!r} must be one of {', '.join(TARGETS)}")
+            if t not in TARGETS and not t.startswith("accelerometer."):
+                raise ValueError(f"episode {self.name}: cost target {t!r} must be one of {', '.join(TARGETS)}"
+                                 " or accelerometer.<name>")
 
     @property
     def t_step(self) -> float:
@@ -81,6 +83,8 @@ def signals(run, k: int) -> dict[str, np.ndarray]:
     acc = run.accelerometers
     if acc is not None and acc.ndim == 3 and acc.shape[1]:
         out["accelerometer"] = acc[:, 0, 1]
+        for i, name in enumerate(getattr(run, "accelerometer_names", ())):
+            out[f"accelerometer.{name}"] = acc[:, i, 1]
     return out
 
 

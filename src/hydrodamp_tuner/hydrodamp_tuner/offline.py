@@ -93,7 +93,7 @@ def run_episode(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> 
     else:
         g = gains_tuple([b.name for b in plan.gains], gains)
         schedule = constant_schedule(machine.section_names, {episode.section: {"raise": g, "lower": g}},
-                                     plan.feedback, plan.hp_cutoff_hz)
+                                     plan.feedback, plan.hp_cutoff_hz, plan.angle_hold)
     return run_closed_loop(machine, episode.profile, schedule, episode.load, noise=plan.noise,
                            supervisor=plan.supervisor, delay_samples=plan.delay_samples)
 

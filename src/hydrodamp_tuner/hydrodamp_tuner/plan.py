@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from hydrodamp_controller.gain_schedule import FEEDBACKS, GAIN_NAMES
+from hydrodamp_controller.gain_schedule import FEEDBACKS, GAIN_NAMES, parse_angle_hold
 from hydrodamp_controller.supervisor import SupervisorConfig
 from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, read_yaml_extends, resolve_config
 from hydrodamp_plant.operator_profile import _profile, load_profiles
@@ -44,6 +44,8 @@ class TuningPlan:
     delay_samples: int = 0                # sample-to-command latency of the graph the gains are for
     noise: bool = True
     on_flagged: str = "safe"              # safe: write the best gains the stability check passes; keep: write them flagged
+    directions: tuple = DIRECTIONS        # tuned tables; a plan with raise only writes its gains to both
+    angle_hold: dict | None = None        # section -> AngleHoldConfig: the boom angle compensator (Fig. 80)
     source: str = ""
     extra: dict = field(default_factory=dict)
 
@@ -66,8 +68,8 @@ def _cost(d, where: str, source: str) -> CostSpec:
     if kind not in COST_KINDS:
         raise ConfigError(f"{where}.kind", kind, f"must be one of {', '.join(COST_KINDS)}", source)
     target = d.get("target", "psi")
-    if kind != "weighted" and target not in TARGETS:
-        raise ConfigError(f"{where}.target", target, f"must be one of {', '.join(TARGETS)}", source)
+    if kind != "weighted" and target not in TARGETS and not str(target).startswith("accelerometer."):
+        raise ConfigError(f"{where}.target", target, f"must be one of {', '.join(TARGETS)} or accelerometer.<name>", source)
     terms = []
     if kind == "weighted":
         raw = d.get("terms")
@@ -96,7 +98,8 @@ def load_plan(path: str | Path) -> TuningPlan:
     if not isinstance(d, dict):
         raise ConfigError("file", type(d).__name__, "top level must be a mapping", src)
     allowed = {"machine", "section", "feedback", "hp_cutoff_hz", "supervisor", "gains", "extremum_seeking",
-               "iterations", "cost", "axes", "episodes", "delay_samples", "sensor_noise", "description", "on_flagged"}
+               "iterations", "cost", "axes", "episodes", "delay_samples", "sensor_noise", "description", "on_flagged",
+               "directions", "angle_hold"}
     for k in d:
         if k not in allowed:
             raise ConfigError(k, d[k], f"unknown key; allowed: {', '.join(sorted(allowed))}", src)
@@ -195,10 +198,20 @@ def load_plan(path: str | Path) -> TuningPlan:
         if (direction, ang) in templates:
             raise ConfigError(w, name, f"a second episode for {direction} at angle {ang}", src)
         templates[(direction, ang)] = (name, profile, ep_cost)
+    directions = d.get("directions", list(DIRECTIONS))
+    if (not isinstance(directions, list) or not directions or any(x not in DIRECTIONS for x in directions)
+            or len(set(directions)) != len(directions)):
+        raise ConfigError("directions", directions, "must list raise and/or lower (raise only: its gains for both tables)", src)
+    if directions == ["lower"]:
+        raise ConfigError("directions", directions, "a single tuned direction must be raise (the controller's table at a zero lever)", src)
+    try:
+        angle_hold = parse_angle_hold(d.get("angle_hold"), machine.section_names)
+    except ConfigError as err:
+        raise ConfigError(err.key, err.value, err.reason, src) from None
     angles = axes.get("angle_deg", [None])
     currents = axes.get("current", [None])
     episodes = []
-    for direction in DIRECTIONS:
+    for direction in directions:
         for ang in angles:
             if (direction, ang) not in templates:
                 raise ConfigError("episodes", sorted(eps_d), f"no episode for {direction} at angle_deg {ang}", src)
@@ -216,7 +229,7 @@ def load_plan(path: str | Path) -> TuningPlan:
     if on_flagged not in ("safe", "keep"):
         raise ConfigError("on_flagged", on_flagged, "must be 'safe' (best gains that pass the stability check) or 'keep'", src)
     return TuningPlan(
-        on_flagged=on_flagged, machine=str(machine_name), section=section, feedback=feedback, hp_cutoff_hz=hp, supervisor=sup,
+        on_flagged=on_flagged, directions=tuple(directions), angle_hold=angle_hold, machine=str(machine_name), section=section, feedback=feedback, hp_cutoff_hz=hp, supervisor=sup,
         gains=bounds, es=es, axes=axes, episodes=episodes,
         max_iterations=int(_num(it, "max", 150, 2, 100000, "iterations.", src)),
         min_iterations=int(_num(it, "min", 30, 1, 100000, "iterations.", src)),

@@ -52,17 +52,22 @@ def schedule_from_results(plan: TuningPlan, sections: list[str], machine_name: s
     values = {d: np.zeros(shape + (3,)) for d in DIRECTIONS}
     records = []
     for d in DIRECTIONS:
+        # a plan that tunes raise only writes those gains to the lower table too
+        src_dir = d if d in plan.directions else plan.directions[0]
         for idx in itertools.product(*(range(n) for n in shape)):
             coord = {a: plan.axes[a][i] for a, i in zip(axes, idx)}
-            ep = episodes[key(d, coord["load_kg"], coord.get("current"), coord.get("angle_deg"))]
+            ep = episodes[key(src_dir, coord["load_kg"], coord.get("current"), coord.get("angle_deg"))]
             r = done.get(ep.name)
             if r is None or r.error:
+                if d != src_dir:
+                    continue
                 records.append({"episode": ep.name, "direction": d, "load_kg": ep.load, "current": ep.current,
                                 "angle_deg": round(ep.angle_deg, 3), "tuned": False,
                                 **({"error": r.error} if r is not None else {})})
                 continue
             values[d][idx] = gains_tuple(r.gain_names, r.gains)
-            records.append({**point_record(r), "tuned": True})
+            if d == src_dir:
+                records.append({**point_record(r), "tuned": True})
     # the tuned section over the plan's grid; the others without axes, zero gains
     tables = {s: {d: (GainTable(tuple(axes), grids, values[d]) if s == plan.section else GainTable((), [], np.zeros(3)))
                   for d in DIRECTIONS} for s in sections}
@@ -70,7 +75,8 @@ def schedule_from_results(plan: TuningPlan, sections: list[str], machine_name: s
               "cost": {"kind": plan.episodes[0].cost.kind, "targets": sorted(plan.episodes[0].cost.targets())},
               "tuned_gains": [b.name for b in plan.gains], "delay_samples": plan.delay_samples,
               "authority": plan.supervisor.authority, "points": records}
-    return GainSchedule(plan.feedback, plan.hp_cutoff_hz, tables, machine_name, tuning=tuning)
+    return GainSchedule(plan.feedback, plan.hp_cutoff_hz, tables, machine_name, tuning=tuning,
+                        angle_hold=plan.angle_hold)
 
 
 def _short(path: str) -> str:

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import yaml
 
-from hydrodamp_controller.gain_schedule import load_schedule
+from hydrodamp_controller.gain_schedule import load_schedule, parse_schedule
 from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, resolve_config
 from hydrodamp_tuner.offline import PointResult
 from hydrodamp_tuner.plan import load_plan
@@ -31,6 +31,22 @@ def test_a_plan_extends_another_and_overrides_its_keys():
     assert (base.machine, ee.machine) == ("crane", "crane_energy_efficient")
     assert [e.name for e in ee.episodes] == [e.name for e in base.episodes]
     assert ee.gains == base.gains and ee.delay_samples == base.delay_samples
+
+
+def test_the_loader_plan_tunes_raise_only_and_writes_it_to_both_tables():
+    plan = load_plan("tuning_wheel_loader")
+    assert plan.directions == ("raise",) and {e.direction for e in plan.episodes} == {"raise"}
+    assert [e.load for e in plan.episodes] == [0.0, 2250.0, 4500.0]
+    assert plan.episodes[0].cost.target == "accelerometer.cab" and "boom" in plan.angle_hold
+    results = [PointResult(e, ["P", "D"], np.array([-0.01 * (i + 1), 0.001]), 1.0, 2.0, 10, True)
+               for i, e in enumerate(plan.episodes)]
+    sched = schedule_from_results(plan, ["boom"], "wheel_loader", results)
+    for d in ("raise", "lower"):
+        t = sched.tables["boom"][d]
+        assert t.values[:, 0].tolist() == pytest.approx([-0.01, -0.02, -0.03])
+    assert len(sched.tuning["points"]) == 3 and sched.angle_hold == plan.angle_hold
+    again = parse_schedule(yaml.safe_load(sched.to_yaml()), ["boom"])
+    assert again.angle_hold["boom"].limit == pytest.approx(0.15)
 
 
 def test_shipped_plan_covers_every_grid_point():

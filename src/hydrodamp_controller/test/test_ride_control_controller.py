@@ -1,0 +1,87 @@
+"""What the wheel loader asks of the controller (seed 10.1, Fig. 80): the boom angle compensator,
+one pressure sensor, and the angle_hold block of the schedule; and the loop on the loader core."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from hydrodamp_controller.boom_angle_compensator import AngleHoldConfig, BoomAngleCompensator
+from hydrodamp_controller.closed_loop import run_closed_loop
+from hydrodamp_controller.controller import DampingController
+from hydrodamp_controller.gain_schedule import constant_schedule, parse_schedule
+from hydrodamp_controller.supervisor import Mode, SupervisorConfig
+from hydrodamp_plant.machine import ConfigError, config_dir, load_machine
+from hydrodamp_plant.operator_profile import OperatorProfile
+
+DT = 0.002
+HOLD = AngleHoldConfig(kp=2.0, ki=1.0, limit=0.1)
+
+
+def test_the_compensator_pushes_back_towards_the_angle_of_release():
+    c = BoomAngleCompensator(HOLD, DT)
+    assert c.step(0.0, 1.2) == 0.0                      # the release angle is the target
+    assert c.step(0.0, 1.19) > 0.0                       # boom sank: raise
+    assert c.step(0.0, 1.21) < 0.0
+    # the integral removes a steady error: a constant 0.005 rad sag is answered more and more
+    u = [c.step(0.0, 1.195) for _ in range(500)]
+    assert u[-1] > u[0] > 0.0
+    # output limited, and no wind-up: back at the target the correction falls at once below the limit
+    for _ in range(5000):
+        assert abs(c.step(0.0, 1.0)) <= HOLD.limit + 1e-12
+    assert c.step(0.0, 1.2) < HOLD.limit
+
+
+def test_a_moving_lever_hands_over_and_a_new_release_sets_a_new_target():
+    c = BoomAngleCompensator(HOLD, DT)
+    c.step(0.0, 1.2)
+    assert c.step(0.5, 1.0) == 0.0                       # the operator moves the boom: no hold
+    assert c.step(0.0, 1.4) == 0.0                       # released at 1.4: the new carry angle
+    assert c.step(0.0, 1.39) > 0.0
+
+
+def test_one_pressure_sensor_is_enough_and_the_hold_acts_in_the_controller():
+    sched = constant_schedule(["boom"], {"boom": {"raise": (-0.02, 0, 0), "lower": (-0.02, 0, 0)}},
+                              "raise_pressure", 0.5, {"boom": HOLD})
+    ctl = DampingController(["boom"], DT, sched, SupervisorConfig(authority=0.3, recovery_hold_s=0.0, recovery_ramp_s=0.0))
+    out = None
+    for k in range(50):
+        # no lower-workport sensor at all: NaN there must not send the section to its fallback
+        out = ctl.step([0.0], [60e5], [math.nan], [0.0], angles=[math.radians(70.0) - (0.002 if k > 10 else 0.0)],
+                       estimate_age=0.0)
+    assert ctl.status[0].mode == Mode.DAMPING, ctl.status[0].reason
+    assert out[0] > 0.0                                  # the sag of the angle is corrected upwards
+    out = ctl.step([0.0], [math.nan], [math.nan], [0.0], angles=[math.radians(70.0)], estimate_age=0.0)
+    assert ctl.status[0].mode == Mode.FALLBACK and out[0] == 0.0
+
+
+def test_angle_hold_in_the_schedule_reads_back_and_bad_values_are_refused():
+    sched = constant_schedule(["boom"], feedback="raise_pressure", angle_hold={"boom": HOLD})
+    data = yaml.safe_load(sched.to_yaml())
+    again = parse_schedule(data, ["boom"])
+    assert again.angle_hold["boom"].kp == pytest.approx(HOLD.kp)
+    assert again.feedback == "raise_pressure"
+    data["angle_hold"]["boom"]["limit"] = 3
+    with pytest.raises(ConfigError, match=r"angle_hold.boom.limit.*\[0, 1\]"):
+        parse_schedule(data, ["boom"])
+    data["angle_hold"] = {"stick": {"kp_per_deg": 0.1}}
+    with pytest.raises(ConfigError, match="angle_hold.stick.*not a section"):
+        parse_schedule(data, ["boom"])
+
+
+def test_on_the_loader_the_hold_keeps_the_carry_angle_the_damping_alone_would_lose():
+    m = load_machine(config_dir() / "wheel_loader.yaml")
+    profile = OperatorProfile("drive", 12.0, {"boom": np.array([[0.0, 0.0]])}, 2250.0, {})
+    sup = SupervisorConfig(authority=0.5, slew_rate=50.0, recovery_hold_s=0.0, recovery_ramp_s=0.0)
+    end = {}
+    for hold in (None, {"boom": AngleHoldConfig(5.7, 5.7, 0.15)}):
+        sched = constant_schedule(["boom"], {"boom": {"raise": (-0.03, 0, -0.002), "lower": (-0.03, 0, -0.002)}},
+                                  "raise_pressure", 0.5, hold)
+        run = run_closed_loop(m, profile, sched, load=2250.0, delay_samples=1, supervisor=sup)
+        assert np.abs(run.currents[:, 0]).max() > 0.05   # the valve does work against the road
+        end[hold is None] = math.degrees(run.angles[-1, 0])
+        assert run.accelerometer_names == ("cab", "bucket")
+    assert abs(end[False] - 70.0) < 0.5                  # held (Fig. 80)
+    assert abs(end[True] - 70.0) > 1.5                   # the zero-mean correction alone lets the boom wander
