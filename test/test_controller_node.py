@@ -165,7 +165,7 @@ def test_closed_loop_moves_the_simulated_boom(processes, ros_node):
     # three 500 Hz Python nodes and this test share two cores: a sample can wait ~70 ms, so the
     # staleness timeout is the loaded-VM one here (the supervisor paths are tested above at 0.1 s)
     ctl = processes.node("hydrodamp_controller.controller_node", "controller",
-                         {"input_timeout_s": 0.3, "load_timeout_s": 3.0})
+                         {"input_timeout_s": 0.3, "load_timeout_s": 3.0, "angle_timeout_s": 1.0})
     truth, cmd, diag = Inbox(), Inbox(), Inbox()
     ros_node.create_subscription(JointState, "/hydrodamp/sim/joint_states", truth, 10)
     ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 10)
