@@ -20,6 +20,7 @@ import argparse
 import math
 import multiprocessing
 import re
+import signal
 import sys
 import threading
 import time
@@ -119,6 +120,25 @@ def offline(args) -> int:
               f"# the 'tuning' record lists every point's cost, open-loop cost, iterations and convergence.\n")
     bar = ProgressBar(len(eps), plan.max_iterations)
     finished: list[PointResult] = []
+    # Python raises Ctrl-C's KeyboardInterrupt wherever the main thread is, and a destructor or a
+    # weakref callback (a garbage collection after the plots) swallows it ("Exception ignored in"):
+    # a fresh clone's tuner ran on to the end that way. The request is kept, and raised again at the
+    # next iteration or finished point, where nothing can swallow it.
+    stop_requested = threading.Event()
+
+    def on_sigint(signum, frame) -> None:
+        stop_requested.set()
+        raise KeyboardInterrupt
+
+    def check_stop() -> None:
+        if stop_requested.is_set():
+            raise KeyboardInterrupt
+
+    def progress(*a) -> None:
+        check_stop()
+        bar.update(*a)
+
+    previous_handler = signal.signal(signal.SIGINT, on_sigint)
 
     def save() -> None:
         write_schedule(sched_path, schedule_from_results(plan, machine.section_names, machine.name, finished), header)
@@ -126,6 +146,7 @@ def offline(args) -> int:
     def on_result(r: PointResult) -> None:
         finished.append(r)
         save()                       # first: an interrupt during the plots must not lose the point
+        check_stop()
         if not r.error:
             write_history(out / f"{r.episode.name}.csv", r)
         bar.finished(r)
@@ -155,10 +176,13 @@ def offline(args) -> int:
                 stop.set()
                 th.join()
         else:
-            tune_plan(plan, None, bar.update, on_result, eps)
+            tune_plan(plan, None, progress, on_result, eps)
     except KeyboardInterrupt:
         interrupted = True
         save()
+    finally:
+        signal.signal(signal.SIGINT, previous_handler)
+    if interrupted:
         print(f"\ninterrupted: {len(finished)} finished point(s) kept in {sched_path}", file=sys.stderr)
     order = {e.name: i for i, e in enumerate(eps)}
     finished.sort(key=lambda r: order[r.episode.name])
