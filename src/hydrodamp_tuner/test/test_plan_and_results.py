@@ -49,6 +49,18 @@ def test_the_loader_plan_tunes_raise_only_and_writes_it_to_both_tables():
     assert again.angle_hold["boom"].limit == pytest.approx(0.15)
 
 
+def test_the_loader_modes_are_two_plans_and_two_shipped_schedules():
+    comfort, transport = load_plan("tuning_wheel_loader"), load_plan("tuning_wheel_loader_transport")
+    assert {e.cost.target for e in comfort.episodes} == {"accelerometer.cab"}
+    assert {e.cost.target for e in transport.episodes} == {"accelerometer.bucket"}
+    for name, target in (("gain_schedule_wheel_loader", "accelerometer.cab"),
+                         ("gain_schedule_wheel_loader_transport", "accelerometer.bucket")):
+        sched = load_schedule(resolve_config(name), ["boom"])
+        assert sched.feedback == "raise_pressure" and "boom" in sched.angle_hold
+        assert sched.tuning["cost"]["targets"] == [target]
+        assert all(p["tuned"] for p in sched.tuning["points"])
+
+
 def test_shipped_plan_covers_every_grid_point():
     plan = load_plan(PLAN)
     keys = {(e.direction, e.load, e.angle_deg, e.current) for e in plan.episodes}
