@@ -22,12 +22,15 @@ of the cab and bucket points (z_cab'', z_bkt'', seed 9.3) without gravity.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
 
 from .fluid import bulk_modulus
+from .machine import config_dir
 from .orifice import check_valve_flow, orifice_flow, relief_flow
 from .ride_control import accumulator_compliance, spool_areas, weighted_differential
 from .road_profile import RoadProfile, generate, read_profile
@@ -312,10 +315,9 @@ def point_acceleration(p, x, qdd, on_boom, px, pz) -> tuple:
 
 
 def road_of(m: WheelLoader) -> RoadProfile:
+    """The description's road: its file (relative to config/) or the generated ISO 8608 class."""
     r = m.drive.road
     if r.file:
-        from .machine import config_dir
-        from pathlib import Path
         path = Path(r.file) if Path(r.file).is_absolute() else config_dir() / r.file
         return read_profile(path)
     return generate(r.iso_class, r.length, int(r.seed))
@@ -392,7 +394,7 @@ class LoaderSimulator:
     def truth(self) -> Truth:
         self._outputs()
         x, a = self.state, self.aux
-        length, lever = _cylinder(self.params, x[BE])
+        _, lever = _cylinder(self.params, x[BE])
         torque = a[7] * lever
         sec = SectionTruth(x[BE], x[BED], a[2], a[8], a[9], x[PR], x[PL], x[PR], x[PL], a[7], torque)
         return Truth(self.time, [sec], a[3], 0.0, a[3] * a[4], x[ENERGY], self._acc.copy())
@@ -435,7 +437,6 @@ class LoaderSimulator:
 
 
 def _with_initial(m: WheelLoader, beta: float) -> WheelLoader:
-    import dataclasses
     return dataclasses.replace(m, boom=dataclasses.replace(m.boom, initial=float(beta)))
 
 
@@ -446,7 +447,7 @@ def initial_state(m: WheelLoader, p: np.ndarray) -> np.ndarray:
     x = np.zeros(NX)
     beta = m.boom.initial
     x[BE] = beta
-    length, lever = cylinder_length_lever(m.boom.cylinder, beta)
+    _, lever = cylinder_length_lever(m.boom.cylinder, beta)
     # boom equilibrium: gravity torque of boom and bucket about the pivot (beta-generalised force)
     tau_g = 0.0
     for mass, bx, bz in ((p[MB], p[BCX], p[BCZ]), (p[MK], p[BKX], p[BKZ])):
