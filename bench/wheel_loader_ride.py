@@ -33,13 +33,12 @@ from pathlib import Path
 import numpy as np
 
 from hydrodamp_controller.closed_loop import run_closed_loop
-from hydrodamp_controller.gain_schedule import constant_schedule
 from hydrodamp_plant.machine import config_dir, load_machine, resolve_config
 from hydrodamp_plant.operator_profile import load_profiles
 from hydrodamp_tuner.costs import CostSpec, fft_band, integral_abs
 from hydrodamp_tuner.extremum_seeking import GainBounds
 from hydrodamp_tuner.iso2631 import weighted_rms
-from hydrodamp_tuner.offline import gains_tuple, tune_point
+from hydrodamp_tuner.offline import point_schedule, tune_point
 from hydrodamp_tuner.plan import load_plan
 
 T1 = 1.5                                    # s: the road has ramped in
@@ -71,12 +70,6 @@ def drive(machine_name: str, schedule=None, prc: tuple[float, float] | None = No
                           delay_samples=plan.delay_samples)
     f = figures(run)
     return (f, run) if keep_run else f
-
-
-def schedule_of(plan, result):
-    g = gains_tuple(result.gain_names, result.gains)
-    return constant_schedule([plan.section], {plan.section: {"raise": g, "lower": g}}, plan.feedback,
-                             plan.hp_cutoff_hz, plan.angle_hold)
 
 
 def reduction(base: dict, f: dict, key: str) -> float:
@@ -112,7 +105,7 @@ def main(argv=None) -> int:
         best = min(prc, key=lambda k: prc[k]["j_cab"] / base["j_cab"] + prc[k]["j_bkt"] / base["j_bkt"])
         tuned = {k: f.result() for k, f in tune_f.items()}
         print(f"progress: tuned ({time.time() - t_start:.0f} s)", flush=True)
-        sched = {k: schedule_of(variants[k][0], r) for k, r in tuned.items()}
+        sched = {k: point_schedule(variants[k][0], [r.episode.section], r.episode.section, r.gains) for k, r in tuned.items()}
         runs_f = {k: ex.submit(drive, args.machine, s, None, (1.0, 1.0), args.plan, True) for k, s in sched.items()}
         runs_f["prc"] = ex.submit(drive, args.machine, None, best, (1.0, 1.0), args.plan, True)
         sweep_f = {(fs, ds): ex.submit(drive, args.machine, sched["pressure_fb_comfort"], None, (fs, ds), args.plan)

@@ -26,12 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import RegularGridInterpolator
 
-from hydrodamp_plant.wheel_loader import WheelLoader, beta_range, cylinder_length_lever, piston_areas
-
-
-def _dz_dbeta(beta: float, bx: float, bz: float) -> float:
-    ph = beta - math.pi / 2
-    return math.cos(ph) * bx - math.sin(ph) * bz
+from hydrodamp_plant.wheel_loader import (WheelLoader, beta_range, boom_gravity_moment, cylinder_length_lever,
+                                          lift_rate, piston_areas)
 
 
 def static_load(m: WheelLoader, p_raise: float, beta: float, rod_pressure: float = 5e5) -> float:
@@ -39,9 +35,7 @@ def static_load(m: WheelLoader, p_raise: float, beta: float, rod_pressure: float
     _, lever = cylinder_length_lever(m.boom.cylinder, beta)
     a_r, a_l = piston_areas(m.boom.cylinder)
     force = p_raise * a_r - rod_pressure * a_l
-    lk, bk = m.boom.link, m.bucket
-    moment = force * lever / m.gravity - lk.mass * _dz_dbeta(beta, *lk.com)
-    return moment / _dz_dbeta(beta, *bk.position) - bk.mass
+    return (force * lever - boom_gravity_moment(m, beta, load=0.0)) / (m.gravity * lift_rate(beta, m.bucket.position))
 
 
 def load_table(m: WheelLoader, pressures_bar: np.ndarray | None = None, angles_deg: np.ndarray | None = None,
@@ -70,7 +64,11 @@ class LoaderLoadEstimator:
         self.area_ratio = a_l / a_r
         self.n = max(2, int(round(settle_s / dt)))
         self.table = table or load_table(m, rod_pressure=rod_pressure)
-        self.window: deque = deque(maxlen=self.n)
+        self.window: deque = deque()
+        self.sums = [0.0, 0.0]            # running sums over the window: a 500 Hz node must not re-add 1500 samples
+        # M_L is a slow scheduling variable: the table (~50 us a lookup) is read at most every 0.1 s
+        self.every = max(1, int(round(0.1 / dt)))
+        self._since_update = 0
         self.state = LoaderLoadState()
 
     def step(self, lever: float, p_raise: float, beta: float, p_lower: float | None = None) -> LoaderLoadState:
@@ -78,12 +76,21 @@ class LoaderLoadEstimator:
         replaced by it (the force it takes off, moved to an equivalent raise pressure)."""
         if lever != 0.0 or not (math.isfinite(p_raise) and math.isfinite(beta)):
             self.window.clear()                 # the boom moves (or a sensor fails): hold the estimate
+            self.sums = [0.0, 0.0]
             return self.state
         if p_lower is not None and math.isfinite(p_lower):
             p_raise = p_raise - (p_lower - self.rod_pressure) * self.area_ratio
         self.window.append((p_raise, beta))
-        if len(self.window) == self.n:
-            p, b = np.mean(np.asarray(self.window), axis=0)
+        self.sums[0] += p_raise
+        self.sums[1] += beta
+        if len(self.window) > self.n:
+            p_old, b_old = self.window.popleft()
+            self.sums[0] -= p_old
+            self.sums[1] -= b_old
+        self._since_update += 1
+        if len(self.window) == self.n and (not self.state.settled or self._since_update >= self.every):
+            self._since_update = 0
+            p, b = self.sums[0] / self.n, self.sums[1] / self.n
             mass = float(self.table([[p, b]])[0])
             self.state.mass = max(0.0, min(mass, self.m.load.max_mass * 1.5))
             self.state.settled = True

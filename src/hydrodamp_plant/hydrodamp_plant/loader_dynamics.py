@@ -34,10 +34,10 @@ from .machine import config_dir
 from .orifice import check_valve_flow, orifice_flow, relief_flow
 from .ride_control import accumulator_compliance, spool_areas, weighted_differential
 from .road_profile import RoadProfile, generate, read_profile
-from .sensors import Reading
+from .sensors import Reading, SensorModel
 from .simulator import SectionTruth, Truth
 from .valve_characteristic import edge_area
-from .wheel_loader import WheelLoader, beta_range, cylinder_length_lever, piston_areas
+from .wheel_loader import WheelLoader, beta_range, boom_gravity_moment, cylinder_length_lever, piston_areas
 
 # --- state ---------------------------------------------------------------------------------------
 Z, AL, BE, ZD, ALD, BED, XV, XVD, PR, PL, PACC, P4, SR, SL, ENERGY = range(15)
@@ -157,16 +157,32 @@ def _point(p, alpha, beta, ad, bd, on_boom, px, pz, J, avp):
 
 
 @njit(cache=True)
+def _solve3(M: np.ndarray, f: np.ndarray, out: np.ndarray) -> None:
+    """out = M^-1 f by Cramer's rule: the 3 x 3 mass matrix, without LAPACK's allocations per call."""
+    a, b, c = M[0, 0], M[0, 1], M[0, 2]
+    d, e, g = M[1, 0], M[1, 1], M[1, 2]
+    h, i, k = M[2, 0], M[2, 1], M[2, 2]
+    c0, c1, c2 = e * k - g * i, g * h - d * k, d * i - e * h
+    det = a * c0 + b * c1 + c * c2
+    out[0] = (f[0] * c0 + b * (g * f[2] - f[1] * k) + c * (f[1] * i - e * f[2])) / det
+    out[1] = (a * (f[1] * k - g * f[2]) + f[0] * c1 + c * (d * f[2] - f[1] * h)) / det
+    out[2] = (a * (e * f[2] - f[1] * i) + b * (f[1] * h - d * f[2]) + f[0] * c2) / det
+
+
+@njit(cache=True)
 def rhs(t: float, x: np.ndarray, u: float, p: np.ndarray, zr: np.ndarray, dx_out: np.ndarray,
-        aux: np.ndarray) -> None:
+        aux: np.ndarray, M: np.ndarray, J: np.ndarray, v3: np.ndarray) -> None:
     """dx/dt into dx_out; aux gets [q''(3), p_P, Q_P, F_front, F_rear, F_cyl, stroke, stroke rate,
-    road height under the front and the rear axle]."""
+    road height under the front and the rear axle]. M (3 x 3), J (2 x 3) and v3 (9) are scratch
+    arrays the caller owns: this runs four times per 50 us step, and allocating them here (with
+    LAPACK's solve) took two thirds of its time."""
     alpha, beta = x[AL], x[BE]
     zd, ad, bd = x[ZD], x[ALD], x[BED]
-    M = np.zeros((3, 3))
-    f = np.zeros(3)
-    J = np.empty((2, 3))
-    avp = np.empty(2)
+    M[:, :] = 0.0
+    f = v3[0:3]
+    f[:] = 0.0
+    qdd = v3[3:6]
+    avp = v3[6:8]
     g = p[GRAV]
     # tractor body: its centre of gravity and its pitch inertia
     M[0, 0] += p[MT]
@@ -190,7 +206,6 @@ def rhs(t: float, x: np.ndarray, u: float, p: np.ndarray, zr: np.ndarray, dx_out
     # tyres: vertical forces at the axles, no tension (the tyre lifts off)
     v = p[SPEED]
     ca, sa = math.cos(alpha), math.sin(alpha)
-    f_axle = np.zeros(2)
     for k in range(2):
         if k == 0:
             ax, az, kt, ct, d0 = p[FAX], p[FAZ], p[KF], p[CF], p[DF0]
@@ -203,7 +218,7 @@ def rhs(t: float, x: np.ndarray, u: float, p: np.ndarray, zr: np.ndarray, dx_out
         force = kt * (d0 + zr_h - h) + ct * (slope * v - hd)
         if force < 0.0:
             force = 0.0
-        f_axle[k] = force
+        aux[5 + k] = force
         aux[10 + k] = zr_h
         f[0] += force
         f[1] += force * dh_da
@@ -219,8 +234,7 @@ def rhs(t: float, x: np.ndarray, u: float, p: np.ndarray, zr: np.ndarray, dx_out
         f_stop = -p[KSTOP] * (s - p[STROKE]) - p[CSTOP] * sd
     f_cyl = x[PR] * a_r - x[PL] * a_l - p[CVISC] * sd + f_stop
     f[2] += f_cyl * lever
-    # solve M q'' = f (3 x 3, symmetric positive definite)
-    qdd = np.linalg.solve(M, f)
+    _solve3(M, f, qdd)                               # M q'' = f
     dx_out[Z], dx_out[AL], dx_out[BE] = zd, ad, bd
     dx_out[ZD], dx_out[ALD], dx_out[BED] = qdd[0], qdd[1], qdd[2]
     # directional valve: spool lag of the current
@@ -276,7 +290,7 @@ def rhs(t: float, x: np.ndarray, u: float, p: np.ndarray, zr: np.ndarray, dx_out
     dx_out[SL] = (pl - x[SL]) / p[TAU_SENS]
     dx_out[ENERGY] = p_pump * q_pump
     aux[0], aux[1], aux[2] = qdd[0], qdd[1], qdd[2]
-    aux[3], aux[4], aux[5], aux[6] = p_pump, q_pump, f_axle[0], f_axle[1]
+    aux[3], aux[4] = p_pump, q_pump
     aux[7], aux[8], aux[9] = f_cyl, s, sd
 
 
@@ -286,18 +300,19 @@ def advance(x: np.ndarray, t0: float, u: float, p: np.ndarray, zr: np.ndarray, h
     """``steps`` RK4 steps of size h from time t0 with the valve current held at u."""
     n = x.size
     k1, k2, k3, k4, tmp = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    M, J, v3 = np.empty((3, 3)), np.empty((2, 3)), np.empty(9)
     t = t0
     for _ in range(steps):
-        rhs(t, x, u, p, zr, k1, aux)
+        rhs(t, x, u, p, zr, k1, aux, M, J, v3)
         for i in range(n):
             tmp[i] = x[i] + 0.5 * h * k1[i]
-        rhs(t + 0.5 * h, tmp, u, p, zr, k2, aux)
+        rhs(t + 0.5 * h, tmp, u, p, zr, k2, aux, M, J, v3)
         for i in range(n):
             tmp[i] = x[i] + 0.5 * h * k2[i]
-        rhs(t + 0.5 * h, tmp, u, p, zr, k3, aux)
+        rhs(t + 0.5 * h, tmp, u, p, zr, k3, aux, M, J, v3)
         for i in range(n):
             tmp[i] = x[i] + h * k3[i]
-        rhs(t + h, tmp, u, p, zr, k4, aux)
+        rhs(t + h, tmp, u, p, zr, k4, aux, M, J, v3)
         for i in range(n):
             x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         t += h
@@ -344,8 +359,8 @@ class LoaderSimulator:
         self.dt = machine.integration.step
         self.n = 1
         self.beta_min, self.beta_max = beta_range(machine.boom.cylinder)
-        self.rng = np.random.default_rng(seed)
-        self.seed, self.noise = seed, noise
+        self.sensors = SensorModel(machine.sensors, seed=seed, enabled=noise)
+        self.noise = noise
         self.initial_angles = initial_angles
         self.command = np.zeros(1)
         self.aux = np.zeros(12)
@@ -368,7 +383,7 @@ class LoaderSimulator:
         self.state = initial_state(m, self.params)
         self.time = 0.0
         self.command[:] = 0.0
-        self.rng = np.random.default_rng(self.seed)
+        self.sensors.reset()
         self._fresh = False
 
     def step(self, command, duration: float) -> None:
@@ -381,7 +396,8 @@ class LoaderSimulator:
     def _outputs(self) -> None:
         if not self._fresh:
             d = np.empty(NX)
-            rhs(self.time, self.state, float(self.command[0]), self.params, self._zr, d, self.aux)
+            rhs(self.time, self.state, float(self.command[0]), self.params, self._zr, d, self.aux,
+                np.empty((3, 3)), np.empty((2, 3)), np.empty(9))
             qdd = self.aux[:3]
             rows = []
             for a in self.machine.sensors.accelerometers:
@@ -407,23 +423,11 @@ class LoaderSimulator:
                 "spool": x[XV], "road_front": a[10], "road_rear": a[11]}
 
     def read_sensors(self) -> Reading:
+        """The crane's sensor model on the lagged chamber pressures (p_WR, p_WL), the pump pressure and
+        the two vertical accelerometers."""
         self._outputs()
-        s = self.machine.sensors
-        pr = s.pressure
-        p = np.array([self.state[SR], self.state[SL]])
-        acc = self._acc.copy()
-        if self.noise:
-            p = p + pr.offset + pr.noise * self.rng.standard_normal(2)
-            if pr.resolution > 0:
-                p = np.round(p / pr.resolution) * pr.resolution
-            for i, cfg in enumerate(s.accelerometers):
-                acc[i, :2] += cfg.noise * self.rng.standard_normal(2)
-                if cfg.resolution > 0:
-                    acc[i, :2] = np.round(acc[i, :2] / cfg.resolution) * cfg.resolution
-        p = np.clip(p, pr.range_min, pr.range_max)
-        for i, cfg in enumerate(s.accelerometers):
-            acc[i, :2] = np.clip(acc[i, :2], -cfg.range, cfg.range)
-        return Reading(p[:1], p[1:], float(self.aux[3]), 0.0, acc)
+        x = self.state
+        return self.sensors.read(x[SR:SR + 1], x[SL:SL + 1], float(self.aux[3]), 0.0, self._acc)
 
     def angles(self) -> np.ndarray:
         return np.array([self.state[BE]])
@@ -432,7 +436,7 @@ class LoaderSimulator:
         """beta_rel as the boom-angle sensor reads it."""
         b = self.state[BE]
         if self.noise:
-            b += self.machine.sensors.boom_angle.noise * self.rng.standard_normal()
+            b += self.machine.sensors.boom_angle.noise * self.sensors.rng.standard_normal()
         return float(b)
 
 
@@ -448,15 +452,9 @@ def initial_state(m: WheelLoader, p: np.ndarray) -> np.ndarray:
     beta = m.boom.initial
     x[BE] = beta
     _, lever = cylinder_length_lever(m.boom.cylinder, beta)
-    # boom equilibrium: gravity torque of boom and bucket about the pivot (beta-generalised force)
-    tau_g = 0.0
-    for mass, bx, bz in ((p[MB], p[BCX], p[BCZ]), (p[MK], p[BKX], p[BKZ])):
-        ph = beta - math.pi / 2
-        dz_db = math.cos(ph) * bx - math.sin(ph) * bz
-        tau_g -= mass * m.gravity * dz_db
     a_r, a_l = p[AR], p[ALA]
     pl = 5e5
-    pr = (-tau_g / lever + pl * a_l) / a_r
+    pr = (boom_gravity_moment(m, beta) / lever + pl * a_l) / a_r
     x[PR], x[PL], x[SR], x[SL] = pr, pl, pr, pl
     rc = m.ride_control
     if rc.installed and rc.enabled:

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .machine import (ConfigError, Fluid, Integration, Joint, Link, Load, MeteringEdge, PressureSensor, _build,
-                      _check_edge, num)
+from .machine import (ConfigError, Cylinder, Fluid, Integration, Joint, Link, Load, MeteringEdge, PressureSensor,
+                      _build, _check_edge, num)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -46,21 +46,12 @@ class Tyres:
 
 
 @dataclass(frozen=True, kw_only=True)
-class LiftCylinders:
-    """The lift cylinders, ``count`` in parallel lumped into one (the seed's 'boom section' x 2)."""
+class LiftCylinders(Cylinder):
+    """The crane's cylinder record, ``count`` in parallel lumped into one (the seed's 'boom section' x 2).
+
+    ``base`` is the pin on the tractor (tractor frame), ``rod_end`` the pin on the boom (boom frame),
+    both from the boom pivot; the dead volumes are those of all cylinders with their hoses."""
     count: float = num("", 1, 4, "cylinders in parallel", 2)
-    base: list = num("m", -20, 20, "pin on the tractor, tractor frame, from the boom pivot")
-    rod_end: list = num("m", -20, 20, "pin on the boom, boom frame, from the boom pivot")
-    bore: float = num("mm", 10, 600)
-    rod: float = num("mm", 5, 500)
-    stroke: float = num("m", 0.05, 10)
-    retracted_length: float = num("m", 0.1, 20)
-    dead_volume_bore: float = num("l", 0, 100, "all cylinders, with their hoses")
-    dead_volume_rod: float = num("l", 0, 100)
-    viscous_friction: float = num("n_s_m", 0, 1e7)
-    leakage: float = num("lpm_per_bar", 0, 10)
-    end_stop_stiffness: float = num("n_m", 1e5, 1e11)
-    end_stop_damping: float = num("n_s_m", 0, 1e9)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -216,6 +207,20 @@ def cylinder_length_lever(c: LiftCylinders, beta: float) -> tuple[float, float]:
     length = math.hypot(dx, dz)
     drx, drz = -bx * math.sin(th) - bz * math.cos(th), bx * math.cos(th) - bz * math.sin(th)
     return length, (dx * drx + dz * drz) / length
+
+
+def lift_rate(beta: float, point) -> float:
+    """dz/dbeta_rel (m/rad) of a boom-frame point, the tractor level: how fast raising lifts it."""
+    ph = beta - math.pi / 2
+    return math.cos(ph) * point[0] - math.sin(ph) * point[1]
+
+
+def boom_gravity_moment(m: "WheelLoader", beta: float, load: float | None = None) -> float:
+    """g sum_i m_i dz_i/dbeta of boom, bucket and ``load`` (the description's if None), tractor level:
+    the moment (N m) about the boom pivot the lift cylinders hold at rest."""
+    load = m.load.mass if load is None else load
+    return m.gravity * (m.boom.link.mass * lift_rate(beta, m.boom.link.com)
+                        + (m.bucket.mass + load) * lift_rate(beta, m.bucket.position))
 
 
 def beta_range(c: LiftCylinders) -> tuple[float, float]:

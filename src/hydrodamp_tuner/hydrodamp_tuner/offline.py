@@ -85,15 +85,18 @@ def gains_tuple(names: list[str], values) -> tuple[float, float, float]:
     return tuple(g.get(n, 0.0) for n in GAIN_NAMES)
 
 
+def point_schedule(plan: TuningPlan, sections: list[str], section: str, gains):
+    """The schedule of one set of ``gains`` (plan order) on ``section``, in both directions' tables so
+    they act whatever the lever does, with the plan's feedback, high-pass and angle hold."""
+    g = gains_tuple([b.name for b in plan.gains], gains)
+    return constant_schedule(sections, {section: {"raise": g, "lower": g}}, plan.feedback, plan.hp_cutoff_hz,
+                             plan.angle_hold)
+
+
 def run_episode(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> LoopRun:
-    """One episode with ``gains`` (plan order) on the tuned section, in both directions' tables so
-    the point's gains act whatever the lever does; None runs open loop (the valve gets the lever)."""
-    if gains is None:
-        schedule = None
-    else:
-        g = gains_tuple([b.name for b in plan.gains], gains)
-        schedule = constant_schedule(machine.section_names, {episode.section: {"raise": g, "lower": g}},
-                                     plan.feedback, plan.hp_cutoff_hz, plan.angle_hold)
+    """One episode with ``gains`` (plan order, see :func:`point_schedule`); None runs open loop (the
+    valve gets the lever)."""
+    schedule = None if gains is None else point_schedule(plan, machine.section_names, episode.section, gains)
     return run_closed_loop(machine, episode.profile, schedule, episode.load, noise=plan.noise,
                            supervisor=plan.supervisor, delay_samples=plan.delay_samples)
 
