@@ -72,12 +72,15 @@ class RecorderNode(Node):
             qos = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self.writer.add_topic(topic, types[0], offered_qos(transient_local=latched))
-            self.subs[topic] = self.create_subscription(cls, topic, lambda data, t=topic: self.on_message(t, data),
-                                                        qos, raw=True)
+            self.subs[topic] = self.create_subscription(
+                cls, topic, lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
 
-    def on_message(self, topic: str, data: bytes) -> None:
+    def on_message(self, topic: str, data: bytes, info: dict) -> None:
+        """Logged at its receive time on the node clock: now, less the time since DDS received it
+        (the executor may take a message a few ms after it arrived)."""
         self.received += 1
-        self.writer.write(topic, self.get_clock().now().nanoseconds, data)
+        age_ns = max(time.time_ns() - info["received_timestamp"], 0)
+        self.writer.write(topic, self.get_clock().now().nanoseconds - age_ns, data)
 
     def stop(self) -> None:
         stats = self.writer.close()
@@ -97,12 +100,15 @@ class RecorderNode(Node):
         self.pub_diag.publish(arr)
 
 
+# The recorder needs no low latency: it waits for new messages at most every 5 ms and takes each
+# topic's backlog at once (its queues hold 2 s). With one wake per message it took 40 % of a core
+# with the whole suite running (bench/record_throughput.py); the log time stays the receive time
+# of each message (its MessageInfo), not the time of the wake.
+POLL_PERIOD_S = 0.005
+
+
 def main(args=None) -> None:
-    # SingleThreadedExecutor (the default): with the EventsExecutor the recorder took 40 % of a core
-    # instead of 65 % and lost 0.1 % instead of 1.6 % of the whole suite's messages on two cores
-    # (bench/record_throughput.py), but in test_recorder a block of 0.2 s went missing in one run of
-    # three; HYDRODAMP_EXECUTOR=events selects it
-    raise SystemExit(spin_node(RecorderNode, args))
+    raise SystemExit(spin_node(RecorderNode, args, poll_period_s=POLL_PERIOD_S))
 
 
 if __name__ == "__main__":

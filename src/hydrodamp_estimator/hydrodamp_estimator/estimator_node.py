@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 import time
-from bisect import bisect_right
 from collections import deque
 
 import numpy as np
@@ -117,10 +116,11 @@ class EstimatorNode(Node):
     def command_at(self, t: float) -> np.ndarray:
         """The valve current in force at time t: the last command received by then, unless older
         than the timeout (the valve driver is in neutral then)."""
-        i = bisect_right([c[0] for c in self.commands], t) - 1
-        if i < 0 or t - self.commands[i][0] > self.command_timeout:
-            return np.zeros(len(self.names))
-        return self.commands[i][1]
+        # samples come in stamp order, so the command sought is one of the last few: search from the end
+        for t_c, value in reversed(self.commands):
+            if t_c <= t:
+                return value if t - t_c <= self.command_timeout else np.zeros(len(self.names))
+        return np.zeros(len(self.names))
 
     def on_pressure(self, i: int, msg: FluidPressure) -> None:
         key = (msg.header.stamp.sec, msg.header.stamp.nanosec)

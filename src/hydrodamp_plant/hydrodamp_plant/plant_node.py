@@ -24,9 +24,6 @@ from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-# sleep until this long before a sample is due, then poll: costs ~15 % of a core at 500 Hz and
-# takes the sample period's p99 from ~2.5 to ~2.1 ms on this machine (bench/plant_node_rate.py)
-SPIN_MARGIN_S = 3e-4
 
 
 class PlantNode(Node):
@@ -149,10 +146,11 @@ class PlantNode(Node):
         while not self.stopping.is_set() and rclpy.ok():
             next_t += self.tick_period
             delay = next_t - time.monotonic()
-            if delay > SPIN_MARGIN_S:
-                time.sleep(delay - SPIN_MARGIN_S)
-            while time.monotonic() < next_t:
-                pass  # the last few hundred us: sleep() wakes up late by up to a scheduler tick
+            # sleep() wakes ~0.1 ms late here; polling the last 0.3 ms took the period's p99 from
+            # ~2.5 to ~2.1 ms but cost 15 % of a core, more than the suite can spare (issue 6).
+            # The deadlines stay absolute, so the rate does not drift.
+            if delay > 0.0:
+                time.sleep(delay)
             if delay < -10 * self.tick_period:
                 self.counts["overruns"] += 1
                 next_t = time.monotonic()

@@ -51,27 +51,34 @@ def seconds_of(stamp: TimeMsg) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-def make_executor(kind: str | None = None):
-    """'single' (SingleThreadedExecutor, the default) or 'events' (rclpy's experimental C++
-    EventsExecutor), chosen by HYDRODAMP_EXECUTOR.
+def make_executor(kind: str | None = None, poll_period_s: float = 0.0):
+    """'lean' (``lean_executor.LeanExecutor``, the default), 'single' (rclpy's
+    SingleThreadedExecutor) or 'events' (rclpy's experimental C++ EventsExecutor), chosen by
+    HYDRODAMP_EXECUTOR.
 
-    With plant, estimator and controller at 500 Hz on this 2-core machine the EventsExecutor took
-    the three processes from 193 % to 133 % of a core and the estimator's missed samples from 16 %
-    to 1 %; but in test_estimator_node's bad-input test (bursts of samples from the test) the node
-    published no diagnostics for seconds, and reported a state it had left (timers starved behind
-    the subscriptions, as far as we can tell), and its spin() stalled after a few 500 Hz timer
-    ticks: a staleness watchdog that can starve is not a safe default."""
-    kind = kind or os.environ.get("HYDRODAMP_EXECUTOR", "single")
+    Measured with plant, estimator and controller at 500 Hz on this 2-core machine
+    (bench/loop_latency.py, 20 s): 'single' 65 / 71 / 60 % of a core, sample -> command p50 4.0 ms,
+    p99 9.1 ms, 67 % of the samples reached the controller; 'lean' 48 / 52 / 43 %, p50 1.2 ms,
+    p99 5.8 ms, 96 %. The EventsExecutor is as cheap, but in test_estimator_node's bad-input test
+    (bursts of samples from the test) the node published no diagnostics for seconds, and reported a
+    state it had left (timers starved behind the subscriptions, as far as we can tell), and its
+    spin() stalled after a few 500 Hz timer ticks: a staleness watchdog that can starve is not a
+    safe default. The lean executor runs ready timers before any subscription; ``poll_period_s``
+    is its minimum time between waits (for nodes that trade latency for CPU, see LeanExecutor)."""
+    kind = kind or os.environ.get("HYDRODAMP_EXECUTOR", "lean")
+    if kind == "lean":
+        from .lean_executor import LeanExecutor
+        return LeanExecutor(poll_period_s=poll_period_s, max_batch=1000 if poll_period_s > 0 else 64)
     if kind == "events":
         from rclpy.experimental import EventsExecutor
         return EventsExecutor()
     if kind != "single":
-        raise ConfigError("HYDRODAMP_EXECUTOR", kind, "must be 'single' or 'events'")
+        raise ConfigError("HYDRODAMP_EXECUTOR", kind, "must be 'lean', 'single' or 'events'")
     from rclpy.executors import SingleThreadedExecutor
     return SingleThreadedExecutor()
 
 
-def spin_node(factory, args=None) -> int:
+def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
     """Init, spin until SIGINT/SIGTERM or external shutdown, clean up. Returns a process exit code.
 
     rclpy's own SIGINT handling lets KeyboardInterrupt land anywhere, including inside the C++
@@ -84,7 +91,7 @@ def spin_node(factory, args=None) -> int:
     node = None
     try:
         node = factory()
-        ex = make_executor()
+        ex = make_executor(poll_period_s=poll_period_s)
         ex.add_node(node)
 
         def request_stop(signum, frame) -> None:
