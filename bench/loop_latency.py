@@ -5,7 +5,10 @@ Plant, estimator and controller run as separate processes at 500 Hz (DDS on loop
 the controller measures, per sample, the wall time from the sample's stamp (the plant's clock, the
 same machine clock) to publishing the command it computed from it, and reports the figures on
 /diagnostics. Baseline in the same run: a trivial echo node in place of estimator + controller
-(groups the four workport pressures of a sample, publishes a command at once) with the plant.
+(groups the four workport pressures of a sample, publishes a command at once) with the plant, on the
+same executor and at the controller's scheduling priority. Plant and controller run with the crane
+suite's ``realtime_priority`` (SCHED_FIFO, config/suite_crane.yaml); ``--normal-scheduler`` runs every
+process with the normal one.
 Prints `name: value` lines; last line `latency_p99_ratio_vs_echo: N`.
 """
 from __future__ import annotations
@@ -22,7 +25,7 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", "93")
 
 import numpy as np  # noqa: E402
-from node_procs import cpu_seconds, node, stop  # noqa: E402  (bench/ is the script's directory)
+from node_procs import cpu_seconds, node, stop, suite_params  # noqa: E402  (bench/ is the script's directory)
 
 REPO = Path(__file__).resolve().parents[1]
 ECHO = r'''
@@ -32,6 +35,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy
 from sensor_msgs.msg import FluidPressure
 from std_msgs.msg import Float64MultiArray
+from hydrodamp_plant.ros_runtime import make_executor, set_realtime_priority
 rclpy.init(); n = Node("bench_echo"); lat = []; pending = {}
 pub = n.create_publisher(Float64MultiArray, "/hydrodamp/valve/command", 10)
 qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
@@ -49,8 +53,10 @@ for i, t in enumerate(topics):
     n.create_subscription(FluidPressure, t, lambda m, i=i: on(i, m), qos)
 stop = []
 signal.signal(signal.SIGINT, lambda *a: stop.append(1))
+ex = make_executor(); ex.add_node(n)
+set_realtime_priority(int(sys.argv[1]))
 while not stop:
-    rclpy.spin_once(n, timeout_sec=0.1)
+    ex.spin_once(timeout_sec=0.1)
 print(" ".join(f"{x:.6f}" for x in lat[1000:]))
 '''
 PROBE = r'''
@@ -74,11 +80,14 @@ print(" ".join(f"{k}={v}" for k, v in last.items()))
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--seconds", type=float, default=60.0)
+    ap.add_argument("--normal-scheduler", action="store_true", help="no SCHED_FIFO for plant, controller and echo")
     args = ap.parse_args()
     warm = 5.0
+    prio = {n: ([] if args.normal_scheduler else suite_params(n)) for n in ("plant", "estimator", "controller")}
+    echo_prio = prio["controller"][0].split(":=")[1] if prio["controller"] else "0"
 
-    plant = node("hydrodamp_plant.plant_node")
-    echo = subprocess.Popen([sys.executable, "-c", ECHO], stdout=subprocess.PIPE, text=True, start_new_session=True)
+    plant = node("hydrodamp_plant.plant_node", *prio["plant"])
+    echo = subprocess.Popen([sys.executable, "-c", ECHO, echo_prio], stdout=subprocess.PIPE, text=True, start_new_session=True)
     try:
         time.sleep(args.seconds / 2 + warm)
     finally:
@@ -87,9 +96,9 @@ def main() -> None:
         stop(plant)
     base = np.array([float(x) for x in out.split()]) if out.strip() else np.zeros(1)
 
-    plant = node("hydrodamp_plant.plant_node")
-    est = node("hydrodamp_estimator.estimator_node")
-    ctl = node("hydrodamp_controller.controller_node")
+    plant = node("hydrodamp_plant.plant_node", *prio["plant"])
+    est = node("hydrodamp_estimator.estimator_node", *prio["estimator"])
+    ctl = node("hydrodamp_controller.controller_node", *prio["controller"])
     probe = subprocess.Popen([sys.executable, "-c", PROBE, str(args.seconds + warm)], stdout=subprocess.PIPE, text=True)
     time.sleep(warm)
     c0 = {p.pid: cpu_seconds(p.pid) for p in (plant, est, ctl)}
@@ -104,6 +113,8 @@ def main() -> None:
         raise SystemExit(1)
     p99 = float(vals["latency_p99_ms"])
     b99 = float(np.percentile(base, 99) * 1e3)
+    fifo = ', '.join(f"{k} {v[0].split(':=')[1]}" for k, v in prio.items() if v)
+    print(f"scheduler: {'SCHED_FIFO ' + fifo if fifo else 'normal'}")
     print(f"echo_latency_p50_ms: {np.percentile(base, 50) * 1e3:.3f}")
     print(f"echo_latency_p99_ms: {b99:.3f}")
     print(f"latency_p50_ms: {float(vals['latency_p50_ms']):.3f}")

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Recording the whole crane suite at 500 Hz (issue: record/replay, 'Recorder').
 
-Starts plant, estimator, controller and recorder as processes (DDS on loopback, own domain) for
+Starts plant, estimator, controller and recorder as processes (DDS on loopback, own domain; plant and
+controller at the crane suite's SCHED_FIFO priority unless `--normal-scheduler`) for
 ``--seconds`` (default 600), then stops the recorder and reads the bag back. Published vs recorded:
 the plant's own /diagnostics (recorded in the bag) give its simulated time, which advances exactly
 one sample period per published sample, so between the first and the last of them the plant
@@ -22,7 +23,7 @@ from pathlib import Path
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", "94")
 
-from node_procs import cpu_seconds, node, stop  # noqa: E402  (bench/ is the script's directory)
+from node_procs import cpu_seconds, node, stop, suite_params  # noqa: E402  (bench/ is the script's directory)
 
 TOPICS = ["/hydrodamp/main_boom/pressure/raise", "/hydrodamp/main_boom/pressure/lower",
           "/hydrodamp/outer_boom/pressure/raise", "/hydrodamp/outer_boom/pressure/lower",
@@ -36,16 +37,18 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=600.0)
     ap.add_argument("--without", nargs="*", default=[], choices=["estimator", "controller"],
                     help="leave these out (to see what the recorder does with more CPU)")
+    ap.add_argument("--normal-scheduler", action="store_true", help="no SCHED_FIFO for plant and controller")
     args = ap.parse_args()
     from rosbags.highlevel import AnyReader
+    prio = {n: ([] if args.normal_scheduler else suite_params(n)) for n in ("plant", "estimator", "controller", "recorder")}
 
     bag = Path(tempfile.mkdtemp(prefix="hydrodamp_rec_")) / "bag"
-    procs = {"plant": node("hydrodamp_plant.plant_node")}
+    procs = {"plant": node("hydrodamp_plant.plant_node", *prio["plant"])}
     if "estimator" not in args.without:
-        procs["estimator"] = node("hydrodamp_estimator.estimator_node")
+        procs["estimator"] = node("hydrodamp_estimator.estimator_node", *prio["estimator"])
     if "controller" not in args.without:
-        procs["controller"] = node("hydrodamp_controller.controller_node")
-    procs["recorder"] = node("hydrodamp_bringup.recorder_node", f"output:={bag}")
+        procs["controller"] = node("hydrodamp_controller.controller_node", *prio["controller"])
+    procs["recorder"] = node("hydrodamp_bringup.recorder_node", f"output:={bag}", *prio["recorder"])
     time.sleep(8.0)                                   # start-up, discovery, first compiled calls
     c0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
     t0 = time.monotonic()

@@ -5,13 +5,13 @@
 nodes:
   - name: plant
     module: hydrodamp_plant.plant_node
-    params: {machine: wheel_loader}
+    params: {machine: wheel_loader, realtime_priority: 50}
   - name: estimator
     module: hydrodamp_estimator.loader_estimator_node
     params: {machine: wheel_loader}
   - name: controller
     module: hydrodamp_controller.controller_node
-    params: {machine: wheel_loader, schedule: gain_schedule_wheel_loader, mode: damping, authority: 0.5, slew_rate: 50.0}
+    params: {machine: wheel_loader, schedule: gain_schedule_wheel_loader, mode: damping, authority: 0.5, slew_rate: 50.0, realtime_priority: 50}
   - name: recorder
     module: hydrodamp_bringup.recorder_node
     params: {}

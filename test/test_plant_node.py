@@ -169,3 +169,51 @@ def test_parameters_load_from_a_yaml_file(processes, ros_node, tmp_path):
     assert truth.msgs[-1].position[0] == pytest.approx(math.radians(40), abs=math.radians(0.5))
     assert truth.msgs[-1].position[1] == pytest.approx(math.radians(120), abs=math.radians(0.5))
     assert processes.stop(plant) == 0
+
+
+def _fifo_permitted() -> bool:
+    import subprocess
+    import sys
+    probe = "import os; os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))"
+    return subprocess.run([sys.executable, "-c", probe], capture_output=True).returncode == 0
+
+
+def _policies(pid: int) -> list[int]:
+    """The scheduling policy of every thread of a process (/proc/<pid>/task/*/stat field 41)."""
+    import os
+    out = []
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        try:
+            with open(f"/proc/{pid}/task/{tid}/stat") as f:
+                out.append(int(f.read().rsplit(")", 1)[1].split()[38]))
+        except FileNotFoundError:
+            pass
+    return out
+
+
+@pytest.mark.skipif(not _fifo_permitted(), reason="SCHED_FIFO is not permitted here")
+def test_realtime_priority_puts_every_thread_on_sched_fifo_and_is_not_changed_live(processes, ros_node):
+    import os
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.parameter import Parameter
+    plant = processes.node("hydrodamp_plant.plant_node", "plant_rt", {"realtime_priority": 10})
+    truth = subscribe(ros_node, JointState, "/hydrodamp/sim/joint_states")
+    assert spin_until(ros_node, lambda: truth.msgs, 30.0), processes.log(plant)
+    pol = _policies(plant.pid)
+    assert len(pol) > 5 and all(p == os.SCHED_FIFO for p in pol), pol
+    assert "SCHED_FIFO 10 for" in processes.log(plant)
+    cli = ros_node.create_client(SetParameters, "/hydrodamp_plant/set_parameters")
+    assert cli.wait_for_service(timeout_sec=10.0)
+    fut = cli.call_async(SetParameters.Request(parameters=[Parameter("realtime_priority", value=20).to_parameter_msg()]))
+    assert spin_until(ros_node, fut.done, 10.0)
+    res = fut.result().results[0]
+    assert not res.successful and "start-up only" in res.reason
+    assert processes.stop(plant) == 0
+    # the default leaves the normal scheduler alone
+    plain = processes.node("hydrodamp_plant.plant_node", "plant_plain")
+    time.sleep(0.5)
+    spin_until(ros_node, lambda: False, 0.5)        # whatever the first plant still had in flight
+    truth.msgs.clear()
+    assert spin_until(ros_node, lambda: len(truth.msgs) > 50, 30.0), processes.log(plain)
+    assert all(p == os.SCHED_OTHER for p in _policies(plain.pid))
+    assert processes.stop(plain) == 0

@@ -30,15 +30,18 @@ CONDITIONS = [("raise_step", "seed_7_3_raise_step", "crane"),
               ("stop_after_raise", "seed_7_4_stop_after_raise", "crane"),
               ("raise_telescope_extended", "seed_7_4_raise_telescope_extended", "crane_telescope_extended")]
 MODES = ("open_loop", "damping")
+LOOP_PRIORITY = 50
 
 
 def episode_specs(machine: str, profile: str, mode: str, bag: Path, initial_deg: list[float]) -> list[NodeSpec]:
     return [
-        NodeSpec("plant", "hydrodamp_plant.plant_node", {"machine": machine, "initial_deg": initial_deg, "load_kg": 0.0}),
+        # the machine and the control loop at SCHED_FIFO, as in config/suite_crane.yaml
+        NodeSpec("plant", "hydrodamp_plant.plant_node", {"machine": machine, "initial_deg": initial_deg, "load_kg": 0.0,
+                                                         "realtime_priority": LOOP_PRIORITY}),
         NodeSpec("estimator", "hydrodamp_estimator.estimator_node", {"machine": machine}),
         # 0.3 s staleness: five 500 Hz Python processes share two cores here (README, benchmarks)
         NodeSpec("controller", "hydrodamp_controller.controller_node",
-                 {"machine": machine, "mode": mode, "input_timeout_s": 0.3}),
+                 {"machine": machine, "mode": mode, "input_timeout_s": 0.3, "realtime_priority": LOOP_PRIORITY}),
         NodeSpec("recorder", "hydrodamp_bringup.recorder_node", {"output": str(bag)}),
         # starts once the controller and the recorder listen to the lever and the estimator's output
         # flows (so the simulator runs too): the controller needs its load and angle before the

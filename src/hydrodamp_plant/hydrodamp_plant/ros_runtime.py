@@ -78,6 +78,39 @@ def make_executor(kind: str | None = None, poll_period_s: float = 0.0):
     return SingleThreadedExecutor()
 
 
+def set_realtime_priority(priority: int) -> str:
+    """SCHED_FIFO at ``priority`` (1-99) for every thread of this process, as ``chrt -f`` would
+    for a whole process: the Python threads and the DDS threads that rclpy started. Threads
+    started later inherit it from the thread that starts them. Returns what was done, for the log;
+    never raises (without the permission the node runs as before, and says so).
+
+    Why: with plant, estimator and controller on two cores, a sample waited behind the estimator
+    often enough that the controller's sample -> command p99 was 3.5-4.3 ms (p50 1.2); with the
+    plant and controller at SCHED_FIFO 50 it is 1.3 ms (bench/loop_latency.py). Linux's RT
+    throttling (sched_rt_runtime_us, 95 % by default) keeps a runaway FIFO thread from locking
+    the machine up."""
+    if priority <= 0:
+        return ""
+    try:
+        param = os.sched_param(priority)
+        tids = [int(t) for t in os.listdir("/proc/self/task")]
+        for tid in tids:
+            try:
+                os.sched_setscheduler(tid, os.SCHED_FIFO, param)
+            except ProcessLookupError:
+                pass   # a thread that has just ended
+        return f"SCHED_FIFO {priority} for {len(tids)} threads"
+    except (AttributeError, OSError) as e:
+        return f"realtime_priority {priority} not applied ({e}); running with the normal scheduler"
+
+
+def _refuse_live_realtime_priority(params):
+    from rcl_interfaces.msg import SetParametersResult
+    if any(p.name == "realtime_priority" for p in params):
+        return SetParametersResult(successful=False, reason="realtime_priority is read at start-up only")
+    return SetParametersResult(successful=True)
+
+
 def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
     """Init, spin until SIGINT/SIGTERM or external shutdown, clean up. Returns a process exit code.
 
@@ -100,8 +133,15 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
             stop.set()
         signal.signal(signal.SIGINT, request_stop)
         signal.signal(signal.SIGTERM, request_stop)
+        node.declare_parameter("realtime_priority", 0, describe(
+            "SCHED_FIFO priority of this node's process (1-99, as chrt -f); 0 = the normal scheduler",
+            0, 99, integer=True))
+        node.add_on_set_parameters_callback(_refuse_live_realtime_priority)
         if hasattr(node, "start"):
             node.start()
+        rt = set_realtime_priority(node.get_parameter("realtime_priority").value)
+        if rt:
+            node.get_logger().info(rt)
         while not stop.is_set() and rclpy.ok():
             ex.spin_once(timeout_sec=STOP_POLL_S)
     except ExternalShutdownException:
