@@ -151,11 +151,20 @@ class LeanExecutor(Executor):
         if not self._context.ok():
             raise ExternalShutdownException()
 
+        self._dispatch(ws, with_waitables)
+        self._run_tasks()
+
+    def _dispatch(self, ws, with_waitables: bool) -> None:
+        """Everything the wait found ready, in the order of the module docstring. A callback that
+        creates or destroys an entity wakes the executor (``_changed``): the tables are stale
+        then, so the rest waits for the next call (still ready in rcl: nothing is lost)."""
         for p in ws.get_ready_entities('timer'):
             t = self._timers.get(p)
             if t is not None and t.handle.is_timer_ready():
                 t.handle.call_timer()
                 self._call(t.callback)
+                if self._changed:
+                    return
         for p in ws.get_ready_entities('service'):
             s = self._services.get(p)
             if s is not None:
@@ -170,6 +179,8 @@ class LeanExecutor(Executor):
             s = self._subs.get(p)
             if s is not None:
                 self._drain(s)
+                if self._changed:
+                    return
         if with_waitables:
             for w in self._waitables:
                 if w.is_ready(ws):
@@ -178,7 +189,6 @@ class LeanExecutor(Executor):
             g = self._guards.get(p)
             if g is not None and g.callback is not None:
                 self._call(g.callback)
-        self._run_tasks()
 
     def _drain(self, sub) -> None:
         message_only = sub._callback_type is Subscription.CallbackType.MessageOnly
@@ -190,6 +200,8 @@ class LeanExecutor(Executor):
                 self._call(sub.callback, taken[0])
             else:
                 self._call(sub.callback, *taken)
+            if self._changed:
+                return      # the callback created or destroyed an entity (maybe this one)
 
     def _deliver_response(self, client) -> None:
         header, response = client.handle.take_response(client.srv_type.Response)

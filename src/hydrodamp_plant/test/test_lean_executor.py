@@ -142,3 +142,26 @@ def test_the_poll_period_takes_the_backlog_in_few_wakes(context):
     assert len(got) > 200                 # the publisher's thread gets a few hundred out in 1 s
     assert wakes <= 1.0 / 0.02 + 5, f"{wakes} waits in 1 s with a 20 ms poll period"
     assert got == sorted(got) and len(set(got)) == len(got)
+
+
+def test_a_subscription_that_destroys_itself_mid_burst_ends_cleanly(context):
+    node = rclpy.create_node("lean_self_destroy", context=context)
+    got = []
+    qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    holder = []
+
+    def once(m):
+        got.append(m.data)
+        node.destroy_subscription(holder[0])
+    holder.append(node.create_subscription(Float64, "/lean/once", once, qos))
+    pub = node.create_publisher(Float64, "/lean/once", qos)
+    ex = LeanExecutor(context=context)
+    ex.add_node(node)
+    assert spin_until(ex, lambda: pub.get_subscription_count() > 0)
+    for i in range(20):
+        pub.publish(Float64(data=float(i)))
+    time.sleep(0.2)
+    for _ in range(10):
+        ex.spin_once(timeout_sec=0.02)
+    assert got == [0.0]
+    assert not list(node.subscriptions)
