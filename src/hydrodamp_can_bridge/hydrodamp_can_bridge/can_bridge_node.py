@@ -17,7 +17,7 @@ import time
 import can
 
 from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
-from hydrodamp_plant.ros_runtime import SENSOR_QOS, describe, spin_node, stamp_of
+from hydrodamp_plant.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, describe, spin_node, stamp_of
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
 from rclpy.node import Node  # noqa: E402
@@ -67,7 +67,7 @@ class CanBridgeNode(Node):
         for i, s in enumerate(self.mapping.sensors):
             self.topic_fields.setdefault(s.topic, []).append(i)
         for topic, typ in self.mapping.topics.items():
-            self.pubs[topic] = self.create_publisher(MSG_TYPES[typ], topic, SENSOR_QOS)
+            self.pubs[topic] = self.create_publisher(MSG_TYPES[typ], topic, SENSOR_PUB_QOS)
             self.msgs[topic] = self._blank(typ, [self.mapping.sensors[i] for i in self.topic_fields[topic]])
         self.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", self.on_command, SENSOR_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)

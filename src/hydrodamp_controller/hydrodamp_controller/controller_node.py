@@ -17,7 +17,7 @@ from collections import deque
 import numpy as np
 
 from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
-from hydrodamp_plant.ros_runtime import SENSOR_QOS, describe, spin_node
+from hydrodamp_plant.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, describe, spin_node
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
 from rcl_interfaces.msg import SetParametersResult  # noqa: E402
@@ -132,7 +132,7 @@ class ControllerNode(Node):
             # the second reading: across the boom on the crane (Imu y), vertical on the loader (Imu z)
             self.accel_axis = cfg.message_axes[1] if cfg is not None else "y"
             self.create_subscription(Imu, f"{ns}/{acc}/imu", self.on_imu, SENSOR_QOS)
-        self.pub_cmd = self.create_publisher(Float64MultiArray, f"{ns}/valve/command", SENSOR_QOS)
+        self.pub_cmd = self.create_publisher(Float64MultiArray, f"{ns}/valve/command", SENSOR_PUB_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.msg_cmd = Float64MultiArray()
         self.create_timer(1.0 / gp("watchdog_hz").value, self.watchdog)

@@ -15,7 +15,7 @@ from collections import deque
 import numpy as np
 
 from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
-from hydrodamp_plant.ros_runtime import SENSOR_QOS, describe, spin_node
+from hydrodamp_plant.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, describe, spin_node
 
 from builtin_interfaces.msg import Time  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
@@ -81,10 +81,10 @@ class EstimatorNode(Node):
         else:
             self.create_subscription(Joy, f"{ns}/operator/joy",
                                      lambda m: self.on_command(m.axes, m.header.stamp), SENSOR_QOS)
-        self.pub_js = self.create_publisher(JointState, f"{ns}/estimator/joint_states", SENSOR_QOS)
-        self.pub_mass = self.create_publisher(Float64, f"{ns}/estimator/load_mass", SENSOR_QOS)
+        self.pub_js = self.create_publisher(JointState, f"{ns}/estimator/joint_states", SENSOR_PUB_QOS)
+        self.pub_mass = self.create_publisher(Float64, f"{ns}/estimator/load_mass", SENSOR_PUB_QOS)
         self.acc_names = [a.name for a in self.machine.sensors.accelerometers]
-        self.pub_imu = [self.create_publisher(Imu, f"{ns}/estimator/{a}/imu", SENSOR_QOS) for a in self.acc_names]
+        self.pub_imu = [self.create_publisher(Imu, f"{ns}/estimator/{a}/imu", SENSOR_PUB_QOS) for a in self.acc_names]
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
 
         self.pending: dict[tuple[int, int], dict[int, float]] = {}

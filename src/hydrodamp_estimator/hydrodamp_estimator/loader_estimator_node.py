@@ -19,7 +19,7 @@ import math
 import time
 
 from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
-from hydrodamp_plant.ros_runtime import SENSOR_QOS, describe, spin_node
+from hydrodamp_plant.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, describe, spin_node
 from hydrodamp_plant.wheel_loader import cylinder_length_lever
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
@@ -63,8 +63,8 @@ class LoaderEstimatorNode(Node):
         else:
             self.dead_band = self.boom.valve.supply_to_workport.start
             self.create_subscription(Float64MultiArray, f"{ns}/valve/command", self.on_command, SENSOR_QOS)
-        self.pub_load = self.create_publisher(Float64, f"{ns}/estimator/load_mass", SENSOR_QOS)
-        self.pub_js = self.create_publisher(JointState, f"{ns}/estimator/joint_states", SENSOR_QOS)
+        self.pub_load = self.create_publisher(Float64, f"{ns}/estimator/load_mass", SENSOR_PUB_QOS)
+        self.pub_js = self.create_publisher(JointState, f"{ns}/estimator/joint_states", SENSOR_PUB_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.msg_js = JointState()
         self.msg_js.name = [f"{self.boom.name}_cylinder", self.boom.angle_name]

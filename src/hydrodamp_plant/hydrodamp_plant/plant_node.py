@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from .machine import ConfigError, load_machine, resolve_config
-from .ros_runtime import SENSOR_QOS, describe, seconds_of, spin_node, stamp_of  # sets the loopback default first
+from .ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, describe, seconds_of, spin_node, stamp_of  # sets the loopback default first
 from .simulator import make_simulator
 
 import rclpy  # noqa: E402
@@ -64,17 +64,17 @@ class PlantNode(Node):
         self.timeout = gp("command_timeout_s").value
 
         ns = "/hydrodamp"
-        self.pub_raise = [self.create_publisher(FluidPressure, f"{ns}/{n}/pressure/raise", SENSOR_QOS) for n in self.names]
-        self.pub_lower = [self.create_publisher(FluidPressure, f"{ns}/{n}/pressure/lower", SENSOR_QOS) for n in self.names]
-        self.pub_supply = self.create_publisher(FluidPressure, f"{ns}/supply/pressure", SENSOR_QOS)
-        self.pub_tank = self.create_publisher(FluidPressure, f"{ns}/tank/pressure", SENSOR_QOS)
-        self.pub_imu = [self.create_publisher(Imu, f"{ns}/{a.name}/imu", SENSOR_QOS) for a in machine.sensors.accelerometers]
+        self.pub_raise = [self.create_publisher(FluidPressure, f"{ns}/{n}/pressure/raise", SENSOR_PUB_QOS) for n in self.names]
+        self.pub_lower = [self.create_publisher(FluidPressure, f"{ns}/{n}/pressure/lower", SENSOR_PUB_QOS) for n in self.names]
+        self.pub_supply = self.create_publisher(FluidPressure, f"{ns}/supply/pressure", SENSOR_PUB_QOS)
+        self.pub_tank = self.create_publisher(FluidPressure, f"{ns}/tank/pressure", SENSOR_PUB_QOS)
+        self.pub_imu = [self.create_publisher(Imu, f"{ns}/{a.name}/imu", SENSOR_PUB_QOS) for a in machine.sensors.accelerometers]
         self.imu_axes = [a.message_axes for a in machine.sensors.accelerometers]
         # a machine with a boom angle sensor (the wheel loader's beta_rel) publishes what it reads
-        self.pub_angles = (self.create_publisher(JointState, f"{ns}/joint_states", SENSOR_QOS)
+        self.pub_angles = (self.create_publisher(JointState, f"{ns}/joint_states", SENSOR_PUB_QOS)
                            if getattr(machine.sensors, "boom_angle", None) is not None else None)
-        self.pub_truth = self.create_publisher(JointState, f"{ns}/sim/joint_states", SENSOR_QOS)
-        self.pub_power = self.create_publisher(Float64MultiArray, f"{ns}/sim/supply_power", SENSOR_QOS)
+        self.pub_truth = self.create_publisher(JointState, f"{ns}/sim/joint_states", SENSOR_PUB_QOS)
+        self.pub_power = self.create_publisher(Float64MultiArray, f"{ns}/sim/supply_power", SENSOR_PUB_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.pub_clock = self.create_publisher(Clock, "/clock", 10) if self.sim_clock else None
         self.create_subscription(Float64MultiArray, f"{ns}/valve/command", self.on_command, SENSOR_QOS)

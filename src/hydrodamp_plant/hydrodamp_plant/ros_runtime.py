@@ -25,6 +25,11 @@ from rclpy.signals import SignalHandlerOptions  # noqa: E402
 from .machine import ConfigError  # noqa: E402
 
 SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+# What the publishers of the 500 Hz topics keep for reliable readers that fall behind: 0.5 s. A
+# KEEP_LAST writer overwrites what a reader has not acknowledged yet; with 10 samples (20 ms) the
+# 600 s recording bench lost 0.05 % of the sensor topics when the recorder's DDS threads, at normal
+# priority, waited behind the two SCHED_FIFO processes.
+SENSOR_PUB_QOS = QoSProfile(depth=250, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 
 # Longest a stop request waits for the executor's wait to return (the Python-level signal handler
 # only runs once the main thread is back in the interpreter).
