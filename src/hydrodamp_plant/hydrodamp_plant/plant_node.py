@@ -25,7 +25,6 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
 
-
 class PlantNode(Node):
     def __init__(self) -> None:
         super().__init__("hydrodamp_plant")

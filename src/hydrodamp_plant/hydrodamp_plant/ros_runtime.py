@@ -17,7 +17,7 @@ os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 import rclpy  # noqa: E402
 from builtin_interfaces.msg import Time as TimeMsg  # noqa: E402
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # noqa: E402
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult  # noqa: E402
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 from rclpy.executors import ExternalShutdownException  # noqa: E402
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
@@ -64,7 +64,7 @@ def make_executor(kind: str | None = None, poll_period_s: float = 0.0):
     Measured with plant, estimator and controller at 500 Hz on this 2-core machine
     (bench/loop_latency.py, 20 s): 'single' 65 / 71 / 60 % of a core, sample -> command p50 4.0 ms,
     p99 9.1 ms, 67 % of the samples reached the controller; 'lean' 48 / 52 / 43 %, p50 1.2 ms,
-    p99 5.8 ms, 96 %. The EventsExecutor is as cheap, but in test_estimator_node's bad-input test
+    p99 5.8 ms, 96 % (README: 60 s figures, and with the suite's SCHED_FIFO). The EventsExecutor is as cheap, but in test_estimator_node's bad-input test
     (bursts of samples from the test) the node published no diagnostics for seconds, and reported a
     state it had left (timers starved behind the subscriptions, as far as we can tell), and its
     spin() stalled after a few 500 Hz timer ticks: a staleness watchdog that can starve is not a
@@ -109,8 +109,7 @@ def set_realtime_priority(priority: int) -> str:
         return f"realtime_priority {priority} not applied ({e}); running with the normal scheduler"
 
 
-def _refuse_live_realtime_priority(params):
-    from rcl_interfaces.msg import SetParametersResult
+def _refuse_live_realtime_priority(params) -> SetParametersResult:
     if any(p.name == "realtime_priority" for p in params):
         return SetParametersResult(successful=False, reason="realtime_priority is read at start-up only")
     return SetParametersResult(successful=True)
