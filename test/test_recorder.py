@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from conftest import Inbox, REPO, spin_until
@@ -28,11 +29,12 @@ def recording(diag):
     return int(vals[-1]["written"]) if vals else 0
 
 
-def recorded(bag: Path):
+def recorded(bag: Path, with_log_times: bool = False):
     with AnyReader([bag]) as r:
         conns = {c.topic: c for c in r.connections}
-        msgs = [r.deserialize(raw, c.msgtype) for c, _, raw in r.messages(connections=[conns[TOPIC]])]
-        return set(conns), msgs
+        rows = [(t, r.deserialize(raw, c.msgtype)) for c, t, raw in r.messages(connections=[conns[TOPIC]])]
+    msgs = [m for _, m in rows]
+    return (set(conns), msgs, [t for t, _ in rows]) if with_log_times else (set(conns), msgs)
 
 
 def test_recorded_messages_equal_the_published_ones(processes, ros_node, tmp_path):
@@ -51,7 +53,11 @@ def test_recorded_messages_equal_the_published_ones(processes, ros_node, tmp_pat
     assert spin_until(ros_node, lambda: recording(diag) > 1000, 30.0), processes.log(rec)
     spin_until(ros_node, lambda: False, 2.0)
     assert processes.stop(rec) == 0, processes.log(rec)
-    topics, msgs = recorded(bag)
+    topics, msgs, log_ns = recorded(bag, with_log_times=True)
+    # the log time is each message's receive time, not the 5 ms poll's wake: the 500 Hz samples keep
+    # their ~2 ms spacing (taken per wake, most would share a wake's time, spacing ~0)
+    spacing = np.diff(np.array(log_ns, dtype=np.int64)) * 1e-9
+    assert 1.5e-3 < float(np.median(spacing)) < 2.5e-3, float(np.median(spacing))
     for t in (TOPIC, "/hydrodamp/outer_boom/pressure/lower", "/hydrodamp/sim/joint_states", "/diagnostics"):
         assert t in topics, (t, topics)
     assert "/hydrodamp/main_boom/pressure/raise" not in topics          # the topic filter holds
