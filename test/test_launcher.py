@@ -88,3 +88,31 @@ def test_the_ros2_launch_file_compiles():
     src = (REPO / "src" / "hydrodamp_bringup" / "launch" / "crane.launch.py").read_text()
     compile(src, "crane.launch.py", "exec")             # launch_ros is not on PyPI: syntax only here
     assert "generate_launch_description" in src and "LOCALHOST" in src
+
+
+def test_the_can_suite_runs_a_recorded_drive_through_bridge_estimator_controller_and_recorder(processes, tmp_path):
+    """config/suite_crane_can.yaml with the bridge replaying the shipped CAN log of the simulated crane:
+    the suite's topics come from the bus, the controller answers them, and all of it is recorded."""
+    from rosbags.highlevel import AnyReader
+    blf = REPO / "src" / "hydrodamp_can_bridge" / "test" / "data" / "crane_cycle2_1000kg.blf"
+    bag = tmp_path / "bag"
+    p, log = run_launcher(["--suite", "suite_crane_can", "-p", f"can_bridge.replay_log:={blf}",
+                           "-p", f"recorder.output:={bag}"], processes, "launch_can")
+    end = time.monotonic() + 90
+    while time.monotonic() < end and not all(k in log.read_text() for k in ("recording", "[can_bridge]", "H9 estimator",
+                                                                              "damping controller")):
+        time.sleep(0.2)
+    time.sleep(6.0)
+    text = log.read_text()
+    children = pids(text)
+    assert len(children) == 4 and all(alive(q) for q in children), text
+    os.kill(p.pid, signal.SIGINT)
+    p.wait(30)
+    text = log.read_text()
+    assert p.returncode == 0, text
+    assert not any(alive(q) for q in children)
+    with AnyReader([bag]) as r:
+        counts = {c.topic: c.msgcount for c in r.connections}
+    for topic in ("/hydrodamp/outer_boom/pressure/raise", "/hydrodamp/operator/joy", "/hydrodamp/valve/command",
+                  "/hydrodamp/estimator/joint_states"):
+        assert counts.get(topic, 0) > 500, (topic, counts)
