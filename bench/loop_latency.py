@@ -25,7 +25,7 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", "93")
 
 import numpy as np  # noqa: E402
-from node_procs import cpu_seconds, node, stop, suite_params  # noqa: E402  (bench/ is the script's directory)
+from node_procs import cpu_seconds, node, stop, suite_priority  # noqa: E402  (bench/ is the script's directory)
 
 REPO = Path(__file__).resolve().parents[1]
 ECHO = r'''
@@ -83,11 +83,12 @@ def main() -> None:
     ap.add_argument("--normal-scheduler", action="store_true", help="no SCHED_FIFO for plant, controller and echo")
     args = ap.parse_args()
     warm = 5.0
-    prio = {n: ([] if args.normal_scheduler else suite_params(n)) for n in ("plant", "estimator", "controller")}
-    echo_prio = prio["controller"][0].split(":=")[1] if prio["controller"] else "0"
+    prio = {n: 0 if args.normal_scheduler else suite_priority(n) for n in ("plant", "estimator", "controller")}
+    rt = {n: f"realtime_priority:={v}" for n, v in prio.items()}
 
-    plant = node("hydrodamp_plant.plant_node", *prio["plant"])
-    echo = subprocess.Popen([sys.executable, "-c", ECHO, echo_prio], stdout=subprocess.PIPE, text=True, start_new_session=True)
+    plant = node("hydrodamp_plant.plant_node", rt["plant"])
+    echo = subprocess.Popen([sys.executable, "-c", ECHO, str(prio["controller"])], stdout=subprocess.PIPE, text=True,
+                            start_new_session=True)
     try:
         time.sleep(args.seconds / 2 + warm)
     finally:
@@ -96,9 +97,9 @@ def main() -> None:
         stop(plant)
     base = np.array([float(x) for x in out.split()]) if out.strip() else np.zeros(1)
 
-    plant = node("hydrodamp_plant.plant_node", *prio["plant"])
-    est = node("hydrodamp_estimator.estimator_node", *prio["estimator"])
-    ctl = node("hydrodamp_controller.controller_node", *prio["controller"])
+    plant = node("hydrodamp_plant.plant_node", rt["plant"])
+    est = node("hydrodamp_estimator.estimator_node", rt["estimator"])
+    ctl = node("hydrodamp_controller.controller_node", rt["controller"])
     probe = subprocess.Popen([sys.executable, "-c", PROBE, str(args.seconds + warm)], stdout=subprocess.PIPE, text=True)
     time.sleep(warm)
     c0 = {p.pid: cpu_seconds(p.pid) for p in (plant, est, ctl)}
@@ -113,7 +114,7 @@ def main() -> None:
         raise SystemExit(1)
     p99 = float(vals["latency_p99_ms"])
     b99 = float(np.percentile(base, 99) * 1e3)
-    fifo = ', '.join(f"{k} {v[0].split(':=')[1]}" for k, v in prio.items() if v)
+    fifo = ', '.join(f"{k} {v}" for k, v in prio.items() if v)
     print(f"scheduler: {'SCHED_FIFO ' + fifo if fifo else 'normal'}")
     print(f"echo_latency_p50_ms: {np.percentile(base, 50) * 1e3:.3f}")
     print(f"echo_latency_p99_ms: {b99:.3f}")

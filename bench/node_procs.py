@@ -10,14 +10,14 @@ from pathlib import Path
 SUITE = Path(__file__).resolve().parents[1] / "config" / "suite_crane.yaml"
 
 
-def suite_params(name: str, keys: tuple[str, ...] = ("realtime_priority",)) -> list[str]:
-    """``key:=value`` of the crane suite's node ``name`` for the given keys: the benchmarks run the
-    nodes with the scheduling the launcher gives them (``--normal-scheduler`` in them drops it)."""
+def suite_priority(name: str) -> int:
+    """The crane suite's ``realtime_priority`` for node ``name`` (0 = normal scheduler): the benchmarks
+    run the nodes with the scheduling the launcher gives them (``--normal-scheduler`` in them drops it)."""
     import yaml
     for n in yaml.safe_load(SUITE.read_text())["nodes"]:
         if n["name"] == name:
-            return [f"{k}:={v}" for k, v in (n.get("params") or {}).items() if k in keys]
-    return []
+            return int((n.get("params") or {}).get("realtime_priority", 0))
+    return 0
 
 
 def node(module: str, *params: str) -> subprocess.Popen:

@@ -23,7 +23,7 @@ from pathlib import Path
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", "94")
 
-from node_procs import cpu_seconds, node, stop, suite_params  # noqa: E402  (bench/ is the script's directory)
+from node_procs import cpu_seconds, node, stop, suite_priority  # noqa: E402  (bench/ is the script's directory)
 
 TOPICS = ["/hydrodamp/main_boom/pressure/raise", "/hydrodamp/main_boom/pressure/lower",
           "/hydrodamp/outer_boom/pressure/raise", "/hydrodamp/outer_boom/pressure/lower",
@@ -40,15 +40,16 @@ def main() -> None:
     ap.add_argument("--normal-scheduler", action="store_true", help="no SCHED_FIFO for plant and controller")
     args = ap.parse_args()
     from rosbags.highlevel import AnyReader
-    prio = {n: ([] if args.normal_scheduler else suite_params(n)) for n in ("plant", "estimator", "controller", "recorder")}
+    rt = {n: f"realtime_priority:={0 if args.normal_scheduler else suite_priority(n)}"
+          for n in ("plant", "estimator", "controller", "recorder")}
 
     bag = Path(tempfile.mkdtemp(prefix="hydrodamp_rec_")) / "bag"
-    procs = {"plant": node("hydrodamp_plant.plant_node", *prio["plant"])}
+    procs = {"plant": node("hydrodamp_plant.plant_node", rt["plant"])}
     if "estimator" not in args.without:
-        procs["estimator"] = node("hydrodamp_estimator.estimator_node", *prio["estimator"])
+        procs["estimator"] = node("hydrodamp_estimator.estimator_node", rt["estimator"])
     if "controller" not in args.without:
-        procs["controller"] = node("hydrodamp_controller.controller_node", *prio["controller"])
-    procs["recorder"] = node("hydrodamp_bringup.recorder_node", f"output:={bag}", *prio["recorder"])
+        procs["controller"] = node("hydrodamp_controller.controller_node", rt["controller"])
+    procs["recorder"] = node("hydrodamp_bringup.recorder_node", f"output:={bag}", rt["recorder"])
     time.sleep(8.0)                                   # start-up, discovery, first compiled calls
     c0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
     t0 = time.monotonic()

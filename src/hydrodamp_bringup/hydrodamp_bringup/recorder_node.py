@@ -51,6 +51,7 @@ class RecorderNode(Node):
                                 split_seconds=gp("split_seconds").value, split_bytes=int(gp("split_mb").value * 2**20))
         self.subs: dict[str, object] = {}
         self.received = 0
+        self.sim_time = bool(self.get_parameter("use_sim_time").value)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.discover()
         self.create_timer(gp("discovery_period_s").value, self.discover)
@@ -76,11 +77,14 @@ class RecorderNode(Node):
                 cls, topic, lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
 
     def on_message(self, topic: str, data: bytes, info: dict) -> None:
-        """Logged at its receive time on the node clock: now, less the time since DDS received it
-        (the executor may take a message a few ms after it arrived)."""
+        """Logged at its receive time (the executor may take a message a few ms after it arrived):
+        DDS's receive stamp is the system clock, the node's clock unless it runs on /clock; then it
+        is now on the node clock, less the time since DDS received the message."""
         self.received += 1
-        age_ns = max(time.time_ns() - info["received_timestamp"], 0)
-        self.writer.write(topic, self.get_clock().now().nanoseconds - age_ns, data)
+        t = info["received_timestamp"]
+        if self.sim_time:
+            t = self.get_clock().now().nanoseconds - max(time.time_ns() - t, 0)
+        self.writer.write(topic, t, data)
 
     def stop(self) -> None:
         stats = self.writer.close()

@@ -90,15 +90,17 @@ class LeanExecutor(Executor):
         self._clients = {c.handle.pointer: c for c in clients}
         self._guards = {g.handle.pointer: g for g in guards}
         self._waitables = waitables
+        count = NumberOfEntities(len(subs), len(guards), len(timers), len(clients), len(services))
+        plain = (count.num_subscriptions, count.num_guard_conditions, count.num_timers,
+                 count.num_clients, count.num_services, count.num_events)
+        for w in waitables:
+            count += w.get_num_entities()
+        full = (count.num_subscriptions, count.num_guard_conditions, count.num_timers,
+                count.num_clients, count.num_services, count.num_events)
+        self._sizes = {False: plain, True: full}   # wait-set sizes without and with the waitables
 
     def _wait_set(self, with_waitables: bool):
-        count = NumberOfEntities(len(self._subs), len(self._guards), len(self._timers),
-                                 len(self._clients), len(self._services))
-        if with_waitables:
-            for w in self._waitables:
-                count += w.get_num_entities()
-        sizes = (count.num_subscriptions, count.num_guard_conditions, count.num_timers,
-                 count.num_clients, count.num_services, count.num_events)
+        sizes = self._sizes[with_waitables]
         ws = self._wait_sets.get(sizes)
         if ws is None:
             ws = self._wait_sets[sizes] = _rclpy.WaitSet(*sizes, self._context.handle)
@@ -125,7 +127,6 @@ class LeanExecutor(Executor):
             return
         if isinstance(timeout_sec, TimeoutObject):
             timeout_sec = timeout_sec.timeout
-        self._run_tasks()
         if self._changed:
             self._gather()
         now = time.monotonic()
