@@ -118,6 +118,7 @@ class DampingController:
             load_fault = input_fault("load mass", load_mass, load_age, lim.load_timeout_s, 0.0, lim.load_max)
         for k, name in enumerate(self.sections):
             c = float(command[k])
+            leaves_zero = c != 0.0 and self._last_command[k] == 0.0
             raise_label, lower_label = self._labels[k]
             fault = input_fault(raise_label, p_raise[k], pressure_age[k], lim.timeout_s, lim.pressure_min, lim.pressure_max)
             if fault is None and self.feedback != "raise_pressure":
@@ -128,7 +129,6 @@ class DampingController:
                 fault = input_fault("estimated joint angle", ang, estimate_age, lim.angle_timeout_s, -2 * math.pi, 2 * math.pi)
                 # the angle axis is the angle at which the lever left zero, held through the motion
                 # and the stop after it: the gains tuned for a motion from there (tuner episodes)
-                leaves_zero = c != 0.0 and self._last_command[k] == 0.0
                 if fault is None and (leaves_zero or math.isnan(self._latched_angle[k])):
                     self._latched_angle[k] = ang
             self._last_command[k] = c
@@ -151,10 +151,11 @@ class DampingController:
             elif c < 0.0:
                 self._direction[k] = "lower"
             direction = self._direction[k]
-            # a new motion takes its table's gains at once (the supervisor's slew limit keeps the
-            # correction continuous): ramping from the other direction's gains would run the
-            # motion's first 0.2 s, where most of its vibration is, on gains nobody tuned for it
-            starts = direction != previous
+            # a new motion - the lever leaving zero, or reversing - takes its table's gains at once
+            # (the supervisor's slew limit keeps the correction continuous): ramping from the gains
+            # of the lever at rest or of the other direction would run the motion's first 0.2 s,
+            # where most of its vibration is, on gains nobody tuned for it
+            starts = leaves_zero or direction != previous
             st = self.status[k]
             comp = self.compensators[k]
             if fault is None:

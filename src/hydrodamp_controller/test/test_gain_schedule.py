@@ -123,3 +123,30 @@ def test_angle_axis_uses_the_angle_at_which_the_lever_left_zero():
     ctl.step(np.array([0.0, -1.0]), p, p, np.zeros(2), stroke=np.zeros(2), estimate_age=1.0,
              angles=np.array([0.5, math.radians(130)]))  # the estimate goes stale
     assert "joint angle" in ctl.status[1].reason and "stale" in ctl.status[1].reason
+
+
+def test_a_motion_from_rest_takes_its_gains_at_once():
+    """The lever at rest schedules the table's lowest current; a full-lever raise from there (same
+    direction as the last motion) must run its own gains from its first sample, not ramp to them
+    over gain_ramp_s - the first 0.2 s hold most of the vibration the gains were tuned on."""
+    from hydrodamp_controller.controller import DampingController
+    from hydrodamp_controller.supervisor import SupervisorConfig
+    data = {"feedback": "pressure", "hp_cutoff_hz": 1.0, "sections": {
+        "main_boom": {"axes": {}, "raise": {"P": 0.0}, "lower": {"P": 0.0}},
+        "outer_boom": {"axes": {"current": [0.8, 1.0]}, "raise": {"P": [-0.01, -0.06]}, "lower": {"P": [-0.02, -0.04]}}}}
+    ctl = DampingController(list(SECTIONS), 0.002, parse_schedule(data, SECTIONS),
+                            SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0))
+    p = np.array([50e5, 50e5])
+
+    def step(lever):
+        ctl.step(np.array([0.0, lever]), p, p, np.zeros(2))
+        return ctl.status[1].gains[0]
+
+    for _ in range(50):
+        assert step(0.0) == pytest.approx(-0.01)          # at rest: clamped to the 0.8 row
+    assert step(1.0) == pytest.approx(-0.06)              # the raise from rest: its gains at once
+    # within a motion a new point is ramped to: from -0.06 towards -0.035 by 1/100 of the way
+    assert step(0.9) == pytest.approx(-0.06 + 0.025 / 100, rel=1e-6)
+    for _ in range(200):
+        step(0.0)
+    assert step(1.0) == pytest.approx(-0.06)              # a second raise after a stop: at once too
