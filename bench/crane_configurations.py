@@ -12,8 +12,10 @@ The damped runs use the tuning plan's supervisor and latency, so they run the ga
 
 Prints per configuration (at the cycle's load) the energy drawn from the supply, the peak supply
 power, the vibration (Eq. 9.3, tip accelerometer) of the lowering step and of the stops; the saving
-at every load; the PNG of supply power over the cycle (like Fig. 56); last line
-``energy_saving_4_vs_1_pct`` at the cycle's load.
+at every load, and its bound (configuration 4 with a lowering that draws only the pump's standby:
+the counterbalance setting and the controller act on the lowering, the loaded raise costs the same);
+the PNG of supply power over the cycle (like Fig. 56); last line ``energy_saving_4_vs_1_pct`` at the
+cycle's load.
 """
 from __future__ import annotations
 
@@ -95,6 +97,15 @@ def main(argv=None) -> int:
     for load in loads:
         if load != main_load:
             print(f"energy_saving_4_vs_1_pct_{load:.0f}kg: {saving(res[(load, 1)].energy, res[(load, 4)].energy):.1f}")
+    # what the setting and the controller could save at most: they act on the lowering, so let
+    # configuration 4's lowering draw nothing but the constant-flow pump's standby (the power of the
+    # first hold, before any motion) and keep its other phases as measured
+    for load in loads if phases[0].kind == "hold" else ():
+        f1, f4 = res[(load, 1)], res[(load, 4)]
+        standby = f4.phase_energy[0] / (phases[0].end - phases[0].start)
+        floor = sum(e for i, e in enumerate(f4.phase_energy) if i not in lower) \
+            + standby * sum(phases[i].end - phases[i].start for i in lower)
+        print(f"energy_saving_bound_4_vs_1_pct_{load:.0f}kg: {saving(f1.energy, floor):.1f}")
     print(f"energy_saving_4_vs_1_pct: {saving(m[1].energy, m[4].energy):.1f}")
     return 0
 

@@ -32,26 +32,29 @@ class LoopRun:
     accelerometers: np.ndarray  # (k, A, 3) readings [f_along, f_across, omega] per accelerometer
     supply_power: np.ndarray   # W
     accelerometer_names: tuple = ()
+    strokes: np.ndarray | None = None  # (k, N) cylinder strokes, m (truth)
 
 
 def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSchedule | None,
                     load: float = 0.0, dt: float = 0.002, noise: bool = True, seed: int = 1,
-                    supervisor: SupervisorConfig | None = None, delay_samples: int = 0) -> LoopRun:
+                    supervisor: SupervisorConfig | None = None, delay_samples: int = 0,
+                    deadband: float | None = None) -> LoopRun:
     """``schedule`` None: open loop (the valve gets the lever). The load mass and the cylinder
     strokes are given to the controller as known (the estimator's job is tested on its own); the
     acceleration feedback gets the first accelerometer's second reading (across the boom on the crane,
-    vertical on the wheel loader: its cab)."""
+    vertical on the wheel loader: its cab). ``deadband``: the compensators' soft dead band (signal
+    units), the feedback's default if None."""
     m = machine.with_load(load)
     sim = make_simulator(m, seed=seed, noise=noise, initial_angles=profile.initial_angles or None)
     names = m.section_names
     ctl = None
     if schedule is not None:
         sup = supervisor or SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0)
-        ctl = DampingController(names, dt, schedule, sup)
+        ctl = DampingController(names, dt, schedule, sup, deadband=deadband)
     n = int(round(profile.duration / dt))
     k = len(names)
     t, energy, power = np.empty(n), np.empty(n), np.empty(n)
-    ang, cmd, cur, pwr, pwl = (np.empty((n, k)) for _ in range(5))
+    ang, cmd, cur, pwr, pwl, strokes = (np.empty((n, k)) for _ in range(6))
     acc = np.empty((n, len(m.sensors.accelerometers), 3))
     ages = np.zeros(k)
     pending = [np.zeros(k)] * delay_samples
@@ -73,7 +76,8 @@ def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSc
         tr = sim.truth()
         t[i], energy[i], power[i] = sim.time, tr.supply_energy, tr.supply_power
         ang[i] = [s.angle for s in tr.sections]
+        strokes[i] = [s.stroke for s in tr.sections]
         cmd[i], cur[i], pwr[i], pwl[i] = c, u, rd.p_wr, rd.p_wl
         acc[i] = rd.accelerometers
     return LoopRun(t, ang, cmd, cur, pwr, pwl, energy, acc, power,
-                   tuple(a.name for a in m.sensors.accelerometers))
+                   tuple(a.name for a in m.sensors.accelerometers), strokes)
