@@ -16,12 +16,12 @@ sections:
       angle_deg: [100.0, 130.0]
     raise:
       P:
-      - - [0.0, -0.0078990026281561]
+      - - [-0.00458567329102955, -0.00395474091307229]
         - [-0.06363890854867253, -0.020872397581751967]
-      - - [0.0, 0.0]
-        - [-0.026106561692534898, -0.011202732324244298]
-      - - [0.0, 0.0]
-        - [-0.03477968834560362, -0.009312811849830219]
+      - - [-0.002512789723183673, -0.001710384475420535]
+        - [-0.026106561692534898, -0.013863636304749774]
+      - - [-0.0015145597379898582, -0.000847621827281415]
+        - [-0.03477968834560362, -0.012686899361907849]
       I:
       - - [0.0, 0.0]
         - [0.0, 0.0]
@@ -30,19 +30,19 @@ sections:
       - - [0.0, 0.0]
         - [0.0, 0.0]
       D:
-      - - [0.0, -0.0006047284243932893]
+      - - [-2.425939379040539e-05, -0.0001502292934015084]
         - [-0.0016075477209309894, 0.0015567499190290639]
-      - - [0.0, 0.0]
-        - [-0.0035136366393257014, 0.0016866280307230393]
-      - - [0.0, 0.0]
-        - [-0.003337611532250942, -0.0003394829565680675]
+      - - [-0.00012684154325077286, -0.00016540368144362654]
+        - [-0.0035136366393257014, 0.0009806336049019626]
+      - - [-5.563880823161717e-05, 0.00018829986727967896]
+        - [-0.003337611532250942, -0.00023200974215573363]
     lower:
       P:
-      - - [-0.009111032744719406, 0.0]
+      - - [-0.00822410246949911, -0.008159195645162718]
         - [-0.07073608081240577, -0.08727669015669653]
-      - - [-0.012366005596384134, 0.0]
+      - - [-0.009286571564630166, 0.0]
         - [-0.07936692242347963, -0.10564699533480366]
-      - - [-0.013481870127883233, 0.0]
+      - - [-0.011818739701089789, 0.0]
         - [-0.10747823236163237, -0.1469003393606599]
       I:
       - - [0.0, 0.0]
@@ -52,11 +52,11 @@ sections:
       - - [0.0, 0.0]
         - [0.0, 0.0]
       D:
-      - - [-0.0009129800304947197, 0.0]
+      - - [-0.00028756125325018214, -0.00031442599092141904]
         - [-0.003561027336864713, -0.0014474376585265185]
-      - - [-0.00027814568708108776, 0.0]
+      - - [-0.00010542673727625504, 0.0]
         - [-0.0034989621086141238, 0.0016363133431199987]
-      - - [-0.0007532717366289927, 0.0]
+      - - [0.00015901569307987705, 0.0]
         - [0.0027615711396718947, 0.0023427767854136204]
 tuning:
   plan: tuning_crane.yaml
@@ -73,19 +73,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.00458567329102955, D: -2.425939379040539e-05}
+    cost: 0.2558824808428801
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 150
-    converged: false
+    reduction_pct: 74.41
+    iterations: 80
+    converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.256 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.0
       open_loop: {f_hz: 2.711, zeta: 0.1076}
-      closed_loop: {f_hz: 2.711, zeta: 0.1076}
+      closed_loop: {f_hz: 2.793, zeta: 0.2158}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_0kg
@@ -93,19 +94,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: -0.0078990026281561, D: -0.0006047284243932893}
-    cost: 0.9653208639810147
+    gains: {P: -0.00395474091307229, D: -0.0001502292934015084}
+    cost: 0.47062420807665317
     open_loop_cost: 1.0
-    reduction_pct: 3.47
-    iterations: 150
-    converged: false
+    reduction_pct: 52.94
+    iterations: 40
+    converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.471 against 0.965'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000116
       open_loop: {f_hz: 3.807, zeta: 0.0402}
-      closed_loop: {f_hz: 14.38, zeta: 0.0836}
+      closed_loop: {f_hz: 3.767, zeta: 0.1049}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_0kg
@@ -153,19 +155,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.002512789723183673, D: -0.00012684154325077286}
+    cost: 0.7895329994895587
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 141
+    reduction_pct: 21.05
+    iterations: 58
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.790 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.0
       open_loop: {f_hz: 8.502, zeta: 0.1249}
-      closed_loop: {f_hz: 8.502, zeta: 0.1249}
+      closed_loop: {f_hz: 8.559, zeta: 0.1362}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_500kg
@@ -173,19 +176,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.001710384475420535, D: -0.00016540368144362654}
+    cost: 0.9139267639440284
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 79
+    reduction_pct: 8.61
+    iterations: 47
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.914 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
-      max_abs_z: 1.000311
+      max_abs_z: 1.00031
       open_loop: {f_hz: 1.794, zeta: 0.1242}
-      closed_loop: {f_hz: 1.794, zeta: 0.1242}
+      closed_loop: {f_hz: 1.623, zeta: 0.1944}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_500kg
@@ -213,12 +217,13 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.011202732324244298, D: 0.0016866280307230393}
-    cost: 0.5396227358947501
+    gains: {P: -0.013863636304749774, D: 0.0009806336049019626}
+    cost: 0.5246101975774338
     open_loop_cost: 1.0
-    reduction_pct: 46.04
-    iterations: 74
+    reduction_pct: 47.54
+    iterations: 91
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.525 against 0.540'
     stability:
       lever: 1.0
       stable: true
@@ -233,19 +238,20 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.0015145597379898582, D: -5.563880823161717e-05}
+    cost: 0.6575680602123007
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 96
+    reduction_pct: 34.24
+    iterations: 88
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.658 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000047
       open_loop: {f_hz: 1.576, zeta: 0.0996}
-      closed_loop: {f_hz: 1.576, zeta: 0.0996}
+      closed_loop: {f_hz: 1.493, zeta: 0.1817}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_1000kg
@@ -253,19 +259,20 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.000847621827281415, D: 0.00018829986727967896}
+    cost: 0.6090916589340758
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 86
+    reduction_pct: 39.09
+    iterations: 80
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.609 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000164
       open_loop: {f_hz: 1.299, zeta: 0.072}
-      closed_loop: {f_hz: 1.299, zeta: 0.072}
+      closed_loop: {f_hz: 5.862, zeta: 0.1542}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_1000kg
@@ -293,12 +300,13 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.009312811849830219, D: -0.0003394829565680675}
-    cost: 0.9898096701867088
+    gains: {P: -0.012686899361907849, D: -0.00023200974215573363}
+    cost: 0.9817800887140798
     open_loop_cost: 1.0
-    reduction_pct: 1.02
-    iterations: 65
+    reduction_pct: 1.82
+    iterations: 40
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.982 against 0.990'
     stability:
       lever: 1.0
       stable: true
@@ -313,19 +321,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.009111032744719406, D: -0.0009129800304947197}
-    cost: 0.6491772724895359
+    gains: {P: -0.00822410246949911, D: -0.00028756125325018214}
+    cost: 0.32780104890761447
     open_loop_cost: 1.0
-    reduction_pct: 35.08
-    iterations: 83
+    reduction_pct: 67.22
+    iterations: 80
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.328 against 0.649'
     stability:
       lever: -0.8
       stable: true
       flagged: false
       max_abs_z: 1.000091
       open_loop: {f_hz: 4.42, zeta: 0.0373}
-      closed_loop: {f_hz: 11.881, zeta: 0.132}
+      closed_loop: {f_hz: 10.451, zeta: 0.1311}
     flagged: false
     tuned: true
   - episode: lower_130_80pct_0kg
@@ -333,19 +342,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.008159195645162718, D: -0.00031442599092141904}
+    cost: 0.32448212494340334
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 94
+    reduction_pct: 67.55
+    iterations: 83
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.324 against 1.000'
     stability:
       lever: -0.8
       stable: true
       flagged: false
-      max_abs_z: 1.000525
+      max_abs_z: 1.000074
       open_loop: {f_hz: 4.249, zeta: -0.0098}
-      closed_loop: {f_hz: 4.249, zeta: -0.0098}
+      closed_loop: {f_hz: 12.084, zeta: 0.0638}
     flagged: false
     tuned: true
   - episode: lower_100_100pct_0kg
@@ -393,19 +403,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.012366005596384134, D: -0.00027814568708108776}
-    cost: 0.47764414862639054
+    gains: {P: -0.009286571564630166, D: -0.00010542673727625504}
+    cost: 0.3499149833911627
     open_loop_cost: 1.0
-    reduction_pct: 52.24
-    iterations: 150
-    converged: false
+    reduction_pct: 65.01
+    iterations: 80
+    converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.350 against 0.478'
     stability:
       lever: -0.8
       stable: true
       flagged: false
-      max_abs_z: 1.00018
+      max_abs_z: 1.000181
       open_loop: {f_hz: 2.535, zeta: 0.0715}
-      closed_loop: {f_hz: 2.435, zeta: 0.213}
+      closed_loop: {f_hz: 6.995, zeta: 0.1686}
     flagged: false
     tuned: true
   - episode: lower_130_80pct_500kg
@@ -417,9 +428,10 @@ tuning:
     cost: 1.0
     open_loop_cost: 1.0
     reduction_pct: 0.0
-    iterations: 150
-    converged: false
-    note: 'every good candidate was flagged by the stability check: zero gains written'
+    iterations: 97
+    converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.321 against 0.453; every good candidate was flagged by the
+      stability check: zero gains written'
     stability:
       lever: -0.8
       stable: true
@@ -474,19 +486,20 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.013481870127883233, D: -0.0007532717366289927}
-    cost: 0.6906511147521719
+    gains: {P: -0.011818739701089789, D: 0.00015901569307987705}
+    cost: 0.29146788197582535
     open_loop_cost: 1.0
-    reduction_pct: 30.93
-    iterations: 150
-    converged: false
+    reduction_pct: 70.85
+    iterations: 81
+    converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.291 against 0.691'
     stability:
       lever: -0.8
       stable: true
       flagged: false
       max_abs_z: 1.000146
       open_loop: {f_hz: 2.093, zeta: 0.0293}
-      closed_loop: {f_hz: 1.941, zeta: 0.112}
+      closed_loop: {f_hz: 2.099, zeta: 0.1116}
     flagged: false
     tuned: true
   - episode: lower_130_80pct_1000kg

@@ -16,12 +16,12 @@ sections:
       angle_deg: [100.0, 130.0]
     raise:
       P:
-      - - [-0.0037818605179662347, 0.0]
+      - - [-0.004513030605425187, -0.003723331838920667]
         - [-0.06963084847314996, -0.044580446116898056]
-      - - [0.0, 0.0]
-        - [-0.027555919039136734, -0.026106561692534898]
-      - - [0.0, 0.0]
-        - [-0.03427062992301926, -0.016236151312004937]
+      - - [-0.0021621296728401127, -0.001715603361992203]
+        - [-0.027555919039136734, -0.015696760102322647]
+      - - [-0.0017575751296268509, -0.0007047544596383227]
+        - [-0.03427062992301926, -0.012710240839671873]
       I:
       - - [0.0, 0.0]
         - [0.0, 0.0]
@@ -30,19 +30,19 @@ sections:
       - - [0.0, 0.0]
         - [0.0, 0.0]
       D:
-      - - [-0.0008385070454581859, 0.0]
+      - - [6.258860425496549e-05, 4.7616125785308106e-05]
         - [-0.0025860514571440078, -0.002159857866731371]
-      - - [0.0, 0.0]
-        - [-0.003457976960304935, -0.0035136366393257014]
-      - - [0.0, 0.0]
-        - [-0.0036986646850476258, -0.0002188629116686127]
+      - - [9.594483819924508e-05, 0.0004273493645572068]
+        - [-0.003457976960304935, 0.0009257096414076323]
+      - - [6.958540034025039e-05, 0.00012842974736847735]
+        - [-0.0036986646850476258, -0.00023341275674041754]
     lower:
       P:
       - - [0.0, -0.0070226661996647295]
         - [-0.14088437762325043, -0.12178919597022222]
-      - - [-0.0207865703014881, 0.0]
+      - - [-0.015715146657360596, -0.004181680850815594]
         - [-0.15687448189711423, -0.06787334380570131]
-      - - [0.0, -0.00410052801399438]
+      - - [0.0, -0.00406859492012903]
         - [-0.1986358589237902, -0.07270198792650505]
       I:
       - - [0.0, 0.0]
@@ -54,9 +54,9 @@ sections:
       D:
       - - [0.0, 5.137892562738078e-05]
         - [-0.000626097507625722, 0.001435109570798193]
-      - - [-0.0001990356114486529, 0.0]
+      - - [-0.00012230598571992974, -2.9321395034741717e-05]
         - [0.003298686102544916, -0.0030721443398522884]
-      - - [0.0, 0.00020840926128502902]
+      - - [0.0, 0.00021595259105711693]
         - [-0.00042642167966722746, -0.00156256724911648]
 tuning:
   plan: tuning_crane_energy_efficient.yaml
@@ -73,20 +73,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.0037818605179662347, D: -0.0008385070454581859}
-    cost: 0.9257708167529931
+    gains: {P: -0.004513030605425187, D: 6.258860425496549e-05}
+    cost: 0.3154797849109655
     open_loop_cost: 1.0
-    reduction_pct: 7.42
-    iterations: 150
-    converged: false
-    note: 'the best gains were flagged by the stability check: iteration 28''s, the best that passes, written'
+    reduction_pct: 68.45
+    iterations: 86
+    converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.315 against 0.912'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.0
       open_loop: {f_hz: 2.679, zeta: 0.0997}
-      closed_loop: {f_hz: 14.459, zeta: 0.1346}
+      closed_loop: {f_hz: 2.823, zeta: 0.1876}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_0kg
@@ -94,19 +94,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.003723331838920667, D: 4.7616125785308106e-05}
+    cost: 0.38471843541407263
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 150
-    converged: false
+    reduction_pct: 61.53
+    iterations: 91
+    converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.385 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000113
       open_loop: {f_hz: 2.547, zeta: 0.1269}
-      closed_loop: {f_hz: 2.547, zeta: 0.1269}
+      closed_loop: {f_hz: 2.677, zeta: 0.2074}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_0kg
@@ -154,19 +155,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.0021621296728401127, D: 9.594483819924508e-05}
+    cost: 0.5238667525931391
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 150
-    converged: false
+    reduction_pct: 47.61
+    iterations: 68
+    converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.524 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000002
       open_loop: {f_hz: 2.174, zeta: 0.1226}
-      closed_loop: {f_hz: 2.174, zeta: 0.1226}
+      closed_loop: {f_hz: 8.152, zeta: 0.132}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_500kg
@@ -174,19 +176,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.001715603361992203, D: 0.0004273493645572068}
+    cost: 0.9740942886819053
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 150
-    converged: false
+    reduction_pct: 2.59
+    iterations: 137
+    converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.974 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.00031
       open_loop: {f_hz: 1.794, zeta: 0.1241}
-      closed_loop: {f_hz: 1.794, zeta: 0.1241}
+      closed_loop: {f_hz: 2.749, zeta: 0.1346}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_500kg
@@ -214,12 +217,13 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.026106561692534898, D: -0.0035136366393257014}
-    cost: 0.7441915213474222
+    gains: {P: -0.015696760102322647, D: 0.0009257096414076323}
+    cost: 0.5124670080769382
     open_loop_cost: 1.0
-    reduction_pct: 25.58
-    iterations: 117
+    reduction_pct: 48.75
+    iterations: 91
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.512 against 0.744'
     stability:
       lever: 1.0
       stable: true
@@ -234,19 +238,20 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.0017575751296268509, D: 6.958540034025039e-05}
+    cost: 0.34954091136139753
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 101
-    converged: true
+    reduction_pct: 65.05
+    iterations: 150
+    converged: false
+    note: 'the fine search (asinh scale) won: J/J_ol 0.350 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000047
       open_loop: {f_hz: 1.576, zeta: 0.0996}
-      closed_loop: {f_hz: 1.576, zeta: 0.0996}
+      closed_loop: {f_hz: 4.943, zeta: 0.1876}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_1000kg
@@ -254,19 +259,20 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.0007047544596383227, D: 0.00012842974736847735}
+    cost: 0.7270623210130956
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 82
+    reduction_pct: 27.29
+    iterations: 42
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.727 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000164
       open_loop: {f_hz: 1.299, zeta: 0.072}
-      closed_loop: {f_hz: 1.299, zeta: 0.072}
+      closed_loop: {f_hz: 1.371, zeta: 0.1447}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_1000kg
@@ -294,12 +300,13 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.016236151312004937, D: -0.0002188629116686127}
-    cost: 0.986199758523455
+    gains: {P: -0.012710240839671873, D: -0.00023341275674041754}
+    cost: 0.9813971185560509
     open_loop_cost: 1.0
-    reduction_pct: 1.38
-    iterations: 61
+    reduction_pct: 1.86
+    iterations: 40
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.981 against 0.986'
     stability:
       lever: 1.0
       stable: true
@@ -318,9 +325,10 @@ tuning:
     cost: 1.0
     open_loop_cost: 1.0
     reduction_pct: 0.0
-    iterations: 91
+    iterations: 70
     converged: true
-    note: 'every good candidate was flagged by the stability check: zero gains written'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.519 against 0.592; every good candidate was flagged by the
+      stability check: zero gains written'
     stability:
       lever: -0.8
       stable: true
@@ -395,20 +403,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.0207865703014881, D: -0.0001990356114486529}
-    cost: 0.6284081899793155
+    gains: {P: -0.015715146657360596, D: -0.00012230598571992974}
+    cost: 0.5924937776293027
     open_loop_cost: 1.0
-    reduction_pct: 37.16
+    reduction_pct: 40.75
     iterations: 150
     converged: false
-    note: 'the best gains were flagged by the stability check: iteration 13''s, the best that passes, written'
+    note: 'the best gains were flagged by the stability check: iteration 24''s, the best that passes, written'
     stability:
       lever: -0.8
       stable: true
       flagged: false
-      max_abs_z: 1.000213
+      max_abs_z: 1.000219
       open_loop: {f_hz: 1.529, zeta: 0.3271}
-      closed_loop: {f_hz: 4.229, zeta: 0.3362}
+      closed_loop: {f_hz: 4.277, zeta: 0.3533}
     flagged: false
     tuned: true
   - episode: lower_130_80pct_500kg
@@ -416,12 +424,13 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.004181680850815594, D: -2.9321395034741717e-05}
+    cost: 0.7401793127844245
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 91
+    reduction_pct: 25.98
+    iterations: 64
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.740 against 1.000'
     stability:
       lever: -0.8
       stable: true
@@ -497,20 +506,21 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: -0.00410052801399438, D: 0.00020840926128502902}
-    cost: 0.7733102027770947
+    gains: {P: -0.00406859492012903, D: 0.00021595259105711693}
+    cost: 0.7516429317331502
     open_loop_cost: 1.0
-    reduction_pct: 22.67
-    iterations: 107
+    reduction_pct: 24.84
+    iterations: 67
     converged: true
-    note: 'the best gains were flagged by the stability check: iteration 99''s, the best that passes, written'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.714 against 0.717; the best gains were flagged by the stability
+      check: iteration 54''s, the best that passes, written'
     stability:
       lever: -0.8
       stable: true
       flagged: false
       max_abs_z: 1.0
       open_loop: {f_hz: 4.427, zeta: 0.2991}
-      closed_loop: {f_hz: 4.273, zeta: 0.2948}
+      closed_loop: {f_hz: 4.27, zeta: 0.295}
     flagged: false
     tuned: true
   - episode: lower_100_100pct_1000kg

@@ -1,7 +1,7 @@
 # Tuning plan of the simulated crane's outer-boom gain schedule (hydrodamp_tuner, seed 4.5 / 7.2).
 #
 # Every load_kg x angle_deg of `axes`, for the raise and the lower table, is one scheduling point,
-# tuned on its own episode by extremum seeking from zero gains. Run (about 5 minutes on 2 cores):
+# tuned on its own episode by extremum seeking from zero gains. Run (about 10 minutes on 2 cores):
 #     tuner offline tuning_crane --out out/tuning --write config/gain_schedule_crane.yaml
 description: >-
   Outer boom of the crane, pressure feedback (p_WR - p_WL, MPa), at the full lever: every episode is
@@ -22,9 +22,14 @@ hp_cutoff_hz: 1.0
 supervisor: {authority: 0.3, slew_rate: 20.0}
 # sample-to-command latency of the node graph: 1 sample (2 ms) more than in-process
 delay_samples: 1
-gains:                       # normalised current per MPa (P*), per MPa/s (D*); start 0
-  P: {lower: -0.2, upper: 0.2}
-  D: {lower: -0.004, upper: 0.004}
+# normalised current per MPa (P*), per MPa/s (D*); start 0. `scale`: a second search from zero in
+# asinh(gain / scale) units, fine near zero; each point keeps the better search. At the full lever
+# the cost is flat around zero gains and only the first, linear search's wide dither finds the slope;
+# at 80 % lever the best gains are ~0.005-0.013 (a grid, bench/schedule_quality.py --grid) and the
+# wide dither jumped over them: those points kept zero gains or a third of what they allow.
+gains:
+  P: {lower: -0.2, upper: 0.2, scale: 0.01}
+  D: {lower: -0.004, upper: 0.004, scale: 0.0005}
 extremum_seeking: {alpha: 0.4, gamma: 2.0, phi: -0.3, alpha_decay: 0.97, alpha_min: 0.03, max_step: 0.15}
 iterations: {max: 150, min: 40, window: 20, tolerance: 0.01}
 # a point whose gains the stability check flags (unstable, or less damped than open loop, at the

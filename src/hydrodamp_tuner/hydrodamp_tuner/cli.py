@@ -32,7 +32,7 @@ from hydrodamp_controller.gain_schedule import load_schedule
 from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
 
 from .episode import profile_from_bag, signals, with_start
-from .offline import PointResult, QueueProgress, evaluate_schedule, run_episode, tune_plan
+from .offline import FINE_SUFFIX, PointResult, QueueProgress, evaluate_schedule, run_episode, tune_plan
 from .plan import TuningPlan, load_plan
 from .results import plot_history, plot_response, schedule_from_results, table, write_history, write_schedule
 
@@ -50,12 +50,15 @@ class ProgressBar:
         self.tty = hasattr(out, "isatty") and out.isatty()
 
     def update(self, name: str, k: int, n: int, cost: float) -> None:
+        if name.endswith(FINE_SUFFIX):               # a point's second search: its first one is done
+            self.current.pop(name.removesuffix(FINE_SUFFIX), None)
         self.current[name] = (k, cost)
         self._draw()
 
     def finished(self, r: PointResult) -> None:
         self.done += 1
         self.current.pop(r.episode.name, None)
+        self.current.pop(r.episode.name + FINE_SUFFIX, None)
         status = f"failed: {r.error}" if r.error else (f"J {r.reduction_pct:.0f} % below open loop, "
                                                        f"{r.iterations} iterations" + ("" if r.converged else ", not converged"))
         self._line(f"point {self.done}/{self.total} {r.episode.name}: {status}", final=True)

@@ -13,7 +13,10 @@ difference. The demodulation phase Phi_i defaults to the filter's phase at w_i, 
 phase with the dither's effect on J and its mean is the gradient: E[xi_i] = alpha beta |H(w_i)| dJ/du_i / 2.
 
 Every gain is searched in normalised units u in [-1, 1] over its bounds (so gains of different
-size, P* per MPa and D* per MPa/s, move alike), the estimate theta^ is kept alpha inside the bounds
+size, P* per MPa and D* per MPa/s, move alike) - linearly, or, for a gain with a ``scale``, through
+asinh(gain / scale): then a step in u moves a gain near zero by about ``scale`` times it and a large
+gain by a fixed fraction of itself, so a point whose best gain is a tenth of the bound (the crane's
+part-lever points) is resolved as finely as one whose best gain is near it. The estimate theta^ is kept alpha inside the bounds
 so the perturbed gains never leave them, and each gain has its own dither frequency (a shared one
 could not tell the gains' effects apart). The cost should be normalised (the tuner divides by the
 open-loop cost), so gamma is dimensionless and one setting suits every scheduling point.
@@ -37,23 +40,34 @@ DEFAULT_OMEGAS = (0.71 * math.pi, 0.53 * math.pi, 0.37 * math.pi, 0.89 * math.pi
 
 @dataclass(frozen=True)
 class GainBounds:
-    """One tuned parameter: its name, the range it may take and where the search starts."""
+    """One tuned parameter: its name, the range it may take and where the search starts; ``scale``
+    (the gain's unit, > 0) normalises through asinh(gain / scale) instead of linearly."""
     name: str
     lower: float
     upper: float
     start: float = 0.0          # the seed starts from zero gains (the machine without control)
+    scale: float | None = None
 
     def __post_init__(self) -> None:
         if not self.lower < self.upper:
             raise ValueError(f"{self.name}: lower bound {self.lower} must be below upper bound {self.upper}")
         if not self.lower <= self.start <= self.upper:
             raise ValueError(f"{self.name}: start {self.start} outside [{self.lower}, {self.upper}]")
+        if self.scale is not None and not self.scale > 0.0:
+            raise ValueError(f"{self.name}: scale {self.scale} must be positive")
+
+    def _warp(self, value: float) -> float:
+        return value if self.scale is None else math.asinh(value / self.scale)
 
     def normalise(self, value: float) -> float:
-        return (2.0 * value - self.upper - self.lower) / (self.upper - self.lower)
+        lo, hi = self._warp(self.lower), self._warp(self.upper)
+        return (2.0 * self._warp(value) - hi - lo) / (hi - lo)
 
     def denormalise(self, u: float) -> float:
-        v = 0.5 * (self.upper + self.lower) + 0.5 * u * (self.upper - self.lower)
+        lo, hi = self._warp(self.lower), self._warp(self.upper)
+        v = 0.5 * (hi + lo) + 0.5 * u * (hi - lo)
+        if self.scale is not None:
+            v = self.scale * math.sinh(v)
         return min(max(v, self.lower), self.upper)      # no rounding spill past a bound at u = +-1
 
 

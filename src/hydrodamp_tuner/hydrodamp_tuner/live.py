@@ -23,7 +23,7 @@ import os
 import sys
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")   # workplace rule: loopback only
@@ -245,7 +245,9 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr) -> PointResult
     if not j_ol > 0.0:
         raise RuntimeError(f"{ep.name}: the open-loop cost is {j_ol}: nothing to damp")
     print(f"{ep.name}: open loop J = {j_ol:.4g}", file=log, flush=True)
-    es = ExtremumSeeker(plan.gains, plan.es)
+    # one search, the seed's linear one: on a machine every episode is a real motion (the offline
+    # tuner's second, fine search of a gain with a ``scale`` would double them)
+    es = ExtremumSeeker([replace(b, scale=None) for b in plan.gains], plan.es)
     scale = np.array([0.5 * (b.upper - b.lower) for b in plan.gains])
     history: list[Iteration] = []
     safe, best_g, best_j = zero.copy(), zero.copy(), j_ol

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from concurrent.futures import Executor, Future, as_completed
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import numpy as np
@@ -27,7 +27,7 @@ from hydrodamp_plant.machine import Machine, load_machine, resolve_config
 
 from .costs import Cost
 from .episode import Episode, signals
-from .extremum_seeking import ExtremumSeeker
+from .extremum_seeking import ExtremumSeeker, GainBounds
 from .plan import TuningPlan
 from .stability import check_point
 
@@ -137,6 +137,8 @@ def converged(history: list[Iteration], window: int, tolerance: float, scale: np
     return bool(np.max(np.abs(b - a) / scale) < tolerance)
 
 
+FINE_SUFFIX = " (fine)"   # the progress name of a point's second search
+
 FLAT = 0.01     # J/J_ol spread below this over every iteration: the dither never left a plateau
 
 
@@ -149,21 +151,16 @@ def flat_note(history: list[Iteration]) -> str:
     return f"cost flat within {100 * FLAT:g} % over every iteration: no gradient seen" if flat else ""
 
 
-def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = None) -> PointResult:
-    """Seed Table 3 for one scheduling point."""
-    names = [b.name for b in plan.gains]
-    try:
-        machine = load_machine(resolve_config(plan.machine))
-        score = EpisodeScorer(plan, machine, episode)
-    except (ValueError, KeyError) as e:
-        return PointResult(episode, names, np.zeros(len(names)), math.nan, math.nan, 0, False, error=str(e))
+def _search(plan: TuningPlan, score: "EpisodeScorer", bounds: list[GainBounds], name: str,
+            progress: Progress | None) -> tuple[np.ndarray, float, list[Iteration], bool]:
+    """One extremum-seeking run from the plan's start gains: (gains, J, history, converged)."""
     j_ol = score.open_loop_cost
-    es = ExtremumSeeker(plan.gains, plan.es)
-    scale = np.array([0.5 * (b.upper - b.lower) for b in plan.gains])
+    es = ExtremumSeeker(bounds, plan.es)
+    scale = np.array([0.5 * (b.upper - b.lower) for b in bounds])
     history: list[Iteration] = []
-    best_g, best_j = np.zeros(len(names)), j_ol
+    best_g, best_j = np.zeros(len(bounds)), j_ol
     if progress:
-        progress(episode.name, 0, plan.max_iterations, 1.0)
+        progress(name, 0, plan.max_iterations, 1.0)
     is_converged = False
     for k in range(1, plan.max_iterations + 1):
         g = es.gains()
@@ -174,18 +171,47 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
         if j < best_j:
             best_g, best_j = g.copy(), j
         if progress:
-            progress(episode.name, k, plan.max_iterations, jn)
+            progress(name, k, plan.max_iterations, jn)
         if k >= plan.min_iterations and converged(history, plan.window, plan.tolerance, scale):
             is_converged = True
             break
     est = es.estimate()
     j_est = score(est)
     gains, j = (est, j_est) if j_est <= best_j else (best_g, best_j)
+    return gains, j, history, is_converged
+
+
+def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = None) -> PointResult:
+    """Seed Table 3 for one scheduling point.
+
+    The search normalises the gains linearly over their bounds. If the plan gives a gain a
+    ``scale``, a second search from the same start runs in asinh(gain / scale) units (fine near
+    zero, see extremum_seeking) and the point keeps the better of the two: at the crane's full lever
+    the cost is flat around zero gains and only a wide dither finds the slope, at part lever the
+    best gains are a tenth of the bound and a wide dither jumps over them."""
+    names = [b.name for b in plan.gains]
+    try:
+        machine = load_machine(resolve_config(plan.machine))
+        score = EpisodeScorer(plan, machine, episode)
+    except (ValueError, KeyError) as e:
+        return PointResult(episode, names, np.zeros(len(names)), math.nan, math.nan, 0, False, error=str(e))
+    j_ol = score.open_loop_cost
+    linear = [replace(b, scale=None) for b in plan.gains]
+    gains, j, history, is_converged = _search(plan, score, linear, episode.name, progress)
     note = flat_note(history)
-    is_converged = is_converged and not note
+    ran = list(history)                       # every episode either search ran, for safe_candidate
+    if any(b.scale is not None for b in plan.gains):
+        fine = _search(plan, score, plan.gains, episode.name + FINE_SUFFIX, progress)
+        ran += fine[2]
+        if fine[1] < j:
+            why = f"the fine search (asinh scale) won: J/J_ol {fine[1] / j_ol:.3f} against {j / j_ol:.3f}"
+            gains, j, history, is_converged = fine
+            note = flat_note(history)
+            note = why + ("; " + note if note else "")
+    is_converged = is_converged and not flat_note(history)
     stab = stability_record(plan, machine, episode, gains)
     if stab is not None and stab["flagged"] and plan.on_flagged == "safe":
-        gains, j, stab, why = safe_candidate(plan, machine, episode, history, j_ol)
+        gains, j, stab, why = safe_candidate(plan, machine, episode, ran, j_ol)
         note = (note + "; " if note else "") + why
     return PointResult(episode, names, gains, j, j_ol, len(history), is_converged, history, note=note,
                        stability=stab)

@@ -122,7 +122,7 @@ def load_plan(path: str | Path) -> TuningPlan:
 
     gains_d = d.get("gains")
     if not isinstance(gains_d, dict) or not gains_d:
-        raise ConfigError("gains", gains_d, "must map P, I, D to their bounds {lower, upper[, start]}", src)
+        raise ConfigError("gains", gains_d, "must map P, I, D to their bounds {lower, upper[, start, scale]}", src)
     bounds = []
     for g in GAIN_NAMES:                         # in P, I, D order whatever the file's order
         if g not in gains_d:
@@ -135,7 +135,12 @@ def load_plan(path: str | Path) -> TuningPlan:
             raise ConfigError(f"gains.{g}", b, "lower must be below upper", src)
         # the seed starts from zero gains, the machine without control; zero outside the bounds: the nearest
         start = _num(b, "start", min(max(0.0, lo), hi), lo, hi, f"gains.{g}.", src)
-        bounds.append(GainBounds(g, lo, hi, start))
+        scale = _num(b, "scale", None, 1e-9, 1e6, f"gains.{g}.", src) if "scale" in b else None
+        extra = set(b) - {"lower", "upper", "start", "scale"}
+        if extra:
+            k = sorted(extra)[0]
+            raise ConfigError(f"gains.{g}.{k}", b[k], "unknown key; allowed: lower, upper, start, scale", src)
+        bounds.append(GainBounds(g, lo, hi, start, scale))
     bad = [g for g in gains_d if g not in GAIN_NAMES]
     if bad:
         raise ConfigError(f"gains.{bad[0]}", gains_d[bad[0]], "unknown gain (P, I, D)", src)

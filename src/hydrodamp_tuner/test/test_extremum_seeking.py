@@ -70,3 +70,32 @@ def test_bad_settings_are_refused():
         GainBounds("P", 1.0, -1.0)
     with pytest.raises(ValueError, match="not finite"):
         ExtremumSeeker(BOUNDS).update(float("nan"))
+
+
+def test_scaled_normalisation_maps_the_bounds_and_zero_and_resolves_small_gains():
+    lin, fine = GainBounds("P", -0.2, 0.2), GainBounds("P", -0.2, 0.2, scale=0.01)
+    for b in (lin, fine):
+        assert b.normalise(-0.2) == pytest.approx(-1.0) and b.normalise(0.2) == pytest.approx(1.0)
+        assert b.normalise(0.0) == pytest.approx(0.0)
+        for g in (-0.15, -0.006, 0.0004, 0.07):
+            assert b.denormalise(b.normalise(g)) == pytest.approx(g, abs=1e-12)
+    # one normalised step of 0.05 from zero: 1 % of the range linearly, 1.9e-3 with the scale ...
+    assert lin.denormalise(0.05) == pytest.approx(0.01)
+    assert fine.denormalise(0.05) == pytest.approx(0.01 * math.sinh(0.05 * math.asinh(20.0)))
+    # ... and near the bound a step moves the scaled gain by a fixed fraction of itself
+    assert fine.denormalise(1.0) / fine.denormalise(0.95) == pytest.approx(math.exp(0.05 * math.asinh(20.0)), rel=2e-3)
+    asym = GainBounds("D", -0.001, 0.004, scale=0.0005)
+    assert asym.normalise(-0.001) == pytest.approx(-1.0) and asym.normalise(0.004) == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="scale"):
+        GainBounds("P", -1.0, 1.0, scale=0.0)
+
+
+def test_a_narrow_optimum_near_zero_is_found_with_a_scale_and_missed_without():
+    # the crane's part-lever points: the best gain is 3 % of the bound, the dip 2 % of the range wide
+    def cost(g):
+        return 1.0 - 0.6 * math.exp(-((g[0] + 0.006) / 0.004) ** 2)
+    lin, _ = seek(cost, bounds=[GainBounds("P", -0.2, 0.2)])
+    fine, _ = seek(cost, bounds=[GainBounds("P", -0.2, 0.2, scale=0.01)])
+    assert cost(lin.estimate()) > 0.8                  # the wide dither jumps over the dip
+    assert cost(fine.estimate()) < 0.45                # the fine search sits in it
+    assert abs(fine.estimate()[0] + 0.006) < 0.002

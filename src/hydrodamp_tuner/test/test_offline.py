@@ -4,7 +4,7 @@ from dataclasses import replace
 import numpy as np
 
 from hydrodamp_plant.machine import config_dir
-from hydrodamp_tuner.offline import tune_plan
+from hydrodamp_tuner.offline import FINE_SUFFIX, tune_plan
 from hydrodamp_tuner.plan import load_plan
 
 
@@ -18,5 +18,43 @@ def test_extremum_seeking_damps_the_raise_from_zero_gains():
     assert r.history[0].gains[0] > 0.0 or r.history[0].gains[1] > 0.0   # dithered away from zero at once
     assert r.cost < 0.8 * r.open_loop_cost              # tip vibration down by a fifth in 20 episodes
     assert r.gains[0] < 0.0                             # less flow while the raise pressure rises
-    assert len(seen) == 21 and seen[-1][1] == 20        # iteration 0 (open loop) and 1..20
+    # iteration 0 (open loop) and 1..20 of the linear search, then of the fine one (the plan's scales)
+    for name in (ep.name, ep.name + FINE_SUFFIX):
+        steps = [a[1] for a in seen if a[0] == name]
+        assert steps == list(range(21)), name
     assert np.all([b.lower <= g <= b.upper for it in r.history for g, b in zip(it.gains, plan.gains)])
+
+
+class _StaticScorer:
+    """A scheduling point whose cost is a known function of the gains (no simulation)."""
+    cost_of = None
+
+    def __init__(self, plan, machine, episode):
+        self.open_loop_cost = 1.0
+
+    def __call__(self, gains):
+        return float(type(self).cost_of(np.asarray(gains, float)))
+
+
+def _tune_static(monkeypatch, cost):
+    import hydrodamp_tuner.offline as offline
+    monkeypatch.setattr(offline, "EpisodeScorer", _StaticScorer)
+    monkeypatch.setattr(offline, "stability_record", lambda *a: None)
+    monkeypatch.setattr(_StaticScorer, "cost_of", staticmethod(cost))
+    plan = load_plan(config_dir() / "tuning_crane.yaml")
+    return offline.tune_point(plan, plan.episodes[0])
+
+
+def test_the_fine_search_wins_a_narrow_optimum_near_zero(monkeypatch):
+    r = _tune_static(monkeypatch, lambda g: 1.0 - 0.6 * np.exp(-((g[0] + 0.006) / 0.004) ** 2 - (g[1] / 0.001) ** 2))
+    assert r.cost < 0.45 and abs(r.gains[0] + 0.006) < 0.002
+    assert "fine search" in r.note and "won" in r.note
+
+
+def test_the_linear_search_wins_behind_a_plateau(monkeypatch):
+    # flat within |P*| < 0.03 (the saturated valve at full lever), a broad optimum at P* = -0.1
+    def cost(g):
+        p = min(g[0] + 0.03, 0.0)
+        return 1.0 - 0.7 * min(1.0, (p / 0.07) ** 2) + 30.0 * min(0.0, g[0] + 0.1) ** 2 + (g[1] / 0.004) ** 2
+    r = _tune_static(monkeypatch, cost)
+    assert r.cost < 0.4 and "fine search" not in r.note

@@ -73,12 +73,15 @@ def test_shipped_plan_covers_every_grid_point():
         lever = e.profile.commands[e.section][-1, 1]
         assert lever == pytest.approx(e.current if e.direction == "raise" else -e.current)   # scaled to the point
     assert [b.name for b in plan.gains] == ["P", "D"] and all(b.start == 0.0 for b in plan.gains)
+    assert [b.scale for b in plan.gains] == [0.01, 0.0005]        # the second, fine search
 
 
 @pytest.mark.parametrize("change, key, reason", [
     ({"section": "stick"}, "section", "must be a section"),
     ({"gains": {"P": {"lower": 1.0, "upper": -1.0}}}, "gains.P", "lower must be below upper"),
     ({"gains": {"K": {"lower": 0, "upper": 1}}}, "gains.K", "unknown gain"),
+    ({"gains": {"P": {"lower": -1, "upper": 1, "scale": 0}}}, "gains.P.scale", "must be a number"),
+    ({"gains": {"P": {"lower": -1, "upper": 1, "step": 0.1}}}, "gains.P.step", "unknown key"),
     ({"cost": {"kind": "rms"}}, "cost.kind", "must be one of"),
     ({"cost": {"kind": "integral_abs", "target": "strain"}}, "cost.target", "must be one of"),
     ({"axes": {"load_kg": [500, 0]}}, "axes.load_kg", "strictly increasing"),
