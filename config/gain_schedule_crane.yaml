@@ -16,11 +16,11 @@ sections:
       angle_deg: [100.0, 130.0]
     raise:
       P:
-      - - [-0.00458567329102955, -0.00395474091307229]
+      - - [-0.004517993654988658, -0.0034096160369154276]
         - [-0.06363890854867253, -0.020872397581751967]
-      - - [-0.002512789723183673, -0.001710384475420535]
-        - [-0.026106561692534898, -0.013863636304749774]
-      - - [-0.0015145597379898582, -0.000847621827281415]
+      - - [-0.002512789723183673, -0.0016672472013355432]
+        - [-0.026106561692534898, -0.014074480943445057]
+      - - [-0.0018155404220523911, -0.000847621827281415]
         - [-0.03477968834560362, -0.012686899361907849]
       I:
       - - [0.0, 0.0]
@@ -30,17 +30,17 @@ sections:
       - - [0.0, 0.0]
         - [0.0, 0.0]
       D:
-      - - [-2.425939379040539e-05, -0.0001502292934015084]
+      - - [-6.555195115004936e-05, 6.524404729013825e-06]
         - [-0.0016075477209309894, 0.0015567499190290639]
-      - - [-0.00012684154325077286, -0.00016540368144362654]
-        - [-0.0035136366393257014, 0.0009806336049019626]
-      - - [-5.563880823161717e-05, 0.00018829986727967896]
+      - - [-0.00012684154325077286, 0.00017605996057255162]
+        - [-0.0035136366393257014, 0.0010356828567871295]
+      - - [1.6027658964727363e-05, 0.00018829986727967896]
         - [-0.003337611532250942, -0.00023200974215573363]
     lower:
       P:
       - - [-0.00822410246949911, -0.008159195645162718]
         - [-0.07073608081240577, -0.08727669015669653]
-      - - [-0.009286571564630166, 0.0]
+      - - [-0.009647931149651082, 0.0]
         - [-0.07936692242347963, -0.10564699533480366]
       - - [-0.011818739701089789, 0.0]
         - [-0.10747823236163237, -0.1469003393606599]
@@ -54,7 +54,7 @@ sections:
       D:
       - - [-0.00028756125325018214, -0.00031442599092141904]
         - [-0.003561027336864713, -0.0014474376585265185]
-      - - [-0.00010542673727625504, 0.0]
+      - - [-7.767303118666485e-05, 0.0]
         - [-0.0034989621086141238, 0.0016363133431199987]
       - - [0.00015901569307987705, 0.0]
         - [0.0027615711396718947, 0.0023427767854136204]
@@ -73,20 +73,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.00458567329102955, D: -2.425939379040539e-05}
-    cost: 0.2558824808428801
+    gains: {P: -0.004517993654988658, D: -6.555195115004936e-05}
+    cost: 0.24386800648926032
     open_loop_cost: 1.0
-    reduction_pct: 74.41
-    iterations: 80
+    reduction_pct: 75.61
+    iterations: 135
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.256 against 1.000'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.244 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.0
       open_loop: {f_hz: 2.711, zeta: 0.1076}
-      closed_loop: {f_hz: 2.793, zeta: 0.2158}
+      closed_loop: {f_hz: 2.741, zeta: 0.2196}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_0kg
@@ -94,20 +94,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: -0.00395474091307229, D: -0.0001502292934015084}
-    cost: 0.47062420807665317
+    gains: {P: -0.0034096160369154276, D: 6.524404729013825e-06}
+    cost: 0.35700551403138936
     open_loop_cost: 1.0
-    reduction_pct: 52.94
-    iterations: 40
+    reduction_pct: 64.3
+    iterations: 94
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.471 against 0.965'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.357 against 0.965'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000116
       open_loop: {f_hz: 3.807, zeta: 0.0402}
-      closed_loop: {f_hz: 3.767, zeta: 0.1049}
+      closed_loop: {f_hz: 3.896, zeta: 0.0726}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_0kg
@@ -159,7 +159,7 @@ tuning:
     cost: 0.7895329994895587
     open_loop_cost: 1.0
     reduction_pct: 21.05
-    iterations: 58
+    iterations: 64
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.790 against 1.000'
     stability:
@@ -176,20 +176,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: -0.001710384475420535, D: -0.00016540368144362654}
-    cost: 0.9139267639440284
+    gains: {P: -0.0016672472013355432, D: 0.00017605996057255162}
+    cost: 0.45809276934632587
     open_loop_cost: 1.0
-    reduction_pct: 8.61
-    iterations: 47
-    converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.914 against 1.000'
+    reduction_pct: 54.19
+    iterations: 150
+    converged: false
+    note: 'the fine search (asinh scale) won: J/J_ol 0.458 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.00031
       open_loop: {f_hz: 1.794, zeta: 0.1242}
-      closed_loop: {f_hz: 1.623, zeta: 0.1944}
+      closed_loop: {f_hz: 9.872, zeta: 0.1705}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_500kg
@@ -217,13 +217,13 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.013863636304749774, D: 0.0009806336049019626}
-    cost: 0.5246101975774338
+    gains: {P: -0.014074480943445057, D: 0.0010356828567871295}
+    cost: 0.4014468438004179
     open_loop_cost: 1.0
-    reduction_pct: 47.54
-    iterations: 91
+    reduction_pct: 59.86
+    iterations: 139
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.525 against 0.540'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.401 against 0.540'
     stability:
       lever: 1.0
       stable: true
@@ -238,20 +238,20 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.0015145597379898582, D: -5.563880823161717e-05}
-    cost: 0.6575680602123007
+    gains: {P: -0.0018155404220523911, D: 1.6027658964727363e-05}
+    cost: 0.4509409818368083
     open_loop_cost: 1.0
-    reduction_pct: 34.24
-    iterations: 88
-    converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.658 against 1.000'
+    reduction_pct: 54.91
+    iterations: 150
+    converged: false
+    note: 'the fine search (asinh scale) won: J/J_ol 0.451 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000047
       open_loop: {f_hz: 1.576, zeta: 0.0996}
-      closed_loop: {f_hz: 1.493, zeta: 0.1817}
+      closed_loop: {f_hz: 1.551, zeta: 0.2198}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_1000kg
@@ -263,7 +263,7 @@ tuning:
     cost: 0.6090916589340758
     open_loop_cost: 1.0
     reduction_pct: 39.09
-    iterations: 80
+    iterations: 91
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.609 against 1.000'
     stability:
@@ -304,7 +304,7 @@ tuning:
     cost: 0.9817800887140798
     open_loop_cost: 1.0
     reduction_pct: 1.82
-    iterations: 40
+    iterations: 45
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.982 against 0.990'
     stability:
@@ -325,7 +325,7 @@ tuning:
     cost: 0.32780104890761447
     open_loop_cost: 1.0
     reduction_pct: 67.22
-    iterations: 80
+    iterations: 97
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.328 against 0.649'
     stability:
@@ -346,7 +346,7 @@ tuning:
     cost: 0.32448212494340334
     open_loop_cost: 1.0
     reduction_pct: 67.55
-    iterations: 83
+    iterations: 126
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.324 against 1.000'
     stability:
@@ -403,20 +403,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.009286571564630166, D: -0.00010542673727625504}
-    cost: 0.3499149833911627
+    gains: {P: -0.009647931149651082, D: -7.767303118666485e-05}
+    cost: 0.34477614445381977
     open_loop_cost: 1.0
-    reduction_pct: 65.01
-    iterations: 80
+    reduction_pct: 65.52
+    iterations: 98
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.350 against 0.478'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.345 against 0.478'
     stability:
       lever: -0.8
       stable: true
       flagged: false
       max_abs_z: 1.000181
       open_loop: {f_hz: 2.535, zeta: 0.0715}
-      closed_loop: {f_hz: 6.995, zeta: 0.1686}
+      closed_loop: {f_hz: 7.002, zeta: 0.1543}
     flagged: false
     tuned: true
   - episode: lower_130_80pct_500kg
@@ -428,7 +428,7 @@ tuning:
     cost: 1.0
     open_loop_cost: 1.0
     reduction_pct: 0.0
-    iterations: 97
+    iterations: 112
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.321 against 0.453; every good candidate was flagged by the
       stability check: zero gains written'
@@ -490,7 +490,7 @@ tuning:
     cost: 0.29146788197582535
     open_loop_cost: 1.0
     reduction_pct: 70.85
-    iterations: 81
+    iterations: 83
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.291 against 0.691'
     stability:
@@ -511,9 +511,10 @@ tuning:
     cost: 1.0
     open_loop_cost: 1.0
     reduction_pct: 0.0
-    iterations: 150
-    converged: false
-    note: 'every good candidate was flagged by the stability check: zero gains written'
+    iterations: 83
+    converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.246 against 0.253; every good candidate was flagged by the
+      stability check: zero gains written'
     stability:
       lever: -0.8
       stable: true

@@ -18,9 +18,9 @@ sections:
       P:
       - - [-0.004513030605425187, -0.003723331838920667]
         - [-0.06963084847314996, -0.044580446116898056]
-      - - [-0.0021621296728401127, -0.001715603361992203]
+      - - [-0.0015536776799239163, -0.001715603361992203]
         - [-0.027555919039136734, -0.015696760102322647]
-      - - [-0.0017575751296268509, -0.0007047544596383227]
+      - - [-0.0017575751296268509, -0.0014864207046497505]
         - [-0.03427062992301926, -0.012710240839671873]
       I:
       - - [0.0, 0.0]
@@ -32,17 +32,17 @@ sections:
       D:
       - - [6.258860425496549e-05, 4.7616125785308106e-05]
         - [-0.0025860514571440078, -0.002159857866731371]
-      - - [9.594483819924508e-05, 0.0004273493645572068]
+      - - [4.579301137343167e-05, 0.0004273493645572068]
         - [-0.003457976960304935, 0.0009257096414076323]
-      - - [6.958540034025039e-05, 0.00012842974736847735]
+      - - [6.958540034025039e-05, 0.00010593588844042147]
         - [-0.0036986646850476258, -0.00023341275674041754]
     lower:
       P:
       - - [0.0, -0.0070226661996647295]
         - [-0.14088437762325043, -0.12178919597022222]
-      - - [-0.015715146657360596, -0.004181680850815594]
+      - - [-0.012701911743464472, -0.00459082783893495]
         - [-0.15687448189711423, -0.06787334380570131]
-      - - [0.0, -0.00406859492012903]
+      - - [0.0, 0.0]
         - [-0.1986358589237902, -0.07270198792650505]
       I:
       - - [0.0, 0.0]
@@ -54,9 +54,9 @@ sections:
       D:
       - - [0.0, 5.137892562738078e-05]
         - [-0.000626097507625722, 0.001435109570798193]
-      - - [-0.00012230598571992974, -2.9321395034741717e-05]
+      - - [-0.0001276145285029748, 1.7677951516219078e-05]
         - [0.003298686102544916, -0.0030721443398522884]
-      - - [0.0, 0.00021595259105711693]
+      - - [0.0, 0.0]
         - [-0.00042642167966722746, -0.00156256724911648]
 tuning:
   plan: tuning_crane_energy_efficient.yaml
@@ -77,7 +77,7 @@ tuning:
     cost: 0.3154797849109655
     open_loop_cost: 1.0
     reduction_pct: 68.45
-    iterations: 86
+    iterations: 97
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.315 against 0.912'
     stability:
@@ -98,7 +98,7 @@ tuning:
     cost: 0.38471843541407263
     open_loop_cost: 1.0
     reduction_pct: 61.53
-    iterations: 91
+    iterations: 96
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.385 against 1.000'
     stability:
@@ -155,20 +155,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.0021621296728401127, D: 9.594483819924508e-05}
-    cost: 0.5238667525931391
+    gains: {P: -0.0015536776799239163, D: 4.579301137343167e-05}
+    cost: 0.5167111679128485
     open_loop_cost: 1.0
-    reduction_pct: 47.61
-    iterations: 68
-    converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.524 against 1.000'
+    reduction_pct: 48.33
+    iterations: 150
+    converged: false
+    note: 'the fine search (asinh scale) won: J/J_ol 0.517 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000002
       open_loop: {f_hz: 2.174, zeta: 0.1226}
-      closed_loop: {f_hz: 8.152, zeta: 0.132}
+      closed_loop: {f_hz: 8.138, zeta: 0.1377}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_500kg
@@ -221,7 +221,7 @@ tuning:
     cost: 0.5124670080769382
     open_loop_cost: 1.0
     reduction_pct: 48.75
-    iterations: 91
+    iterations: 98
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.512 against 0.744'
     stability:
@@ -259,20 +259,20 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: -0.0007047544596383227, D: 0.00012842974736847735}
-    cost: 0.7270623210130956
+    gains: {P: -0.0014864207046497505, D: 0.00010593588844042147}
+    cost: 0.7080001681949732
     open_loop_cost: 1.0
-    reduction_pct: 27.29
-    iterations: 42
+    reduction_pct: 29.2
+    iterations: 124
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.727 against 1.000'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.708 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000164
       open_loop: {f_hz: 1.299, zeta: 0.072}
-      closed_loop: {f_hz: 1.371, zeta: 0.1447}
+      closed_loop: {f_hz: 1.324, zeta: 0.1935}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_1000kg
@@ -304,7 +304,7 @@ tuning:
     cost: 0.9813971185560509
     open_loop_cost: 1.0
     reduction_pct: 1.86
-    iterations: 40
+    iterations: 45
     converged: true
     note: 'the fine search (asinh scale) won: J/J_ol 0.981 against 0.986'
     stability:
@@ -325,9 +325,9 @@ tuning:
     cost: 1.0
     open_loop_cost: 1.0
     reduction_pct: 0.0
-    iterations: 70
-    converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.519 against 0.592; every good candidate was flagged by the
+    iterations: 150
+    converged: false
+    note: 'the fine search (asinh scale) won: J/J_ol 0.456 against 0.592; every good candidate was flagged by the
       stability check: zero gains written'
     stability:
       lever: -0.8
@@ -403,20 +403,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.015715146657360596, D: -0.00012230598571992974}
-    cost: 0.5924937776293027
+    gains: {P: -0.012701911743464472, D: -0.0001276145285029748}
+    cost: 0.5868009205902704
     open_loop_cost: 1.0
-    reduction_pct: 40.75
+    reduction_pct: 41.32
     iterations: 150
     converged: false
-    note: 'the best gains were flagged by the stability check: iteration 24''s, the best that passes, written'
+    note: 'the best gains were flagged by the stability check: iteration 86''s, the best that passes, written'
     stability:
       lever: -0.8
       stable: true
       flagged: false
-      max_abs_z: 1.000219
+      max_abs_z: 1.000223
       open_loop: {f_hz: 1.529, zeta: 0.3271}
-      closed_loop: {f_hz: 4.277, zeta: 0.3533}
+      closed_loop: {f_hz: 4.347, zeta: 0.3575}
     flagged: false
     tuned: true
   - episode: lower_130_80pct_500kg
@@ -424,13 +424,13 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: -0.004181680850815594, D: -2.9321395034741717e-05}
-    cost: 0.7401793127844245
+    gains: {P: -0.00459082783893495, D: 1.7677951516219078e-05}
+    cost: 0.7365503580159891
     open_loop_cost: 1.0
-    reduction_pct: 25.98
-    iterations: 64
+    reduction_pct: 26.34
+    iterations: 97
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.740 against 1.000'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.737 against 1.000'
     stability:
       lever: -0.8
       stable: true
@@ -506,21 +506,21 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: -0.00406859492012903, D: 0.00021595259105711693}
-    cost: 0.7516429317331502
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
     open_loop_cost: 1.0
-    reduction_pct: 24.84
-    iterations: 67
+    reduction_pct: 0.0
+    iterations: 98
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.714 against 0.717; the best gains were flagged by the stability
-      check: iteration 54''s, the best that passes, written'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.710 against 0.717; every good candidate was flagged by the
+      stability check: zero gains written'
     stability:
       lever: -0.8
       stable: true
       flagged: false
       max_abs_z: 1.0
       open_loop: {f_hz: 4.427, zeta: 0.2991}
-      closed_loop: {f_hz: 4.27, zeta: 0.295}
+      closed_loop: {f_hz: 4.427, zeta: 0.2991}
     flagged: false
     tuned: true
   - episode: lower_100_100pct_1000kg

@@ -1,7 +1,7 @@
 # Tuning plan of the simulated crane's outer-boom gain schedule (hydrodamp_tuner, seed 4.5 / 7.2).
 #
 # Every load_kg x angle_deg of `axes`, for the raise and the lower table, is one scheduling point,
-# tuned on its own episode by extremum seeking from zero gains. Run (about 10 minutes on 2 cores):
+# tuned on its own episode by extremum seeking from zero gains. Run (about 8 minutes on 2 cores):
 #     tuner offline tuning_crane --out out/tuning --write config/gain_schedule_crane.yaml
 description: >-
   Outer boom of the crane, pressure feedback (p_WR - p_WL, MPa), at the full lever: every episode is

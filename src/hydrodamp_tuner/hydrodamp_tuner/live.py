@@ -247,8 +247,8 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr) -> PointResult
     print(f"{ep.name}: open loop J = {j_ol:.4g}", file=log, flush=True)
     # one search, the seed's linear one: on a machine every episode is a real motion (the offline
     # tuner's second, fine search of a gain with a ``scale`` would double them)
-    es = ExtremumSeeker([replace(b, scale=None) for b in plan.gains], plan.es)
-    scale = np.array([0.5 * (b.upper - b.lower) for b in plan.gains])
+    linear = [replace(b, scale=None) for b in plan.gains]
+    es = ExtremumSeeker(linear, plan.es)
     history: list[Iteration] = []
     safe, best_g, best_j = zero.copy(), zero.copy(), j_ol
     is_converged = False
@@ -272,7 +272,7 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr) -> PointResult
         history.append(Iteration(k, g, jn, es.estimate()))
         print(f"{ep.name} it {k}/{max_it}: " + ", ".join(f"{n}*={v:.4g}" for n, v in zip(names, g))
               + f" J/J_ol {jn:.3f}", file=log, flush=True)
-        if k >= plan.min_iterations and converged(history, plan.window, plan.tolerance, scale):
+        if k >= plan.min_iterations and converged(history, plan.window, plan.tolerance, linear):
             is_converged = True
             break
     # on a machine an episode is not exactly repeatable: keep the best gains an episode really ran

@@ -129,12 +129,14 @@ class EpisodeScorer:
         return j if math.isfinite(j) else math.inf
 
 
-def converged(history: list[Iteration], window: int, tolerance: float, scale: np.ndarray) -> bool:
-    """theta^ moved less than ``tolerance`` (normalised) over the last ``window`` iterations."""
+def converged(history: list[Iteration], window: int, tolerance: float, bounds: list[GainBounds]) -> bool:
+    """theta^ moved less than ``tolerance`` over the last ``window`` iterations, in the search's own
+    normalised units (half the range is 1; with a ``scale``, asinh units: near zero the fine search
+    moves by a fraction of the scale, and measured against the range it looked converged early)."""
     if len(history) <= window:
         return False
     a, b = history[-1 - window].estimate, history[-1].estimate
-    return bool(np.max(np.abs(b - a) / scale) < tolerance)
+    return bool(max(abs(bd.normalise(y) - bd.normalise(x)) for bd, x, y in zip(bounds, a, b)) < tolerance)
 
 
 FINE_SUFFIX = " (fine)"   # the progress name of a point's second search
@@ -156,7 +158,6 @@ def _search(plan: TuningPlan, score: "EpisodeScorer", bounds: list[GainBounds], 
     """One extremum-seeking run from the plan's start gains: (gains, J, history, converged)."""
     j_ol = score.open_loop_cost
     es = ExtremumSeeker(bounds, plan.es)
-    scale = np.array([0.5 * (b.upper - b.lower) for b in bounds])
     history: list[Iteration] = []
     best_g, best_j = np.zeros(len(bounds)), j_ol
     if progress:
@@ -172,7 +173,7 @@ def _search(plan: TuningPlan, score: "EpisodeScorer", bounds: list[GainBounds], 
             best_g, best_j = g.copy(), j
         if progress:
             progress(name, k, plan.max_iterations, jn)
-        if k >= plan.min_iterations and converged(history, plan.window, plan.tolerance, scale):
+        if k >= plan.min_iterations and converged(history, plan.window, plan.tolerance, bounds):
             is_converged = True
             break
     est = es.estimate()

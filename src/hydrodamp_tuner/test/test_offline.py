@@ -58,3 +58,14 @@ def test_the_linear_search_wins_behind_a_plateau(monkeypatch):
         return 1.0 - 0.7 * min(1.0, (p / 0.07) ** 2) + 30.0 * min(0.0, g[0] + 0.1) ** 2 + (g[1] / 0.004) ** 2
     r = _tune_static(monkeypatch, cost)
     assert r.cost < 0.4 and "fine search" not in r.note
+
+
+def test_convergence_is_measured_in_the_searchs_own_units():
+    from hydrodamp_tuner.extremum_seeking import GainBounds
+    from hydrodamp_tuner.offline import Iteration, converged
+    # the estimate creeps from 0 to -0.001 over the window: 0.5 % of the half-range, but a tenth of
+    # the fine search's scale (0.027 in its asinh units)
+    hist = [Iteration(k, np.zeros(1), 1.0, np.array([-0.001 * k / 20])) for k in range(21)]
+    assert converged(hist, 20, 0.01, [GainBounds("P", -0.2, 0.2)])
+    assert not converged(hist, 20, 0.01, [GainBounds("P", -0.2, 0.2, scale=0.01)])
+    assert not converged(hist[:20], 20, 0.01, [GainBounds("P", -0.2, 0.2)])     # window not full yet
