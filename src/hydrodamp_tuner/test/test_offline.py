@@ -69,3 +69,18 @@ def test_convergence_is_measured_in_the_searchs_own_units():
     assert converged(hist, 20, 0.01, [GainBounds("P", -0.2, 0.2)])
     assert not converged(hist, 20, 0.01, [GainBounds("P", -0.2, 0.2, scale=0.01)])
     assert not converged(hist[:20], 20, 0.01, [GainBounds("P", -0.2, 0.2)])     # window not full yet
+
+
+def test_the_progress_bar_shows_a_points_running_search_only():
+    import io
+    from types import SimpleNamespace
+    from hydrodamp_tuner.cli import ProgressBar
+    bar = ProgressBar(2, 150, out=io.StringIO())
+    bar.update("raise_100_80pct_0kg", 150, 150, 1.0)
+    bar.update("raise_100_100pct_0kg", 10, 150, 0.6)
+    bar.update("raise_100_80pct_0kg" + FINE_SUFFIX, 3, 150, 0.7)   # its second search began
+    assert set(bar.current) == {"raise_100_100pct_0kg", "raise_100_80pct_0kg" + FINE_SUFFIX}
+    bar.finished(SimpleNamespace(episode=SimpleNamespace(name="raise_100_80pct_0kg"), error=None,
+                                 reduction_pct=74.0, iterations=80, converged=True))
+    assert set(bar.current) == {"raise_100_100pct_0kg"}
+    assert "point 1/2 raise_100_80pct_0kg: J 74 % below open loop, 80 iterations" in bar.out.getvalue()
