@@ -26,7 +26,7 @@ from scipy.optimize import minimize
 
 from hydrodamp_plant.machine import config_dir, load_machine, resolve_config
 from hydrodamp_plant.operator_profile import load_profiles
-from hydrodamp_tuner.episode import Episode, scale_lever, with_start
+from hydrodamp_tuner.episode import Episode, with_start
 from hydrodamp_tuner.extremum_seeking import ExtremumSeeker
 from hydrodamp_tuner.offline import EpisodeScorer, tune_point
 from hydrodamp_tuner.plan import load_plan
@@ -39,8 +39,8 @@ def fig30_episode(plan) -> Episode:
     # got a current axis, and this benchmark ran that one until it was noticed
     raise_ep = next(e for e in plan.episodes if e.direction == "raise" and e.current == 1.0)
     angle = float(np.degrees(load_profiles(config_dir() / "cycles.yaml")["seed_7_3_raise_step"].initial_angles[plan.section]))
-    profile = with_start(scale_lever(raise_ep.profile, plan.section, 1.0 / raise_ep.current), plan.section, angle, LOAD)
-    return Episode("fig30_1000kg", plan.section, "raise", LOAD, angle, profile, raise_ep.cost)
+    return Episode("fig30_1000kg", plan.section, "raise", LOAD, angle, with_start(raise_ep.profile, plan.section, angle, LOAD),
+                   raise_ep.cost)
 
 
 def _scorer(plan, ep):

@@ -99,15 +99,21 @@ def test_the_readme_example_parses_and_gives_the_value_it_claims():
     assert "-0.04 (a test reads this example" in text
 
 
-def test_angle_axis_uses_the_angle_at_which_the_lever_left_zero():
-    import math
+def outer_boom_controller(axes: dict, raise_p, lower_p):
+    """A controller on a schedule whose outer boom has one P* table per direction over ``axes``
+    (the main boom zero), recovering from the start-up fallback at once."""
     from hydrodamp_controller.controller import DampingController
     from hydrodamp_controller.supervisor import SupervisorConfig
     data = {"feedback": "pressure", "hp_cutoff_hz": 1.0, "sections": {
         "main_boom": {"axes": {}, "raise": {"P": 0.0}, "lower": {"P": 0.0}},
-        "outer_boom": {"axes": {"angle_deg": [100, 130]}, "raise": {"P": [-0.01, -0.05]}, "lower": {"P": [-0.02, -0.04]}}}}
-    ctl = DampingController(list(SECTIONS), 0.002, parse_schedule(data, SECTIONS),
-                            SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0))
+        "outer_boom": {"axes": axes, "raise": {"P": raise_p}, "lower": {"P": lower_p}}}}
+    return DampingController(list(SECTIONS), 0.002, parse_schedule(data, SECTIONS),
+                             SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0))
+
+
+def test_angle_axis_uses_the_angle_at_which_the_lever_left_zero():
+    import math
+    ctl = outer_boom_controller({"angle_deg": [100, 130]}, [-0.01, -0.05], [-0.02, -0.04])
     p = np.array([50e5, 50e5])
 
     def step(lever, angle_deg):
@@ -129,13 +135,7 @@ def test_a_motion_from_rest_takes_its_gains_at_once():
     """The lever at rest schedules the table's lowest current; a full-lever raise from there (same
     direction as the last motion) must run its own gains from its first sample, not ramp to them
     over gain_ramp_s - the first 0.2 s hold most of the vibration the gains were tuned on."""
-    from hydrodamp_controller.controller import DampingController
-    from hydrodamp_controller.supervisor import SupervisorConfig
-    data = {"feedback": "pressure", "hp_cutoff_hz": 1.0, "sections": {
-        "main_boom": {"axes": {}, "raise": {"P": 0.0}, "lower": {"P": 0.0}},
-        "outer_boom": {"axes": {"current": [0.8, 1.0]}, "raise": {"P": [-0.01, -0.06]}, "lower": {"P": [-0.02, -0.04]}}}}
-    ctl = DampingController(list(SECTIONS), 0.002, parse_schedule(data, SECTIONS),
-                            SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0))
+    ctl = outer_boom_controller({"current": [0.8, 1.0]}, [-0.01, -0.06], [-0.02, -0.04])
     p = np.array([50e5, 50e5])
 
     def step(lever):

@@ -112,6 +112,7 @@ def run(machine: Machine, est_machine: Machine, cycle, load: float, sensors: str
     fe, ft = sosfiltfilt(BAND, a_est), sosfiltfilt(BAND, a_true)
     out = {"stroke_rms_pct": 100 * np.sqrt(np.mean(err ** 2)) / machine.sections[moving].cylinder.stroke,
            "load": [], "corr": [], "lag_ms": [], "bound": [], "floor": []}
+    bar = readings / 1e5          # the bound's inputs in bar, of the order of the target
     for ts in cycle.stops:
         out["load"].append(ml[min(np.searchsorted(t, ts + 2.0), n - 1)])
         s = (t > ts) & (t < ts + 2.5)
@@ -121,8 +122,9 @@ def run(machine: Machine, est_machine: Machine, cycle, load: float, sensors: str
         best = max(lags, key=lambda L: np.corrcoef(a[L:], b[:len(b) - L])[0, 1] if a.std() > 0 else 0.0)
         out["lag_ms"].append(best * DT * 1e3)
         idx = np.nonzero(s)[0]
-        out["bound"].append(linear_bound(readings / 1e5, ft, int(idx[0]), int(idx[-1]) + 1))
-        out["floor"].append(surrogate_floor(readings / 1e5, ft, int(idx[0]), int(idx[-1]) + 1))
+        window = (int(idx[0]), int(idx[-1]) + 1)
+        out["bound"].append(linear_bound(bar, ft, *window))
+        out["floor"].append(surrogate_floor(bar, ft, *window))
     out["phase_lag_deg_3hz"] = h9.filter.phase_lag_deg(3.0)
     return out
 

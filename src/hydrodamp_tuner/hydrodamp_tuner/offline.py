@@ -153,7 +153,7 @@ def flat_note(history: list[Iteration]) -> str:
     return f"cost flat within {100 * FLAT:g} % over every iteration: no gradient seen" if flat else ""
 
 
-def _search(plan: TuningPlan, score: "EpisodeScorer", bounds: list[GainBounds], name: str,
+def _search(plan: TuningPlan, score: EpisodeScorer, bounds: list[GainBounds], name: str,
             progress: Progress | None) -> tuple[np.ndarray, float, list[Iteration], bool]:
     """One extremum-seeking run from the plan's start gains: (gains, J, history, converged)."""
     j_ol = score.open_loop_cost
@@ -199,17 +199,17 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
     j_ol = score.open_loop_cost
     linear = [replace(b, scale=None) for b in plan.gains]
     gains, j, history, is_converged = _search(plan, score, linear, episode.name, progress)
-    note = flat_note(history)
     ran = list(history)                       # every episode either search ran, for safe_candidate
+    won = ""
     if any(b.scale is not None for b in plan.gains):
         fine = _search(plan, score, plan.gains, episode.name + FINE_SUFFIX, progress)
         ran += fine[2]
         if fine[1] < j:
-            why = f"the fine search (asinh scale) won: J/J_ol {fine[1] / j_ol:.3f} against {j / j_ol:.3f}"
+            won = f"the fine search (asinh scale) won: J/J_ol {fine[1] / j_ol:.3f} against {j / j_ol:.3f}"
             gains, j, history, is_converged = fine
-            note = flat_note(history)
-            note = why + ("; " + note if note else "")
-    is_converged = is_converged and not flat_note(history)
+    flat = flat_note(history)
+    is_converged = is_converged and not flat
+    note = "; ".join(n for n in (won, flat) if n)
     stab = stability_record(plan, machine, episode, gains)
     if stab is not None and stab["flagged"] and plan.on_flagged == "safe":
         gains, j, stab, why = safe_candidate(plan, machine, episode, ran, j_ol)

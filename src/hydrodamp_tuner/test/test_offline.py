@@ -27,20 +27,18 @@ def test_extremum_seeking_damps_the_raise_from_zero_gains():
 
 class _StaticScorer:
     """A scheduling point whose cost is a known function of the gains (no simulation)."""
-    cost_of = None
 
-    def __init__(self, plan, machine, episode):
-        self.open_loop_cost = 1.0
+    def __init__(self, cost):
+        self.cost, self.open_loop_cost = cost, 1.0
 
     def __call__(self, gains):
-        return float(type(self).cost_of(np.asarray(gains, float)))
+        return float(self.cost(np.asarray(gains, float)))
 
 
 def _tune_static(monkeypatch, cost):
     import hydrodamp_tuner.offline as offline
-    monkeypatch.setattr(offline, "EpisodeScorer", _StaticScorer)
+    monkeypatch.setattr(offline, "EpisodeScorer", lambda plan, machine, episode: _StaticScorer(cost))
     monkeypatch.setattr(offline, "stability_record", lambda *a: None)
-    monkeypatch.setattr(_StaticScorer, "cost_of", staticmethod(cost))
     plan = load_plan(config_dir() / "tuning_crane.yaml")
     return offline.tune_point(plan, plan.episodes[0])
 
