@@ -16,10 +16,11 @@ from sensor_msgs.msg import Imu, JointState, Joy  # noqa: E402
 from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
 
 
-# both pressure modes: comfort (small gains) and transport (2 Hz low-pass, overlap jump, 20x the
-# gain); the acceleration-feedback schedule does not hold the boom reliably in this starved graph
-# (README, "The wheel loader")
-@pytest.mark.parametrize("schedule", ["gain_schedule_wheel_loader", "gain_schedule_wheel_loader_transport"])
+# the three modes: comfort (small gains), transport (2 Hz low-pass, overlap jump, 20x the gain) and
+# the cab accelerometer's (I*, lowering balance; this starved graph stalls its inputs for 70-200 ms,
+# which took the boom 3-13 deg off before the balance and the second high-pass on I*: README)
+@pytest.mark.parametrize("schedule", ["gain_schedule_wheel_loader", "gain_schedule_wheel_loader_transport",
+                                      "gain_schedule_wheel_loader_accel"])
 def test_the_loader_drives_with_the_boom_held_and_the_controller_damping(processes, ros_node, schedule):
     # simulated time at half the wall clock: four 500 Hz Python processes and this test starve on 2 cores
     procs = [processes.node("hydrodamp_plant.plant_node", "plant", {"machine": "wheel_loader", "clock": "sim", "time_scale": 0.5}),

@@ -10,7 +10,11 @@ six times more strongly than the 1.5-3 Hz ride modes do, so any gain that acts o
 that mode unstable unless the loop's gain up there is cut.
 
 The high-pass removes the steady part, so u oscillates about zero and does not move where the boom
-ends up. D* s is realised with a first-order roll-off, D* s / (tau_D s + 1), because the feedback is a
+ends up. I* needs the high-pass a second time, after its integral: the integral of the high-passed
+signal is I* y / (s + w_HP), a low-pass of y itself with a DC gain of I*/w_HP, so a slow drift or a
+held sample (an input stall) would drive the boom off with it. Realised as HP(I*/s HP(y)) =
+I* s / (s + w_HP)^2 y: a band-pass, zero at DC like the P* and D* paths (the cab accelerometer's I*,
+the cab's vertical velocity, is the one the wheel loader uses). D* s is realised with a first-order roll-off, D* s / (tau_D s + 1), because the feedback is a
 sampled, noisy pressure (roll-off ``DERIVATIVE_ROLL_OFF_HZ``, above the booms' modes). All three filters are designed in continuous time and discretised by
 scipy (``cont2discrete``, bilinear), so the compensator behaves the same at any sample rate; the
 per-sample recursion is hand-written because scipy's ``lfilter`` costs ~20 us per one-sample call
@@ -55,7 +59,7 @@ def first_order(num: list[float], den: list[float], dt: float) -> tuple[float, f
 
 
 class H10Compensator:
-    """High-pass + P* + I*/s + D* s / (tau_D s + 1) for one section, one sample at a time."""
+    """High-pass + P* + HP(I*/s) + D* s / (tau_D s + 1) for one section, one sample at a time."""
 
     def __init__(self, dt: float, hp_cutoff_hz: float, derivative_roll_off_hz: float = DERIVATIVE_ROLL_OFF_HZ,
                  gain_ramp_s: float = 0.2, deadband: float = 0.0, lowpass_hz: float | None = None):
@@ -82,7 +86,7 @@ class H10Compensator:
         """Filters to rest (the supervisor calls this when a section drops to pass-through)."""
         self._y_prev = self._hp_prev = self._e_prev = self._der_prev = 0.0
         self._lp1 = self._lp2 = 0.0
-        self._integral = 0.0
+        self._integral = self._integral_hp = 0.0
         self._primed = False
 
     def set_gains(self, gains: Gains | np.ndarray, immediately: bool = False) -> None:
@@ -126,5 +130,7 @@ class H10Compensator:
             done = np.sign(self._step) * (g - self._target) >= 0.0
             g[done] = self._target[done]
             self._step[done] = 0.0
-        self._integral += g[1] * e * self.dt
-        return g[0] * e + self._integral + g[2] * de
+        integral = self._integral + g[1] * e * self.dt
+        i_u = b0 * integral + b1 * self._integral - a1 * self._integral_hp
+        self._integral, self._integral_hp = integral, i_u
+        return g[0] * e + i_u + g[2] * de

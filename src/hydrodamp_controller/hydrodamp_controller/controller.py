@@ -22,7 +22,9 @@ a non-zero correction jump the overlap while the lever is inside it: with the le
 correction is all that can meter, and a small one would otherwise vanish in the spool's overlap (the
 wheel loader rides with the lever at zero and a 5 % overlap). Zero corrections stay zero, so the
 boom at rest still gets exactly zero current; a lever that meters on its own gets the correction as
-it is.
+it is. Its ``lowering_balance`` (gain_schedule.LoweringBalance) scales a lowering correction, in
+the same condition, by the ratio of the valve's flow gains at the measured raise pressure, so the
+correction moves as much oil down as up.
 """
 from __future__ import annotations
 
@@ -78,6 +80,7 @@ class DampingController:
         self.compensators = [H10Compensator(dt, schedule.hp_cutoff_hz, deadband=db, lowpass_hz=schedule.lp_cutoff_hz)
                              for _ in sections]
         self.overlap = schedule.valve_overlap
+        self.balance = schedule.lowering_balance
         self.supervisors = [SectionSupervisor(cfg, dt) for _ in sections]
         self.overrides: dict[tuple[str, str], np.ndarray] = {}
         self.status = [SectionStatus(Mode.FALLBACK, s.reason) for s in self.supervisors]
@@ -181,6 +184,8 @@ class DampingController:
                     gains, st.in_table = over, True
                 comp.set_gains(gains, immediately=starts or not self.supervisors[k].healthy)
                 u = comp.step(y)
+                if u < 0.0 and self.balance is not None and abs(c) < self.overlap:
+                    u *= self.balance.factor(float(p_raise[k]))
                 if u != 0.0 and abs(c) < self.overlap:
                     u += math.copysign(self.overlap, u)
                 if self.holds[k] is not None:

@@ -111,6 +111,40 @@ class GainTable:
         return self._out.copy(), bool(inside)
 
 
+@dataclass(frozen=True)
+class LoweringBalance:
+    """Equal flow per unit correction both ways on a post-compensated load-sensing section at rest.
+
+    A raise correction meters P -> A across the pressure compensator's margin,
+    q = c_d A_PA(u) sqrt(2 Delta p_m / rho); a lowering one meters A -> T across the whole raise
+    pressure, q = c_d A_AT(u) sqrt(2 p_WR / rho) (seed 7.1, 9.2.2). With edges of the same shape the
+    lowering answers (A_AT / A_PA) sqrt(p_WR / Delta p_m) times more strongly (2.2 on the wheel loader
+    at its carry pressure), so a correction that oscillates about zero rectifies into a net lowering
+    the boom angle hold has to fight. Negative corrections are scaled by the inverse."""
+    area_ratio: float      # A_PA / A_AT at equal opening (supply-to-workport over workport-to-tank)
+    margin_pa: float       # Delta p_m, the load-sensing margin across the compensated edge
+
+    def factor(self, p_raise: float) -> float:
+        """Scale of a lowering correction at raise pressure p_WR (Pa); never above ``area_ratio``."""
+        return self.area_ratio * math.sqrt(self.margin_pa / max(p_raise, self.margin_pa))
+
+    def to_yaml(self) -> dict:
+        return {"area_ratio": self.area_ratio, "margin_bar": self.margin_pa / 1e5}
+
+
+def parse_lowering_balance(d, key: str = "lowering_balance") -> LoweringBalance | None:
+    """``{area_ratio, margin_bar}`` or absent."""
+    if d is None:
+        return None
+    if not isinstance(d, dict) or set(d) != {"area_ratio", "margin_bar"}:
+        raise ConfigError(key, d, "must be {area_ratio, margin_bar} (A_PA / A_AT, load-sensing margin in bar)")
+    for name, lo, hi in (("area_ratio", 0.05, 20.0), ("margin_bar", 1.0, 100.0)):
+        v = d[name]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
+            raise ConfigError(f"{key}.{name}", v, f"must be a number in [{lo:g}, {hi:g}]")
+    return LoweringBalance(float(d["area_ratio"]), float(d["margin_bar"]) * 1e5)
+
+
 @dataclass
 class GainSchedule:
     feedback: str
@@ -122,6 +156,7 @@ class GainSchedule:
     angle_hold: dict[str, AngleHoldConfig] | None = None   # section -> boom angle compensator (Fig. 80)
     lp_cutoff_hz: float | None = None   # the feedback's low-pass (compensator.H10Compensator); None: none
     valve_overlap: float = 0.0          # spool overlap the correction jumps at rest (controller.DampingController)
+    lowering_balance: LoweringBalance | None = None   # lowering corrections scaled at rest (controller.DampingController)
 
     def lookup(self, section: str, current: float, operating_point: np.ndarray) -> tuple[np.ndarray, bool]:
         return self.tables[section]["raise" if current >= 0.0 else "lower"].lookup(operating_point)
@@ -133,6 +168,8 @@ class GainSchedule:
             out["lp_cutoff_hz"] = self.lp_cutoff_hz
         if self.valve_overlap:
             out["valve_overlap"] = self.valve_overlap
+        if self.lowering_balance is not None:
+            out["lowering_balance"] = self.lowering_balance.to_yaml()
         out["sections"] = {}
         for sec, dirs in self.tables.items():
             d: dict = {}
@@ -171,7 +208,7 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
         if not isinstance(data, dict):
             raise ConfigError("file", type(data).__name__, "top level must be a mapping")
         unknown = set(data) - {"machine", "feedback", "hp_cutoff_hz", "lp_cutoff_hz", "valve_overlap", "sections",
-                               "tuning", "angle_hold"}
+                               "tuning", "angle_hold", "lowering_balance"}
         if unknown:
             raise ConfigError(sorted(unknown)[0], data[sorted(unknown)[0]], "unknown key")
         feedback = data.get("feedback", "pressure")
@@ -235,8 +272,13 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
                                       f"closed-loop zeta {st.get('closed_loop', {}).get('zeta')} against open-loop "
                                       f"{st.get('open_loop', {}).get('zeta')}); allow_flagged_gains:=true loads it anyway")
         hold = parse_angle_hold(data.get("angle_hold"), sorted(tables))
+        balance = parse_lowering_balance(data.get("lowering_balance"))
+        if balance is not None and not overlap:
+            raise ConfigError("lowering_balance", data["lowering_balance"],
+                              "acts only with the lever inside valve_overlap: give valve_overlap too")
         return GainSchedule(feedback, float(hp), tables, str(data.get("machine", "")), source, tuning, hold,
-                            None if lp is None else float(lp), float(overlap))
+                            None if lp is None else float(lp), float(overlap),
+                            balance)
     except ConfigError as e:
         if source and not e.source:
             raise ConfigError(e.key, e.value, e.reason, source) from None
@@ -277,7 +319,7 @@ def load_schedule(path: str | Path, sections: list[str] | None = None, allow_fla
 def constant_schedule(sections: list[str], gains: dict[str, dict[str, tuple[float, float, float]]] | None = None,
                       feedback: str = "pressure", hp_cutoff_hz: float = 1.0,
                       angle_hold: dict[str, AngleHoldConfig] | None = None, lp_cutoff_hz: float | None = None,
-                      valve_overlap: float = 0.0) -> GainSchedule:
+                      valve_overlap: float = 0.0, lowering_balance: LoweringBalance | None = None) -> GainSchedule:
     """A schedule without axes (the same gains everywhere): the grid search and tests start here."""
     tables = {}
     for s in sections:
@@ -286,6 +328,6 @@ def constant_schedule(sections: list[str], gains: dict[str, dict[str, tuple[floa
             g = (gains or {}).get(s, {}).get(d, (0.0, 0.0, 0.0))
             tables[s][d] = GainTable((), [], np.array(g, float).reshape(3))
     return GainSchedule(feedback, hp_cutoff_hz, tables, angle_hold=angle_hold, lp_cutoff_hz=lp_cutoff_hz,
-                        valve_overlap=valve_overlap)
+                        valve_overlap=valve_overlap, lowering_balance=lowering_balance)
 
 

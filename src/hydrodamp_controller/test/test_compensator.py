@@ -39,7 +39,7 @@ def test_pd_response_matches_the_continuous_transfer_function_at_any_rate(dt):
     assert np.max(np.abs(u[late] - ref[late])) < 0.03 * np.max(np.abs(ref[late]))
 
 
-def test_integral_acts_on_the_filtered_signal_and_new_gains_do_not_jump():
+def test_integral_is_high_passed_again_and_new_gains_do_not_jump():
     dt = 0.002
     comp = H10Compensator(dt, 1.0, gain_ramp_s=0.2)
     comp.set_gains([0.5, 0.0, 0.0], immediately=True)
@@ -55,8 +55,13 @@ def test_integral_acts_on_the_filtered_signal_and_new_gains_do_not_jump():
     comp2 = H10Compensator(dt, 1.0)
     comp2.set_gains([0.0, 3.0, 0.0], immediately=True)
     comp2.step(0.0)
-    v = run(comp2, np.ones(3000))                      # I* of the high-passed step: 3 * (1 - e^-wt) / w
-    assert v[-1] == pytest.approx(3.0 / (2 * np.pi), rel=0.01)
+    v = run(comp2, np.ones(3000))
+    # I* s / (s + w)^2 of a step: 3 t e^(-w t), peak 3 / (w e) at 1/w, and back to zero: a held or
+    # drifting input does not hold the boom off (I* / (s + w) alone would settle at 3 / w)
+    w = 2 * np.pi
+    assert np.max(v) == pytest.approx(3.0 / (w * np.e), rel=0.01)
+    assert np.argmax(v) * dt == pytest.approx(1.0 / w, abs=2 * dt)
+    assert abs(v[-1]) < 1e-3 * np.max(v)
 
 
 def test_cutoff_outside_the_sample_band_is_refused():

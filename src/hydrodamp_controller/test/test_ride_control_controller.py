@@ -2,6 +2,7 @@
 one pressure sensor, and the angle_hold block of the schedule; and the loop on the loader core."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -11,10 +12,11 @@ import yaml
 from hydrodamp_controller.boom_angle_compensator import AngleHoldConfig, BoomAngleCompensator
 from hydrodamp_controller.closed_loop import run_closed_loop
 from hydrodamp_controller.controller import DampingController
-from hydrodamp_controller.gain_schedule import constant_schedule, parse_schedule
+from hydrodamp_controller.gain_schedule import LoweringBalance, constant_schedule, parse_schedule
 from hydrodamp_controller.supervisor import Mode, SupervisorConfig
 from hydrodamp_plant.machine import ConfigError, config_dir, load_machine
 from hydrodamp_plant.operator_profile import OperatorProfile
+from hydrodamp_tuner.plan import load_plan
 
 DT = 0.002
 HOLD = AngleHoldConfig(kp=2.0, ki=1.0, limit=0.1)
@@ -87,9 +89,9 @@ def test_on_the_loader_the_hold_keeps_the_carry_angle_the_damping_alone_would_lo
     assert abs(end[True] - 70.0) > 1.5                   # the zero-mean correction alone lets the boom wander
 
 
-def _overlap_controller(overlap: float) -> DampingController:
+def _overlap_controller(overlap: float, balance: LoweringBalance | None = None) -> DampingController:
     sched = constant_schedule(["boom"], {"boom": {"raise": (-0.02, 0, 0), "lower": (-0.02, 0, 0)}},
-                              "raise_pressure", 0.5, valve_overlap=overlap)
+                              "raise_pressure", 0.5, valve_overlap=overlap, lowering_balance=balance)
     return DampingController(["boom"], DT, sched, SupervisorConfig(authority=0.5, slew_rate=1e6,
                                                                    recovery_hold_s=0.0, recovery_ramp_s=0.0))
 
@@ -119,10 +121,17 @@ def test_low_pass_and_overlap_read_back_and_bad_values_are_refused():
     data = yaml.safe_load(sched.to_yaml())
     again = parse_schedule(data, ["boom"])
     assert (again.lp_cutoff_hz, again.valve_overlap) == (2.0, 0.05)
+    balanced = constant_schedule(["boom"], feedback="raise_pressure", valve_overlap=0.05,
+                                 lowering_balance=LoweringBalance(0.778, 20e5))
+    assert parse_schedule(yaml.safe_load(balanced.to_yaml()), ["boom"]).lowering_balance == LoweringBalance(0.778, 20e5)
     for key, bad, msg in (("lp_cutoff_hz", 0.2, "between hp_cutoff_hz"), ("valve_overlap", 0.7, r"\[0, 0.5\)"),
-                          ("valve_overlap", "5 %", r"\[0, 0.5\)")):
+                          ("valve_overlap", "5 %", r"\[0, 0.5\)"),
+                          ("lowering_balance", {"area_ratio": 0.8}, r"\{area_ratio, margin_bar\}"),
+                          ("lowering_balance.margin_bar", {"area_ratio": 0.8, "margin_bar": 0.0}, r"\[1, 100\]")):
         with pytest.raises(ConfigError, match=f"{key}.*{msg}"):
-            parse_schedule({**data, key: bad}, ["boom"])
+            parse_schedule({**data, key.split(".")[0]: bad}, ["boom"])
+    with pytest.raises(ConfigError, match="lowering_balance.*give valve_overlap too"):
+        parse_schedule({**data, "valve_overlap": 0.0, "lowering_balance": {"area_ratio": 0.8, "margin_bar": 20}}, ["boom"])
 
 
 def test_on_the_loader_the_low_pass_lets_a_gain_that_damps_the_bucket_stay_stable():
@@ -144,3 +153,49 @@ def test_on_the_loader_the_low_pass_lets_a_gain_that_damps_the_bucket_stay_stabl
     base = bucket(None, 0.0)
     assert bucket(2.0) < 0.75 * base                     # damped
     assert bucket(None) > 1.5 * base                     # the same gain without the low-pass: unstable
+
+
+def test_a_lowering_correction_at_rest_is_scaled_to_the_raise_flow_gain():
+    balance = LoweringBalance(area_ratio=0.8, margin_pa=20e5)
+    t = np.arange(1500) * DT
+    p = 60e5 + 3e5 * np.sin(2 * np.pi * 2.0 * t)
+    for lever in (0.0, 0.5):
+        plain = _overlap_controller(0.05)
+        balanced = _overlap_controller(0.05, balance)
+        a = np.array([plain.step([lever], [pk], [math.nan], [0.0])[0] for pk in p]) - lever
+        b = np.array([balanced.step([lever], [pk], [math.nan], [0.0])[0] for pk in p]) - lever
+        if lever == 0.0:
+            up, down = a > 0.0, a < 0.0
+            assert up.any() and down.any()
+            assert b[up] == pytest.approx(a[up], abs=1e-12)           # raising: as it is
+            # lowering: the correction inside the jump scaled by 0.8 sqrt(20 bar / p_WR)
+            expected = -0.05 + (a[down] + 0.05) * 0.8 * np.sqrt(20e5 / p[down])
+            assert b[down] == pytest.approx(expected, abs=1e-12)
+        else:
+            assert b == pytest.approx(a, abs=1e-12)                   # a metering lever: one edge, no scaling
+    assert balance.factor(5e5) == pytest.approx(0.8)                  # below the margin: bounded
+
+
+def test_on_the_loader_the_balance_makes_an_oscillating_correction_leave_the_boom_where_it_was():
+    """The physics behind lowering_balance: at rest an alternating valve current of equal size each
+    way sinks the boom (A -> T meters across the whole raise pressure, P -> A across the margin);
+    scaled by the shipped plan's balance at the carry pressure it moves as much oil up as down."""
+    m = load_machine(config_dir() / "wheel_loader.yaml")
+    m = dataclasses.replace(m, drive=dataclasses.replace(m.drive, speed=0.0))
+    balance = load_plan("tuning_wheel_loader_accel").lowering_balance
+    v = m.boom.valve
+    assert balance.area_ratio == pytest.approx(v.supply_to_workport.max_area / v.workport_to_tank.max_area, rel=0.01)
+    assert balance.margin_pa == pytest.approx(v.margin)
+    rest = run_closed_loop(m, OperatorProfile("rest", 0.5, {"boom": np.array([[0.0, 0.0]])}, 2250.0,
+                                              {"boom": math.radians(70)}), None, load=2250.0, noise=False)
+    k = balance.factor(float(rest.p_wr[-1, 0]))
+    t = np.arange(0.0, 4.0, DT)
+    square = np.sign(np.sin(2 * np.pi * 2.0 * t + 1e-9))              # 2 Hz, 0.1 beyond the 5 % overlap
+    drift = {}
+    for name, down in (("equal", 1.0), ("balanced", k)):
+        lever = np.where(square > 0, 0.05 + 0.1, -(0.05 + 0.1 * down))
+        prof = OperatorProfile("square", 4.0, {"boom": np.column_stack([t, lever])}, 2250.0, {"boom": math.radians(70)})
+        run = run_closed_loop(m, prof, None, load=2250.0, noise=False)
+        drift[name] = math.degrees(run.angles[-1, 0] - run.angles[0, 0])
+    assert drift["equal"] < -1.0                                      # sinks
+    assert abs(drift["balanced"]) < 0.25 * abs(drift["equal"])

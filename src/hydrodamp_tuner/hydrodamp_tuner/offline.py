@@ -90,7 +90,7 @@ def point_schedule(plan: TuningPlan, sections: list[str], section: str, gains):
     they act whatever the lever does, with the plan's feedback, high-pass and angle hold."""
     g = gains_tuple([b.name for b in plan.gains], gains)
     return constant_schedule(sections, {section: {"raise": g, "lower": g}}, plan.feedback, plan.hp_cutoff_hz,
-                             plan.angle_hold, plan.lp_cutoff_hz, plan.valve_overlap)
+                             plan.angle_hold, plan.lp_cutoff_hz, plan.valve_overlap, plan.lowering_balance)
 
 
 def run_episode(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> LoopRun:

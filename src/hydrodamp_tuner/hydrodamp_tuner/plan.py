@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from hydrodamp_controller.gain_schedule import FEEDBACKS, GAIN_NAMES, parse_angle_hold
+from hydrodamp_controller.gain_schedule import FEEDBACKS, GAIN_NAMES, LoweringBalance, parse_angle_hold, parse_lowering_balance
 from hydrodamp_controller.supervisor import SupervisorConfig
 from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, read_yaml_extends, resolve_config
 from hydrodamp_plant.operator_profile import _profile, load_profiles
@@ -48,6 +48,7 @@ class TuningPlan:
     angle_hold: dict | None = None        # section -> AngleHoldConfig: the boom angle compensator (Fig. 80)
     lp_cutoff_hz: float | None = None     # the feedback's low-pass, as the schedule's key
     valve_overlap: float = 0.0            # the spool overlap the correction jumps at rest, as the schedule's key
+    lowering_balance: LoweringBalance | None = None   # lowering corrections scaled at rest, as the schedule's key
     source: str = ""
     extra: dict = field(default_factory=dict)
 
@@ -101,7 +102,8 @@ def load_plan(path: str | Path) -> TuningPlan:
         raise ConfigError("file", type(d).__name__, "top level must be a mapping", src)
     allowed = {"machine", "section", "feedback", "hp_cutoff_hz", "supervisor", "gains", "extremum_seeking",
                "iterations", "cost", "axes", "episodes", "delay_samples", "sensor_noise", "description", "on_flagged",
-               "directions", "angle_hold", "lp_cutoff_hz", "valve_overlap"}
+               "directions", "angle_hold", "lp_cutoff_hz", "valve_overlap",
+               "lowering_balance"}
     for k in d:
         if k not in allowed:
             raise ConfigError(k, d[k], f"unknown key; allowed: {', '.join(sorted(allowed))}", src)
@@ -118,6 +120,13 @@ def load_plan(path: str | Path) -> TuningPlan:
     if lp == hp:
         raise ConfigError("lp_cutoff_hz", lp, "must lie above hp_cutoff_hz (nothing would pass)", src)
     overlap = _num(d, "valve_overlap", 0.0, 0.0, 0.49, "", src)
+    try:
+        balance = parse_lowering_balance(d.get("lowering_balance"))
+    except ConfigError as e:
+        raise ConfigError(e.key, e.value, e.reason, src) from None
+    if balance is not None and not overlap:
+        raise ConfigError("lowering_balance", d["lowering_balance"], "acts only with the lever inside valve_overlap: "
+                          "give valve_overlap too", src)
 
     sup_d = d.get("supervisor") or {}
     if not isinstance(sup_d, dict):
@@ -241,7 +250,7 @@ def load_plan(path: str | Path) -> TuningPlan:
         raise ConfigError("on_flagged", on_flagged, "must be 'safe' (best gains that pass the stability check) or 'keep'", src)
     return TuningPlan(
         on_flagged=on_flagged, directions=tuple(directions), angle_hold=angle_hold, machine=str(machine_name), section=section, feedback=feedback, hp_cutoff_hz=hp, supervisor=sup,
-        lp_cutoff_hz=lp, valve_overlap=overlap,
+        lp_cutoff_hz=lp, valve_overlap=overlap, lowering_balance=balance,
         gains=bounds, es=es, axes=axes, episodes=episodes,
         max_iterations=int(_num(it, "max", 150, 2, 100000, "iterations.", src)),
         min_iterations=int(_num(it, "min", 30, 1, 100000, "iterations.", src)),

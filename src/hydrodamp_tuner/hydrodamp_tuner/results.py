@@ -76,7 +76,8 @@ def schedule_from_results(plan: TuningPlan, sections: list[str], machine_name: s
               "tuned_gains": [b.name for b in plan.gains], "delay_samples": plan.delay_samples,
               "authority": plan.supervisor.authority, "points": records}
     return GainSchedule(plan.feedback, plan.hp_cutoff_hz, tables, machine_name, tuning=tuning,
-                        angle_hold=plan.angle_hold, lp_cutoff_hz=plan.lp_cutoff_hz, valve_overlap=plan.valve_overlap)
+                        angle_hold=plan.angle_hold, lp_cutoff_hz=plan.lp_cutoff_hz, valve_overlap=plan.valve_overlap,
+                        lowering_balance=plan.lowering_balance)
 
 
 def _short(path: str) -> str:

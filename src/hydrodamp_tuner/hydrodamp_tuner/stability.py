@@ -158,22 +158,24 @@ def compensator_state_space(dt: float, hp_cutoff_hz: float, gains, delay_samples
     b0, b1, a1 = comp.hp
     c0, c1, c2 = comp.der
     p, i_gain, d = (float(v) for v in gains)
-    # states: y_prev, hp_prev, e_prev, der_prev, integral
-    E, eD = np.array([b1, -a1, 0.0, 0.0, 0.0]), b0                 # e = y_u = E x + eD y
-    DE, dD = c0 * E + np.array([0.0, 0.0, c1, -c2, 0.0]), c0 * b0   # de
-    IN, iD = np.array([0.0, 0.0, 0.0, 0.0, 1.0]) + i_gain * dt * E, i_gain * dt * eD   # integral'
-    Ac = np.vstack([np.zeros(5), E, E, DE, IN])
-    Bc = np.array([1.0, eD, eD, dD, iD])
-    Cc = p * E + IN + d * DE
-    Dc = p * eD + iD + d * dD
+    # states: y_prev, hp_prev, e_prev, der_prev, integral, its high-pass
+    E, eD = np.array([b1, -a1, 0.0, 0.0, 0.0, 0.0]), b0                 # e = y_u = E x + eD y
+    DE, dD = c0 * E + np.array([0.0, 0.0, c1, -c2, 0.0, 0.0]), c0 * b0   # de
+    IN, iD = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0]) + i_gain * dt * E, i_gain * dt * eD   # integral'
+    IU = b0 * IN + np.array([0.0, 0.0, 0.0, 0.0, b1, -a1]), b0 * iD    # its high-pass
+    Ac = np.vstack([np.zeros(6), E, E, DE, IN, IU[0]])
+    Bc = np.array([1.0, eD, eD, dD, iD, IU[1]])
+    Cc = p * E + IU[0] + d * DE
+    Dc = p * eD + IU[1] + d * dD
     if delay_samples:                       # u passes a chain of unit delays
         m = delay_samples
-        n = 5 + m
+        k = len(Bc)
+        n = k + m
         A2 = np.zeros((n, n))
-        A2[:5, :5] = Ac
-        A2[5, :5] = Cc
+        A2[:k, :k] = Ac
+        A2[k, :k] = Cc
         for j in range(1, m):
-            A2[5 + j, 5 + j - 1] = 1.0
+            A2[k + j, k + j - 1] = 1.0
         B2 = np.concatenate([Bc, [Dc], np.zeros(m - 1)])
         C2 = np.zeros(n)
         C2[-1] = 1.0

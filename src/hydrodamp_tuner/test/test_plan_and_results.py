@@ -63,9 +63,11 @@ def test_the_loader_modes_are_three_plans_and_three_shipped_schedules():
         assert sched.feedback == plan.feedback == feedback and "boom" in sched.angle_hold
         assert sched.tuning["cost"]["targets"] == [target]
         assert all(p["tuned"] for p in sched.tuning["points"])
-        assert (sched.lp_cutoff_hz, sched.valve_overlap) == (plan.lp_cutoff_hz, plan.valve_overlap)
+        assert (sched.lp_cutoff_hz, sched.valve_overlap, sched.lowering_balance) == \
+            (plan.lp_cutoff_hz, plan.valve_overlap, plan.lowering_balance)
         assert sched.angle_hold["boom"] == plan.angle_hold["boom"]
-    assert transport.lp_cutoff_hz == 2.0 and accel.lp_cutoff_hz == 4.0 and comfort.lp_cutoff_hz is None
+    assert transport.lp_cutoff_hz == 2.0 and accel.lp_cutoff_hz == 5.0 and comfort.lp_cutoff_hz is None
+    assert accel.lowering_balance is not None and transport.lowering_balance is None is comfort.lowering_balance
     assert [b.name for b in accel.gains] == ["P", "I", "D"]           # I*: the cab's velocity
 
 
@@ -103,6 +105,9 @@ def test_shipped_plan_covers_every_grid_point():
     ({"lp_cutoff_hz": 0.5}, "lp_cutoff_hz", "must be a number in [1, 200]"),     # below the plan's 1 Hz high-pass
     ({"lp_cutoff_hz": 1.0}, "lp_cutoff_hz", "must lie above hp_cutoff_hz"),
     ({"valve_overlap": 0.6}, "valve_overlap", "must be a number in [0, 0.49]"),
+    ({"lowering_balance": {"area_ratio": 0.8, "margin_bar": 20}}, "lowering_balance", "give valve_overlap too"),
+    ({"valve_overlap": 0.05, "lowering_balance": {"area_ratio": 0.0, "margin_bar": 20}}, "lowering_balance.area_ratio",
+     "must be a number in [0.05, 20]"),
 ])
 def test_bad_plans_are_refused_with_key_and_reason(tmp_path, change, key, reason):
     with pytest.raises(ConfigError) as e:
