@@ -14,9 +14,10 @@ ends up. I* needs the high-pass a second time, after its integral: the integral 
 signal is I* y / (s + w_HP), a low-pass of y itself with a DC gain of I*/w_HP, so a slow drift or a
 held sample (an input stall) would drive the boom off with it. Realised as HP(I*/s HP(y)) =
 I* s / (s + w_HP)^2 y: a band-pass, zero at DC like the P* and D* paths (the cab accelerometer's I*,
-the cab's vertical velocity, is the one the wheel loader uses). D* s is realised with a first-order roll-off, D* s / (tau_D s + 1), because the feedback is a
-sampled, noisy pressure (roll-off ``DERIVATIVE_ROLL_OFF_HZ``, above the booms' modes). All three filters are designed in continuous time and discretised by
-scipy (``cont2discrete``, bilinear), so the compensator behaves the same at any sample rate; the
+the cab's vertical velocity, is the one the wheel loader uses). D* s is realised with a first-order
+roll-off, D* s / (tau_D s + 1), because the feedback is a sampled, noisy pressure (roll-off
+``DERIVATIVE_ROLL_OFF_HZ``, above the booms' modes). All the filters are designed in continuous time
+and discretised by scipy (``cont2discrete``, bilinear), so the compensator behaves the same at any sample rate; the
 per-sample recursion is hand-written because scipy's ``lfilter`` costs ~20 us per one-sample call
 and the controller has 30 us per step.
 

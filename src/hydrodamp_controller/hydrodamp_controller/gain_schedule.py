@@ -132,12 +132,14 @@ class LoweringBalance:
         return {"area_ratio": self.area_ratio, "margin_bar": self.margin_pa / 1e5}
 
 
-def parse_lowering_balance(d, key: str = "lowering_balance") -> LoweringBalance | None:
-    """``{area_ratio, margin_bar}`` or absent."""
+def parse_lowering_balance(d, valve_overlap: float, key: str = "lowering_balance") -> LoweringBalance | None:
+    """``{area_ratio, margin_bar}`` or absent; only with a ``valve_overlap``, the lever's range it acts in."""
     if d is None:
         return None
     if not isinstance(d, dict) or set(d) != {"area_ratio", "margin_bar"}:
         raise ConfigError(key, d, "must be {area_ratio, margin_bar} (A_PA / A_AT, load-sensing margin in bar)")
+    if not valve_overlap:
+        raise ConfigError(key, d, "acts only with the lever inside valve_overlap: give valve_overlap too")
     for name, lo, hi in (("area_ratio", 0.05, 20.0), ("margin_bar", 1.0, 100.0)):
         v = d[name]
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
@@ -272,13 +274,9 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
                                       f"closed-loop zeta {st.get('closed_loop', {}).get('zeta')} against open-loop "
                                       f"{st.get('open_loop', {}).get('zeta')}); allow_flagged_gains:=true loads it anyway")
         hold = parse_angle_hold(data.get("angle_hold"), sorted(tables))
-        balance = parse_lowering_balance(data.get("lowering_balance"))
-        if balance is not None and not overlap:
-            raise ConfigError("lowering_balance", data["lowering_balance"],
-                              "acts only with the lever inside valve_overlap: give valve_overlap too")
         return GainSchedule(feedback, float(hp), tables, str(data.get("machine", "")), source, tuning, hold,
                             None if lp is None else float(lp), float(overlap),
-                            balance)
+                            parse_lowering_balance(data.get("lowering_balance"), overlap))
     except ConfigError as e:
         if source and not e.source:
             raise ConfigError(e.key, e.value, e.reason, source) from None

@@ -102,8 +102,7 @@ def load_plan(path: str | Path) -> TuningPlan:
         raise ConfigError("file", type(d).__name__, "top level must be a mapping", src)
     allowed = {"machine", "section", "feedback", "hp_cutoff_hz", "supervisor", "gains", "extremum_seeking",
                "iterations", "cost", "axes", "episodes", "delay_samples", "sensor_noise", "description", "on_flagged",
-               "directions", "angle_hold", "lp_cutoff_hz", "valve_overlap",
-               "lowering_balance"}
+               "directions", "angle_hold", "lp_cutoff_hz", "valve_overlap", "lowering_balance"}
     for k in d:
         if k not in allowed:
             raise ConfigError(k, d[k], f"unknown key; allowed: {', '.join(sorted(allowed))}", src)
@@ -121,12 +120,9 @@ def load_plan(path: str | Path) -> TuningPlan:
         raise ConfigError("lp_cutoff_hz", lp, "must lie above hp_cutoff_hz (nothing would pass)", src)
     overlap = _num(d, "valve_overlap", 0.0, 0.0, 0.49, "", src)
     try:
-        balance = parse_lowering_balance(d.get("lowering_balance"))
+        balance = parse_lowering_balance(d.get("lowering_balance"), overlap)
     except ConfigError as e:
         raise ConfigError(e.key, e.value, e.reason, src) from None
-    if balance is not None and not overlap:
-        raise ConfigError("lowering_balance", d["lowering_balance"], "acts only with the lever inside valve_overlap: "
-                          "give valve_overlap too", src)
 
     sup_d = d.get("supervisor") or {}
     if not isinstance(sup_d, dict):

@@ -150,7 +150,8 @@ def plant_linearisation(sim: Simulator, x0: np.ndarray, u0: np.ndarray, k: int, 
 def compensator_state_space(dt: float, hp_cutoff_hz: float, gains, delay_samples: int = 0,
                             lp_cutoff_hz: float | None = None):
     """The H10 recursion of ``compensator`` (dead band passing) and the delay, as (A_c, B_c, C_c, D_c),
-    behind the feedback's low-pass if there is one (a valve overlap's jump is not linear: not in it)."""
+    behind the feedback's low-pass if there is one (a valve overlap's jump and the lowering balance are
+    not linear: not in it)."""
     if lp_cutoff_hz is not None:
         return _series(_lowpass_state_space(dt, hp_cutoff_hz, lp_cutoff_hz),
                        compensator_state_space(dt, hp_cutoff_hz, gains, delay_samples))
