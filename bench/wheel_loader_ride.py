@@ -13,8 +13,8 @@
 
 Each variant is its plan's half-load point: config/tuning_wheel_loader.yaml (comfort),
 tuning_wheel_loader_transport.yaml (its feedback low-pass and valve-overlap jump),
-tuning_wheel_loader_accel.yaml (P*, I*, D* on the cab's acceleration, its own low-pass, the jump and
-a stronger angle hold).
+tuning_wheel_loader_accel.yaml (P*, I*, D* on the cab's acceleration, its own low-pass, the jump,
+the lowering balance and a stronger angle hold).
 
 Costs: Eq. 9.3 (time) and Eq. 9.4 (FFT modulus over 0-8 Hz) of the cab and bucket vertical
 accelerations from 1.5 s (the road ramps in), and the cab's ISO 2631-1 W_k-weighted RMS a_w.

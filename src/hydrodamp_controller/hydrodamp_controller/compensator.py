@@ -4,27 +4,28 @@
     u   = H10 y_U = (P* + I*/s + D* s) y_U  (4.15)
 
 Optionally the feedback first passes a second-order Butterworth low-pass (``lowpass_hz``, designed
-digitally by scipy's ``butter``: bilinear with the cut-off prewarped), an addition to the seed for machines whose own hydraulic mode lies well above
-the vibration to damp: on the wheel loader the boom's oil-spring mode (about 13 Hz) answers the valve
-six times more strongly than the 1.5-3 Hz ride modes do, so any gain that acts on the ride drives
-that mode unstable unless the loop's gain up there is cut.
+digitally by scipy's ``butter``: bilinear with the cut-off prewarped), an addition to the seed for
+machines whose own hydraulic mode lies well above the vibration to damp: on the wheel loader the
+boom's oil-spring mode (about 13 Hz) answers the valve six times more strongly than the 1.5-3 Hz
+ride modes do, so any gain that acts on the ride drives that mode unstable unless the loop's gain up
+there is cut.
 
 The high-pass removes the steady part, so u oscillates about zero and does not move where the boom
 ends up. I* needs the high-pass a second time, after its integral: the integral of the high-passed
 signal is I* y / (s + w_HP), a low-pass of y itself with a DC gain of I*/w_HP, so a slow drift or a
 held sample (an input stall) would drive the boom off with it. Realised as HP(I*/s HP(y)) =
-I* s / (s + w_HP)^2 y: a band-pass, zero at DC like the P* and D* paths (the cab accelerometer's I*,
-the cab's vertical velocity, is the one the wheel loader uses). D* s is realised with a first-order
+I* s / (s + w_HP)^2 y: a band-pass, zero at DC like the P* and D* paths (the cab accelerometer's
+I*, the cab's vertical velocity, is the one the wheel loader uses). D* s is realised with a first-order
 roll-off, D* s / (tau_D s + 1), because the feedback is a sampled, noisy pressure (roll-off
 ``DERIVATIVE_ROLL_OFF_HZ``, above the booms' modes). All the filters are designed in continuous time
-and discretised by scipy (``cont2discrete``, bilinear), so the compensator behaves the same at any sample rate; the
-per-sample recursion is hand-written because scipy's ``lfilter`` costs ~20 us per one-sample call
-and the controller has 30 us per step.
+and discretised by scipy (``cont2discrete``, bilinear), so the compensator behaves the same at any
+sample rate; the per-sample recursion is hand-written because scipy's ``lfilter`` costs ~20 us per
+one-sample call and the controller has 30 us per step.
 
 A boom at rest with a zero operator command must get exactly zero current (it must not creep on
 sensor noise, which D* amplifies): the high-passed signal passes a soft dead band ``deadband``
-(signal units; 5 sigma of the sensor noise by default, see controller.FEEDBACK_DEADBAND), so what
-is left of noise alone is exactly zero and only a real oscillation gets a correction.
+(signal units; 5 sigma of the sensor noise by default, see controller.FEEDBACK_DEADBAND), so what is
+left of noise alone is exactly zero and only a real oscillation gets a correction.
 
 Gains change bumplessly: the integral is of I* y_U (a new I* only changes what is added from now),
 and P*, D* move to a new value linearly over ``gain_ramp_s`` instead of jumping.

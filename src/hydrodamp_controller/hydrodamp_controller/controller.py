@@ -184,9 +184,9 @@ class DampingController:
                     gains, st.in_table = over, True
                 comp.set_gains(gains, immediately=starts or not self.supervisors[k].healthy)
                 u = comp.step(y)
-                if u < 0.0 and self.balance is not None and abs(c) < self.overlap:
-                    u *= self.balance.factor(float(p_raise[k]))
-                if u != 0.0 and abs(c) < self.overlap:
+                if u != 0.0 and abs(c) < self.overlap:        # the lever at rest: the correction meters alone
+                    if u < 0.0 and self.balance is not None:
+                        u *= self.balance.factor(float(p_raise[k]))
                     u += math.copysign(self.overlap, u)
                 if self.holds[k] is not None:
                     u += self.holds[k].step(c, float(angles[k]))
