@@ -75,13 +75,21 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
                                        position=[0.3, 0.4, 0.8, math.radians(115)]))
             rclpy.spin_once(ros_node, timeout_sec=0.002)
 
+    def settled(mode, section="outer_boom", seconds=5.0):
+        """The newest status once it shows ``mode``, or at the deadline: diagnostics come at 1 Hz, and
+        on a loaded machine one may catch the supervisor still ramping in after a stalled input."""
+        end = time.monotonic() + seconds
+        while values(ctl_status(diag, section)[-1])["mode"] != mode and time.monotonic() < end:
+            send(0.1)
+        return ctl_status(diag, section)[-1]
+
     deadline = time.monotonic() + 30
     while not cmd and time.monotonic() < deadline:
         send(0.2)
     assert cmd, processes.log(proc)
     assert client.wait_for_service(timeout_sec=10.0)
     send(2.0)
-    st = ctl_status(diag)[-1]
+    st = settled("damping")
     assert values(st)["mode"] == "damping", (st.message, processes.log(proc))
     corr = [m.data[1] - 1.0 for m in cmd[-200:]]
     assert max(abs(c) for c in corr) > 0.02 and max(abs(c) for c in corr) <= 0.3 + 1e-9   # damping, within authority
@@ -102,7 +110,7 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
     assert values(ctl_status(diag)[-1])["mode"] == "open_loop"
     assert set_params(ros_node, client, mode="damping") == [True]
     send(1.0)
-    assert values(ctl_status(diag)[-1])["mode"] == "damping"
+    assert values(settled("damping"))["mode"] == "damping"
 
     n = len(cmd)
     send(0.3, p_raise=float("nan"))                                     # NaN on main boom raise
@@ -111,13 +119,13 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
     assert len(cmd) - n > 50 and all(m.data[0] == 0.0 for m in cmd[-50:])   # pass-through of the lever (0)
 
     send(0.8)                                                           # recovers after the hold
-    assert values(ctl_status(diag, "main_boom")[-1])["mode"] == "damping"
+    assert values(settled("damping", "main_boom"))["mode"] == "damping"
 
     send(0.4, angles=False)                                             # the estimator's angle goes stale
     st = ctl_status(diag)[-1]
     assert values(st)["mode"] == "fallback" and "joint angle" in st.message and "stale" in st.message
     send(0.8)
-    assert values(ctl_status(diag)[-1])["mode"] == "damping"
+    assert values(settled("damping"))["mode"] == "damping"
 
     n = len(cmd)                                                        # the pressures stop: stale
     end = time.monotonic() + 0.6
