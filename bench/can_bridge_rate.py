@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""CAN bridge throughput and frame-to-topic latency at a 1 kHz frame rate (issue: CAN bridge, 'Speed').
+"""CAN bridge throughput and frame-to-topic latency at a 1 kHz frame rate.
 
 The bridge node runs in this process on python-can's virtual bus (shared between threads of one
 process only) with a simulated ECU thread sending the outer-boom workport frame at 1 kHz, each
@@ -21,7 +21,7 @@ from pathlib import Path
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", "92")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 SUBSCRIBER = r'''
@@ -61,7 +61,7 @@ def main() -> None:
     from sensor_msgs.msg import FluidPressure
 
     from hydrodamp_can_bridge.can_bridge_node import CanBridgeNode
-    from hydrodamp_plant.ros_runtime import SENSOR_QOS, stamp_of
+    from hydrodamp_common.ros_runtime import SENSOR_QOS, stamp_of
 
     rclpy.init()
     warm = 3.0

@@ -11,10 +11,11 @@ import time
 
 import numpy as np
 
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.description import load_machine
 from hydrodamp_controller.compensator import H10Compensator
 from hydrodamp_controller.controller import DampingController
 from hydrodamp_controller.gain_schedule import load_schedule
-from hydrodamp_plant.machine import config_dir, load_machine
 
 
 def main() -> None:

@@ -25,9 +25,15 @@ import math
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from hydrodamp_plant.machine import config_dir, load_machine, resolve_config
-from hydrodamp_plant.operator_profile import load_profiles
-from hydrodamp_tuner.configurations import CONFIGURATIONS, cycle_phases, plot_cycle, run_configuration
+from hydrodamp_common.config_files import config_dir, resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import load_profiles
+from hydrodamp_tuner.configurations import (
+    CONFIGURATIONS,
+    cycle_phases,
+    plot_cycle,
+    run_configuration,
+)
 from hydrodamp_tuner.plan import load_plan
 
 

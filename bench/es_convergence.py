@@ -24,8 +24,9 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import minimize
 
-from hydrodamp_plant.machine import config_dir, load_machine, resolve_config
-from hydrodamp_plant.operator_profile import load_profiles
+from hydrodamp_common.config_files import config_dir, resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_tuner.episode import Episode, with_start
 from hydrodamp_tuner.extremum_seeking import ExtremumSeeker
 from hydrodamp_tuner.offline import EpisodeScorer, tune_point

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""One H9 estimator step in-process (issue 3, 'Speed'): median and p99 over the seed 7.1 cycle.
+"""One H9 estimator step in-process: median and p99 over the seed 7.1 cycle.
 
 Inputs are recorded first from the simulator (sensor noise on), so only the estimator is timed.
 Baseline measured in the same run: the workport-flow block alone (block 1 of seed Fig. 45), the part
@@ -15,11 +15,11 @@ REPO = Path(__file__).resolve().parents[1]
 for pkg in ("hydrodamp_plant", "hydrodamp_estimator"):
     sys.path.insert(0, str(REPO / "src" / pkg))
 
-from hydrodamp_estimator.h9 import H9Estimator  # noqa: E402
-from hydrodamp_estimator.valve_flow import WorkportFlowModel  # noqa: E402
-from hydrodamp_plant.machine import load_machine  # noqa: E402
-from hydrodamp_plant.operator_profile import load_profiles  # noqa: E402
-from hydrodamp_plant.simulator import Simulator  # noqa: E402
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import load_profiles
+from hydrodamp_estimator.h9 import H9Estimator
+from hydrodamp_estimator.valve_flow import WorkportFlowModel
+from hydrodamp_plant.simulator import Simulator
 
 
 def main() -> None:

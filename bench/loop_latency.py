@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Closed-loop latency: pressure sample stamp -> the valve command computed from it (issue: controller).
+"""Closed-loop latency: pressure sample stamp -> the valve command computed from it.
 
 Plant, estimator and controller run as separate processes at 500 Hz (DDS on loopback, own domain);
 the controller measures, per sample, the wall time from the sample's stamp (the plant's clock, the
@@ -24,8 +24,14 @@ from pathlib import Path
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", "93")
 
-import numpy as np  # noqa: E402
-from node_procs import cpu_seconds, node, stop, suite_priority  # noqa: E402  (bench/ is the script's directory)
+import numpy as np
+
+from node_procs import (  # bench/ is the script's directory
+    cpu_seconds,
+    node,
+    stop,
+    suite_priority,
+)
 
 REPO = Path(__file__).resolve().parents[1]
 ECHO = r'''
@@ -35,7 +41,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy
 from sensor_msgs.msg import FluidPressure
 from std_msgs.msg import Float64MultiArray
-from hydrodamp_plant.ros_runtime import make_executor, set_realtime_priority
+from hydrodamp_common.ros_runtime import make_executor, set_realtime_priority
 rclpy.init(); n = Node("bench_echo"); lat = []; pending = {}
 pub = n.create_publisher(Float64MultiArray, "/hydrodamp/valve/command", 10)
 qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Publish-period jitter of the plant node at 500 Hz in real time (issue: plant, 'Speed').
+"""Publish-period jitter of the plant node at 500 Hz in real time.
 
 Starts the plant node as its own process (DDS on loopback, its own domain), subscribes to one
 500 Hz topic in this process and measures the node's publish period from the message stamps
@@ -19,7 +19,7 @@ from pathlib import Path
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", "91")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Recording the whole crane suite at 500 Hz (issue: record/replay, 'Recorder').
+"""Recording the whole crane suite at 500 Hz.
 
 Starts plant, estimator, controller and recorder as processes (DDS on loopback, own domain; plant and
 controller at the crane suite's SCHED_FIFO priority unless `--normal-scheduler`) for
@@ -23,7 +23,12 @@ from pathlib import Path
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", "94")
 
-from node_procs import cpu_seconds, node, stop, suite_priority  # noqa: E402  (bench/ is the script's directory)
+from node_procs import (  # bench/ is the script's directory
+    cpu_seconds,
+    node,
+    stop,
+    suite_priority,
+)
 
 TOPICS = ["/hydrodamp/main_boom/pressure/raise", "/hydrodamp/main_boom/pressure/lower",
           "/hydrodamp/outer_boom/pressure/raise", "/hydrodamp/outer_boom/pressure/lower",

@@ -23,8 +23,9 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
 from hydrodamp_controller.gain_schedule import load_schedule
-from hydrodamp_plant.machine import load_machine, resolve_config
 from hydrodamp_tuner.offline import EpisodeScorer, evaluate_schedule
 from hydrodamp_tuner.plan import load_plan
 
@@ -53,7 +54,7 @@ def main(argv=None) -> int:
     ap.add_argument("--plan", default="tuning_crane")
     ap.add_argument("--schedule", default="gain_schedule_crane")
     ap.add_argument("--grid", type=int, nargs=2, metavar=("NP", "ND"), default=None)
-    ap.add_argument("--target", type=float, default=50.0, help="reduction %% the tuner issue asks of every point")
+    ap.add_argument("--target", type=float, default=50.0, help="reduction %% every point should reach")
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args(argv)
     plan = load_plan(args.plan)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Speed of one in-process episode of the seed 7.1 cycle on one core (issue: plant, 'Speed').
+"""Speed of one in-process episode of the seed 7.1 cycle on one core.
 
 Baseline measured in the same run: the same episode stepping only (no truth/sensor reads), so the
 cost of observing the machine every 2 ms is visible. Prints `name: value` lines, headline last.
@@ -13,10 +13,10 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src" / "hydrodamp_plant"))
 
-from hydrodamp_plant.cycle_metrics import run_profile  # noqa: E402
-from hydrodamp_plant.machine import load_machine  # noqa: E402
-from hydrodamp_plant.operator_profile import load_profiles  # noqa: E402
-from hydrodamp_plant.simulator import Simulator  # noqa: E402
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import load_profiles
+from hydrodamp_plant.cycle_metrics import run_profile
+from hydrodamp_plant.simulator import Simulator
 
 
 def main() -> None:

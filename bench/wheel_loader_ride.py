@@ -36,9 +36,10 @@ from pathlib import Path
 
 import numpy as np
 
-from hydrodamp_controller.closed_loop import run_closed_loop
-from hydrodamp_plant.machine import config_dir, load_machine, resolve_config
-from hydrodamp_plant.operator_profile import load_profiles
+from hydrodamp_common.config_files import config_dir, resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import load_profiles
+from hydrodamp_tuner.closed_loop import run_closed_loop
 from hydrodamp_tuner.costs import fft_band, integral_abs
 from hydrodamp_tuner.iso2631 import weighted_rms
 from hydrodamp_tuner.offline import point_schedule, tune_point

@@ -9,11 +9,11 @@ import pytest
 from conftest import Inbox, spin_until
 
 rclpy = pytest.importorskip("rclpy")
-from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue  # noqa: E402
-from rcl_interfaces.srv import SetParameters  # noqa: E402
-from sensor_msgs.msg import Imu, JointState, Joy  # noqa: E402
-from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+from sensor_msgs.msg import Imu, JointState, Joy
+from std_msgs.msg import Float64, Float64MultiArray
 
 
 # the three modes: comfort (small gains), transport (2 Hz low-pass, overlap jump, 20x the gain) and

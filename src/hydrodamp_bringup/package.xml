@@ -7,12 +7,22 @@
   <maintainer email="hydrodamp@example.com">hydrodamp developers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>hydrodamp_can_bridge</exec_depend>
+  <exec_depend>hydrodamp_common</exec_depend>
+  <exec_depend>hydrodamp_controller</exec_depend>
+  <exec_depend>hydrodamp_estimator</exec_depend>
   <exec_depend>hydrodamp_plant</exec_depend>
-  <exec_depend>rclpy</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
-  <exec_depend>python3-rosbags</exec_depend>
-  <exec_depend>python3-mcap</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>mcap-ros2-support</exec_depend>
+  <exec_depend>python3-can</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
 
+  <test_depend>sensor_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -7,16 +7,17 @@
   <maintainer email="hydrodamp@example.com">hydrodamp developers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>hydrodamp_plant</exec_depend>
-  <exec_depend>rclpy</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>hydrodamp_common</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-can</exec_depend>
-  <exec_depend>python3-cantools</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-cantools-pip</exec_depend>
 
+  <test_depend>hydrodamp_estimator</test_depend>
+  <test_depend>hydrodamp_plant</test_depend>
+  <test_depend>python3-numpy</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -7,14 +7,17 @@
   <maintainer email="hydrodamp@example.com">hydrodamp developers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>hydrodamp_plant</exec_depend>
-  <exec_depend>rclpy</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>hydrodamp_common</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
 
+  <test_depend>hydrodamp_plant</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

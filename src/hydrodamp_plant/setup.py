@@ -1,5 +1,3 @@
-from glob import glob
-
 from setuptools import find_packages, setup
 
 package_name = 'hydrodamp_plant'
@@ -11,8 +9,6 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        # machine descriptions and cycles, for installs without the source tree (config_dir())
-        ('share/' + package_name + '/config', glob('../../config/*.yaml') + glob('../../config/*.dbc')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

@@ -1,1 +1,1 @@
-"""Suite-level tools: the MCAP recorder (and, with later issues, the player and the launcher)."""
+"""Suite-level tools: recorder, player, bag recovery, the launcher, reports from bags, the demo."""

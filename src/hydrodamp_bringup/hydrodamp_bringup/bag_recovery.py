@@ -9,15 +9,15 @@ what the recorder had not yet flushed (one flush period).
 """
 from __future__ import annotations
 
-import argparse
 import struct
-import sys
 from pathlib import Path
 
 from mcap.exceptions import McapError
 from mcap.records import Channel, Message, Schema
 from mcap.stream_reader import StreamReader
 from rosbags.rosbag2 import StoragePlugin, Writer
+
+from hydrodamp_common import cli
 
 from .bag_writer import TYPESTORE
 
@@ -29,6 +29,8 @@ def recover(bag: str | Path, out: str | Path | None = None) -> tuple[Path, int]:
     if not files:
         raise FileNotFoundError(f"{bag}: no .mcap file to recover")
     out = Path(out) if out else bag.parent / f"{bag.name}_recovered"
+    if out.exists():
+        raise FileExistsError(f"{out}: exists already (choose another --out)")
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     conns: dict[int, object] = {}
@@ -59,25 +61,26 @@ def recover(bag: str | Path, out: str | Path | None = None) -> tuple[Path, int]:
 
 
 def _qos(text: str):
+    from rosbags.rosbag2 import ReaderError
     from rosbags.rosbag2.metadata import parse_qos
     try:
         return parse_qos(text) if text else []
-    except Exception:  # noqa: BLE001 - an unreadable QoS string is not worth losing the data
-        return []
+    except (ReaderError, TypeError, KeyError, AttributeError):
+        return []   # an unreadable QoS string is not worth losing the data
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("bag")
-    ap.add_argument("--out", default=None)
+    ap = cli.parser("bag_recover", __doc__ + "\n" + cli.EXIT_CODES)
+    ap.add_argument("bag", help="the bag directory a killed recorder left (its .mcap files, no metadata.yaml)")
+    ap.add_argument("--out", default=None, help="directory of the recovered bag (must not exist); "
+                                                  "default: BAG_recovered")
     a = ap.parse_args(argv)
-    try:
+
+    def body() -> int:
         out, n = recover(a.bag, a.out)
-    except (FileNotFoundError, FileExistsError) as e:
-        print(f"bag_recover: {e}", file=sys.stderr)
-        return 2
-    print(f"recovered {n} messages into {out}")
-    return 0
+        print(f"recovered {n} messages into {out}")
+        return 0
+    return cli.run("bag_recover", body, a.debug)
 
 
 if __name__ == "__main__":

@@ -16,9 +16,18 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+from rosbags.interfaces import (
+    Qos,
+    QosDurability,
+    QosHistory,
+    QosLiveliness,
+    QosReliability,
+    QosTime,
+)
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
+
+from hydrodamp_common.errors import BagError
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 _INFINITE = QosTime(sec=2147483647, nsec=4294967295)
@@ -77,7 +86,7 @@ class BagWriter:
         self.q.put(("stop",))
         self._thread.join(timeout)
         if self._error is not None:
-            raise RuntimeError(f"bag writer failed: {self._error!r}") from self._error
+            raise BagError(f"bag writer failed: {self._error!r}") from self._error
         return self.stats
 
     @property

@@ -7,24 +7,27 @@ operator playing the condition's lever profile - and is recorded to its own bag.
 overshoot, settling time, energy from the supply, and the reduction per condition) and the PNG are
 then computed from the bags by :mod:`report`, not from memory.
 
-    python -m hydrodamp_bringup.demo --out out/demo
+    hydrodamp demo --out out/demo [--force]
+
+Exit code: 0 done; 1 a node failed or the run was interrupted; 2 bad input (OUT holds a previous run
+and --force was not given).
 """
 from __future__ import annotations
 
-import argparse
 import io
 import math
-import os
 import shutil
 import sys
 import time
 from pathlib import Path
 
-from hydrodamp_plant.machine import config_dir
-from hydrodamp_plant.operator_profile import load_profiles
+from hydrodamp_common import cli
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.dds import loopback_default
+from hydrodamp_common.operator_profile import load_profiles
 
-from .launcher import NodeSpec, Suite
 from .report import read_episode, write
+from .suite import NodeSpec, Suite
 
 CONDITIONS = [("raise_step", "seed_7_3_raise_step", "crane"),
               ("stop_after_raise", "seed_7_4_stop_after_raise", "crane"),
@@ -58,8 +61,8 @@ def warm_up() -> None:
     while the operator already plays the lever."""
     import numpy as np
 
+    from hydrodamp_common.description import load_machine
     from hydrodamp_estimator.h9 import H9Estimator
-    from hydrodamp_plant.machine import load_machine
     from hydrodamp_plant.simulator import Simulator
     m = load_machine(config_dir() / "crane.yaml")
     sim = Simulator(m)
@@ -94,13 +97,21 @@ def run_episode(specs: list[NodeSpec], timeout: float, log) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", default="out/demo")
-    ap.add_argument("--conditions", nargs="+", default=[c[0] for c in CONDITIONS])
+    ap = cli.parser("hydrodamp demo", __doc__)
+    ap.add_argument("--out", default="out/demo", help="directory of the bags, logs, table and plot")
+    ap.add_argument("--conditions", nargs="+", default=[c[0] for c in CONDITIONS], choices=[c[0] for c in CONDITIONS],
+                    help="the test conditions to run")
+    ap.add_argument("--force", action="store_true", help="replace the bags of a previous run in OUT")
     a = ap.parse_args(argv)
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    return cli.run("hydrodamp demo", lambda: run(a), a.debug)
+
+
+def run(a) -> int:
+    """Every chosen condition open loop and damped as the whole suite, then the table and PNG."""
+    loopback_default()
     out = Path(a.out)
     bags = out / "bags"
+    cli.refuse_existing(bags, a.force, "out")
     if bags.exists():
         shutil.rmtree(bags)
     bags.mkdir(parents=True)

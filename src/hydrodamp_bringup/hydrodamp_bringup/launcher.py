@@ -1,171 +1,87 @@
-"""`hydrodamp`: start the suite from a config as separate processes, watch them, stop them all.
+"""`hydrodamp`: the suite's command. Start the nodes of a suite file as separate processes, watch
+them and stop them all; or run one of the suite-level tools.
 
-    hydrodamp launch [--suite config/suite_crane.yaml] [--without recorder] [-p controller.mode:=open_loop]
-    hydrodamp report BAG [BAG ...] [--out DIR]      (the table and plots of recorded episodes)
+    hydrodamp launch [--suite suite_crane] [--without recorder] [-p controller.mode:=open_loop]
+    hydrodamp report BAG [BAG ...] [--out DIR]      (tables and plots of recorded bags)
     hydrodamp demo [--out DIR]                      (the main job, as `make demo`)
 
-Every node runs in its own process group with DDS on loopback by default
-(ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST unless the caller's environment says otherwise); its output
-is forwarded line by line prefixed with its name. If any node ends while the suite runs, that is
-reported with its exit code and the others are stopped (SIGINT, then SIGKILL after ``--grace``); on
-Ctrl-C or SIGTERM all of them are stopped the same way. No process is left behind: each is waited for.
-Exit code: 0 after a clean Ctrl-C, else the first failing node's code (or 1).
+``launch``: every node runs in its own process group with DDS on loopback by default
+(ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST unless the caller's environment says otherwise); its
+output is forwarded line by line prefixed with its name. If any node ends while the suite runs, that
+is reported with its exit code and the others are stopped (SIGINT, then SIGKILL after ``--grace``);
+on Ctrl-C or SIGTERM all of them are stopped the same way.
+
+Exit code: 0 after a clean Ctrl-C; the first failing node's code (or 1) if a node ended; 2 bad input.
 """
 from __future__ import annotations
 
 import argparse
-import os
 import signal
-import subprocess
 import sys
-import threading
-import time
-from dataclasses import dataclass, field
-from pathlib import Path
 
-from hydrodamp_plant.machine import resolve_config, ConfigError, config_dir, read_yaml
+from hydrodamp_common.cli import HelpFormatter, add_debug, run
+from hydrodamp_common.errors import ConfigError
 
+from .suite import Suite, load_suite
 
-@dataclass
-class NodeSpec:
-    name: str
-    module: str
-    params: dict = field(default_factory=dict)
-    enabled: bool = True
-
-    def command(self) -> list[str]:
-        args = [sys.executable, "-m", self.module, "--ros-args"]
-        for k, v in self.params.items():
-            if isinstance(v, bool):
-                v = "true" if v else "false"
-            elif isinstance(v, (list, tuple)):
-                v = "[" + ",".join(str(x) for x in v) + "]"
-            args += ["-p", f"{k}:={v}"]
-        return args
+# sub-commands that are whole programs of their own: `hydrodamp X ARGS` runs `X.main(ARGS)`
+TOOLS = {"report": "table and plots of recorded bags (hydrodamp report -h)",
+         "demo": "the main job: the crane's test conditions, open loop against damped (hydrodamp demo -h)"}
 
 
-def load_suite(path: str | Path) -> list[NodeSpec]:
-    """A suite file, by path or by name in config/ (``suite_wheel_loader``)."""
-    path = resolve_config(str(path))
-    data = read_yaml(path)
-    nodes = data.get("nodes")
-    if not isinstance(nodes, list) or not nodes:
-        raise ConfigError("nodes", nodes, "must be a list of nodes", str(path))
-    out, seen = [], set()
-    for i, n in enumerate(nodes):
-        if not isinstance(n, dict) or not isinstance(n.get("name"), str) or not isinstance(n.get("module"), str):
-            raise ConfigError(f"nodes[{i}]", n, "needs a name and a module", str(path))
-        if n["name"] in seen:
-            raise ConfigError(f"nodes[{i}].name", n["name"], "used twice", str(path))
-        seen.add(n["name"])
-        params = n.get("params") or {}
-        if not isinstance(params, dict):
-            raise ConfigError(f"nodes[{i}].params", params, "must be a mapping", str(path))
-        out.append(NodeSpec(n["name"], n["module"], dict(params), bool(n.get("enabled", True))))
-    return out
-
-
-class Suite:
-    def __init__(self, specs: list[NodeSpec], grace: float = 5.0, out=sys.stdout):
-        self.specs, self.grace, self.out = [s for s in specs if s.enabled], grace, out
-        self.procs: dict[str, subprocess.Popen] = {}
-        self.stopping = threading.Event()
-        self.failed: tuple[str, int] | None = None
-        self._lock = threading.Lock()
-
-    def _say(self, text: str) -> None:
-        with self._lock:
-            print(text, file=self.out, flush=True)
-
-    def _forward(self, name: str, stream) -> None:
-        for line in iter(stream.readline, ""):
-            self._say(f"[{name}] {line.rstrip()}")
-
-    def start(self) -> None:
-        env = dict(os.environ)
-        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")   # the loopback rule (README)
-        for s in self.specs:
-            p = subprocess.Popen(s.command(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                 env=env, start_new_session=True, bufsize=1)
-            self.procs[s.name] = p
-            threading.Thread(target=self._forward, args=(s.name, p.stdout), daemon=True).start()
-            self._say(f"[hydrodamp] started {s.name} (pid {p.pid}): {' '.join(s.command()[2:])}")
-
-    def watch(self) -> int:
-        """Until Ctrl-C / SIGTERM or a node ends; then stop all. Returns the exit code."""
-        while not self.stopping.is_set():
-            for name, p in self.procs.items():
-                rc = p.poll()
-                if rc is not None:
-                    self.failed = (name, rc)
-                    self._say(f"[hydrodamp] {name} ended with exit code {rc}: stopping the suite")
-                    self.stopping.set()
-                    break
-            time.sleep(0.1)
-        self.stop_all()
-        if self.failed is None:
-            return 0
-        return self.failed[1] or 1
-
-    def stop_all(self) -> None:
-        alive = [(n, p) for n, p in self.procs.items() if p.poll() is None]
-        for _, p in alive:
-            try:
-                os.killpg(p.pid, signal.SIGINT)
-            except ProcessLookupError:
-                pass
-        deadline = time.monotonic() + self.grace
-        for n, p in alive:
-            try:
-                p.wait(max(deadline - time.monotonic(), 0.1))
-            except subprocess.TimeoutExpired:
-                self._say(f"[hydrodamp] {n} did not stop within {self.grace:g} s: killed")
-                os.killpg(p.pid, signal.SIGKILL)
-                p.wait()
-        for n, p in self.procs.items():
-            self._say(f"[hydrodamp] {n} stopped (exit code {p.returncode})")
-
-
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="hydrodamp", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="hydrodamp", description=__doc__, formatter_class=HelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
-    la = sub.add_parser("launch", help="start the suite from a config")
-    la.add_argument("--suite", default=str(config_dir() / "suite_crane.yaml"))
+    la = sub.add_parser("launch", help="start the suite from a suite file", formatter_class=HelpFormatter)
+    la.add_argument("--suite", default="suite_crane", help="suite file: a name in config/ or a path")
     la.add_argument("--without", nargs="*", default=[], help="node names not to start")
     la.add_argument("-p", dest="params", action="append", default=[], metavar="NODE.PARAM:=VALUE",
-                    help="override a node's parameter")
+                    help="override a node's parameter (repeatable)")
     la.add_argument("--grace", type=float, default=5.0, help="seconds a node gets to stop before SIGKILL")
-    sub.add_parser("report", help="table and plots of recorded bags (python -m hydrodamp_bringup.report -h)",
-                   add_help=False)
-    sub.add_parser("demo", help="the main job: seed 7.4 conditions, open loop against damped", add_help=False)
-    argv = sys.argv[1:] if argv is None else argv
-    if argv and argv[0] in ("report", "demo"):
-        from . import demo, report
-        return (report if argv[0] == "report" else demo).main(argv[1:])
-    a = ap.parse_args(argv)
-    try:
-        specs = load_suite(a.suite)
-        names = {s.name for s in specs}
-        for w in a.without:
-            if w not in names:
-                raise ConfigError("--without", w, f"no such node in the suite ({', '.join(sorted(names))})")
-        for s in specs:
-            if s.name in a.without:
-                s.enabled = False
-        for item in a.params:
-            key, sep, value = item.partition(":=")
-            node, dot, param = key.partition(".")
-            if not sep or not dot or node not in names:
-                raise ConfigError("-p", item, "must be NODE.PARAM:=VALUE with a node of the suite")
-            next(s for s in specs if s.name == node).params[param] = value
-    except ConfigError as e:
-        print(f"hydrodamp: {e}", file=sys.stderr)
-        return 2
+    add_debug(la)
+    for name, text in TOOLS.items():
+        sub.add_parser(name, help=text, add_help=False)
+    return ap
+
+
+def tool_main(name: str):
+    """The ``main`` of a sub-command that is a program of its own (imported only when asked for:
+    they pull in rosbags and matplotlib)."""
+    if name == "report":
+        from .report import main
+    else:
+        from .demo import main
+    return main
+
+
+def launch(a) -> int:
+    specs = load_suite(a.suite)
+    names = {s.name for s in specs}
+    for w in a.without:
+        if w not in names:
+            raise ConfigError("--without", w, f"no such node in the suite ({', '.join(sorted(names))})")
+    for s in specs:
+        if s.name in a.without:
+            s.enabled = False
+    for item in a.params:
+        key, sep, value = item.partition(":=")
+        node, dot, param = key.partition(".")
+        if not sep or not dot or node not in names:
+            raise ConfigError("-p", item, "must be NODE.PARAM:=VALUE with a node of the suite")
+        next(s for s in specs if s.name == node).params[param] = value
     suite = Suite(specs, a.grace)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: suite.stopping.set())
     suite.start()
     return suite.watch()
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in TOOLS:
+        return tool_main(argv[0])(argv[1:])
+    a = build_parser().parse_args(argv)
+    return run("hydrodamp", lambda: launch(a), a.debug)
 
 
 if __name__ == "__main__":

@@ -13,35 +13,40 @@ import threading
 import time
 from pathlib import Path
 
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader
+from rosgraph_msgs.msg import Clock
 
-from hydrodamp_plant.ros_runtime import describe, spin_node, stamp_of
+from hydrodamp_common.ros_runtime import declare_table, describe, spin_node, stamp_of
 
-import rclpy  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
-from rosgraph_msgs.msg import Clock  # noqa: E402
+from .recorder_node import message_class
 
-from .recorder_node import message_class  # noqa: E402
+PARAMETERS = (
+    ("bag", "", describe("rosbag2 directory to play")),
+    ("topics", ".*", describe("regular expression of the topics to play")),
+    ("rate", 1.0, describe("playback speed: 1 = as recorded", 0.01, 100.0)),
+    ("clock", False, describe("publish /clock with the bag's time (for use_sim_time)")),
+    ("start_delay_s", 1.0, describe("wait before the first message (discovery)", 0.0, 60.0)),
+    ("min_subscribers", 0, describe("then wait until every played topic has this many subscribers "
+     "(0: do not wait)", 0, 100, 1, integer=True)),
+    ("loop", False, describe("repeat the bag")),
+    ("exit_when_done", True, describe("end the process after the last message (when not looping)")),
+)
 
 
 class PlayerNode(Node):
+    NODE_NAME = "hydrodamp_player"
+    PARAMETERS = PARAMETERS
+
     def __init__(self, **node_kwargs) -> None:
-        super().__init__("hydrodamp_player", **node_kwargs)
-        p = self.declare_parameter
-        p("bag", "", describe("rosbag2 directory to play"))
-        p("topics", ".*", describe("regular expression of the topics to play"))
-        p("rate", 1.0, describe("playback speed: 1 = as recorded", 0.01, 100.0))
-        p("clock", False, describe("publish /clock with the bag's time (for use_sim_time)"))
-        p("start_delay_s", 1.0, describe("wait before the first message (discovery)", 0.0, 60.0))
-        p("min_subscribers", 0, describe("then wait until every played topic has this many subscribers "
-                                         "(0: do not wait)", 0, 100, 1, integer=True))
-        p("loop", False, describe("repeat the bag"))
-        p("exit_when_done", True, describe("end the process after the last message (when not looping)"))
+        super().__init__(self.NODE_NAME, **node_kwargs)
+        declare_table(self, PARAMETERS)
         gp = self.get_parameter
         self.bag = Path(gp("bag").value)
         if not (self.bag / "metadata.yaml").exists():
-            from hydrodamp_plant.machine import ConfigError
+            from hydrodamp_common.errors import ConfigError
             raise ConfigError("bag", str(self.bag), "is not a rosbag2 directory (no metadata.yaml; "
                                                     "a killed recording needs bag_recover first)")
         self.pattern = re.compile(gp("topics").value)
@@ -104,9 +109,9 @@ class PlayerNode(Node):
             rclpy.try_shutdown()
 
 
-def main(args=None) -> None:
-    raise SystemExit(spin_node(PlayerNode, args))
+def main(argv: list[str] | None = None) -> int:
+    return spin_node(PlayerNode, argv)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -15,13 +15,13 @@ import re
 import time
 from pathlib import Path
 
-from hydrodamp_plant.ros_runtime import describe, spin_node
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from hydrodamp_common.ros_runtime import declare_table, describe, spin_node
 
-from .bag_writer import BagWriter, offered_qos  # noqa: E402
+from .bag_writer import BagWriter, offered_qos
 
 DEFAULT_TOPICS = r"^/hydrodamp/.*|^/diagnostics$|^/clock$"
 
@@ -32,18 +32,25 @@ def message_class(type_name: str):
     return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
 
 
+PARAMETERS = (
+    ("output", "", describe("bag directory to create; empty = out/bags/<date-time>")),
+    ("topics", DEFAULT_TOPICS, describe("regular expression of the topics to record")),
+    ("discovery_period_s", 0.5, describe("how often new topics are looked for", 0.05, 60.0)),
+    ("queue_size", 200000, describe("messages waiting for the writer before new ones are dropped",
+     1000, 10_000_000, integer=True)),
+    ("flush_period_s", 1.0, describe("close the MCAP chunk and flush this often (what a SIGKILL can lose)", 0.1, 60.0)),
+    ("split_seconds", 0.0, describe("start a new bag after this long; 0 = never", 0.0, 1e6)),
+    ("split_mb", 0.0, describe("start a new bag after this size; 0 = never", 0.0, 1e6)),
+)
+
+
 class RecorderNode(Node):
+    NODE_NAME = "hydrodamp_recorder"
+    PARAMETERS = PARAMETERS
+
     def __init__(self, **node_kwargs) -> None:
-        super().__init__("hydrodamp_recorder", **node_kwargs)
-        p = self.declare_parameter
-        p("output", "", describe("bag directory to create; empty = out/bags/<date-time>"))
-        p("topics", DEFAULT_TOPICS, describe("regular expression of the topics to record"))
-        p("discovery_period_s", 0.5, describe("how often new topics are looked for", 0.05, 60.0))
-        p("queue_size", 200000, describe("messages waiting for the writer before new ones are dropped",
-                                         1000, 10_000_000, integer=True))
-        p("flush_period_s", 1.0, describe("close the MCAP chunk and flush this often (what a SIGKILL can lose)", 0.1, 60.0))
-        p("split_seconds", 0.0, describe("start a new bag after this long; 0 = never", 0.0, 1e6))
-        p("split_mb", 0.0, describe("start a new bag after this size; 0 = never", 0.0, 1e6))
+        super().__init__(self.NODE_NAME, **node_kwargs)
+        declare_table(self, PARAMETERS)
         gp = self.get_parameter
         out = gp("output").value or str(Path("out") / "bags" / time.strftime("%Y%m%d-%H%M%S"))
         self.pattern = re.compile(gp("topics").value)
@@ -111,9 +118,9 @@ class RecorderNode(Node):
 POLL_PERIOD_S = 0.005
 
 
-def main(args=None) -> None:
-    raise SystemExit(spin_node(RecorderNode, args, poll_period_s=POLL_PERIOD_S))
+def main(argv: list[str] | None = None) -> int:
+    return spin_node(RecorderNode, argv, poll_period_s=POLL_PERIOD_S)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

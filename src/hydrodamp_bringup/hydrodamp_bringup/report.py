@@ -11,7 +11,6 @@ stop condition (:func:`window`), each episode against the polynomial fit of its 
 """
 from __future__ import annotations
 
-import argparse
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +18,7 @@ from pathlib import Path
 import numpy as np
 from rosbags.highlevel import AnyReader
 
+from hydrodamp_common import cli
 from hydrodamp_controller.performance import j_psi, reference_fit
 
 SECTION = 1          # the outer boom, whose angle psi the seed's crane tests look at
@@ -171,14 +171,19 @@ def write(episodes: list[Episode], out: Path, png_name: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("bags", nargs="+")
-    ap.add_argument("--out", default="out/report")
+    ap = cli.parser("hydrodamp report", __doc__ + "\n" + cli.EXIT_CODES)
+    ap.add_argument("bags", nargs="+", help="bag directories (rosbag2 + MCAP, as the recorder writes them)")
+    ap.add_argument("--out", default="out/report", help="directory of table.md and episodes.png")
+    ap.add_argument("--force", action="store_true", help="replace an existing OUT/table.md")
     a = ap.parse_args(argv)
-    out = Path(a.out)
-    print(write([read_episode(b) for b in a.bags], out, "episodes.png"))
-    print(f"\nwrote {out / 'table.md'} and {out / 'episodes.png'}")
-    return 0
+
+    def body() -> int:
+        out = Path(a.out)
+        cli.refuse_existing(out / "table.md", a.force, "out")
+        print(write([read_episode(b) for b in a.bags], out, "episodes.png"))
+        print(f"\nwrote {out / 'table.md'} and {out / 'episodes.png'}")
+        return 0
+    return cli.run("hydrodamp report", body, a.debug)
 
 
 if __name__ == "__main__":

@@ -64,7 +64,7 @@ def test_a_full_queue_drops_and_counts_instead_of_blocking(tmp_path):
 
 def test_an_existing_bag_directory_is_refused(tmp_path):
     (tmp_path / "x").mkdir()
-    with pytest.raises(FileExistsError):
+    with pytest.raises(FileExistsError, match="the bag directory exists already"):
         BagWriter(tmp_path / "x")
 
 

@@ -10,41 +10,64 @@ CAN log (candump .log, .asc, .blf, via python-can's LogReader and MessageSync) a
 from __future__ import annotations
 
 import math
+import struct
 import sys
 import threading
 import time
 
 import can
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.exceptions import InvalidHandle
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
+from std_msgs.msg import Float64MultiArray
 
-from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
-from hydrodamp_plant.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, describe, spin_node, stamp_of
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.ros_runtime import (
+    SENSOR_PUB_QOS,
+    SENSOR_QOS,
+    declare_table,
+    describe,
+    spin_node,
+    stamp_of,
+)
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
-from std_msgs.msg import Float64MultiArray  # noqa: E402
+from .can_mapping import load_mapping
+from .frame_codec import FAULTS, FrameDecoder, ValveEncoder
 
-from .can_mapping import load_mapping  # noqa: E402
-from .frame_codec import FAULTS, FrameDecoder, ValveEncoder  # noqa: E402
+RCLError = _rclpy.RCLError
+# what python-can raises for a bus that fails or an interface that is not there (python-can's own
+# CanError, the OS's socket errors, an unknown interface name or a driver it cannot import)
+BUS_ERRORS = (can.CanError, OSError, ValueError, ImportError, NotImplementedError)
 
 MSG_TYPES = {"FluidPressure": FluidPressure, "Joy": Joy, "Imu": Imu, "JointState": JointState}
 
 
+PARAMETERS = (
+    ("machine", "crane", describe("machine description (section order of /hydrodamp/valve/command)")),
+    ("mapping", "can_mapping_crane", describe("mapping YAML (which DBC signal feeds which topic): name in config/ or path")),
+    ("interface", "socketcan", describe("python-can interface: socketcan, virtual, pcan, kvaser, ...")),
+    ("channel", "can0", describe("python-can channel")),
+    ("bitrate", 500000, describe("bus bitrate, bit/s", 10000, 1000000, integer=True)),
+    ("replay_log", "", describe("play this CAN log (.log/.asc/.blf) as the bus instead of opening one")),
+    ("replay_rate", 1.0, describe("replay speed: 1 = the log's own timing", 0.01, 100.0)),
+    ("valve_current_max_ma", 3000.0, describe("coil current at |i_n| = 1 (seed 8.2: 0-3 A drivers)", 1.0, 10000.0)),
+    ("valve_deadband", 0.02, describe("|i_n| below this sends 0 mA", 0.0, 0.5)),
+    ("valve_command_timeout_s", 0.1, describe("a valve command older than this sends zero current", 0.005, 10.0)),
+    ("reopen_period_s", 1.0, describe("retry period for a failed bus", 0.05, 60.0)),
+)
+
+
 class CanBridgeNode(Node):
+    NODE_NAME = "hydrodamp_can_bridge"
+    PARAMETERS = PARAMETERS
+
     def __init__(self, **node_kwargs) -> None:
-        super().__init__("hydrodamp_can_bridge", **node_kwargs)
-        p = self.declare_parameter
-        p("machine", "crane", describe("machine description (section order of /hydrodamp/valve/command)"))
-        p("mapping", "can_mapping_crane", describe("mapping YAML (which DBC signal feeds which topic): name in config/ or path"))
-        p("interface", "socketcan", describe("python-can interface: socketcan, virtual, pcan, kvaser, ..."))
-        p("channel", "can0", describe("python-can channel"))
-        p("bitrate", 500000, describe("bus bitrate, bit/s", 10000, 1000000, integer=True))
-        p("replay_log", "", describe("play this CAN log (.log/.asc/.blf) as the bus instead of opening one"))
-        p("replay_rate", 1.0, describe("replay speed: 1 = the log's own timing", 0.01, 100.0))
-        p("valve_current_max_ma", 3000.0, describe("coil current at |i_n| = 1 (seed 8.2: 0-3 A drivers)", 1.0, 10000.0))
-        p("valve_deadband", 0.02, describe("|i_n| below this sends 0 mA", 0.0, 0.5))
-        p("valve_command_timeout_s", 0.1, describe("a valve command older than this sends zero current", 0.005, 10.0))
-        p("reopen_period_s", 1.0, describe("retry period for a failed bus", 0.05, 60.0))
+        super().__init__(self.NODE_NAME, **node_kwargs)
+        declare_table(self, PARAMETERS)
         gp = self.get_parameter
         self.machine = load_machine(resolve_config(gp("machine").value))
         self.mapping = load_mapping(resolve_config(gp("mapping").value))
@@ -107,7 +130,7 @@ class CanBridgeNode(Node):
     def _open_bus(self) -> bool:
         try:
             bus = can.Bus(**self.bus_args)
-        except Exception as e:  # noqa: BLE001 - any interface error: report, retry later
+        except BUS_ERRORS as e:   # an interface that is not there or will not open: report, retry later
             self._bus_failed(f"cannot open {self.bus_args['interface']}:{self.bus_args['channel']}: {e}")
             return False
         with self.bus_lock:
@@ -123,8 +146,8 @@ class CanBridgeNode(Node):
         if bus is not None:
             try:
                 bus.shutdown()
-            except Exception:  # noqa: BLE001 - already broken
-                pass
+            except BUS_ERRORS:
+                pass   # already broken
 
     def _bus_failed(self, why: str) -> None:
         self.counts["bus_errors"] += 1
@@ -135,8 +158,8 @@ class CanBridgeNode(Node):
         self._close_bus()
         try:                      # at once, not at the next 1 Hz report
             self.publish_diagnostics()
-        except Exception:  # noqa: BLE001 - the context may be shutting down
-            pass
+        except (InvalidHandle, RCLError):
+            pass   # the context is shutting down
 
     def _read_loop(self) -> None:
         if self.replay:
@@ -154,7 +177,7 @@ class CanBridgeNode(Node):
                 continue
             try:
                 msg = bus.recv(timeout=0.1)
-            except Exception as e:  # noqa: BLE001 - bus-off, vanished interface, driver error
+            except BUS_ERRORS as e:   # bus-off, vanished interface, driver error
                 self._bus_failed(f"receive: {e}")
                 next_open = time.monotonic() + self.reopen_period
                 continue
@@ -164,7 +187,7 @@ class CanBridgeNode(Node):
     def _replay_loop(self) -> None:
         try:
             reader = can.LogReader(self.replay)
-        except Exception as e:  # noqa: BLE001
+        except (*BUS_ERRORS, struct.error) as e:
             self._bus_failed(f"cannot read log {self.replay}: {e}")
             return
         self.bus_state = f"replaying {self.replay}"
@@ -209,7 +232,7 @@ class CanBridgeNode(Node):
                     self.counts["valve_frames"] += 1
                     if not fresh:
                         self.counts["valve_zero_sends"] += 1
-                except Exception as e:  # noqa: BLE001
+                except BUS_ERRORS as e:
                     self._bus_failed(f"send: {e}")
                     break
 
@@ -297,9 +320,9 @@ class CanBridgeNode(Node):
         self.pub_diag.publish(arr)
 
 
-def main(args=None) -> None:
-    raise SystemExit(spin_node(CanBridgeNode, args))
+def main(argv: list[str] | None = None) -> int:
+    return spin_node(CanBridgeNode, argv)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

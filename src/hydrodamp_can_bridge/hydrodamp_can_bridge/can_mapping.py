@@ -11,7 +11,8 @@ from pathlib import Path
 
 import cantools
 
-from hydrodamp_plant.machine import ConfigError, read_yaml
+from hydrodamp_common.config_files import read_yaml
+from hydrodamp_common.errors import ConfigError
 
 TYPES = ("FluidPressure", "Joy", "Imu", "JointState")
 FIELD_RE = {
@@ -75,7 +76,9 @@ def load_dbc(path: Path) -> cantools.database.can.Database:
         return cantools.database.load_file(str(path), strict=True)
     except FileNotFoundError:
         raise ConfigError("dbc", str(path), "file not found", str(path)) from None
-    except Exception as e:  # noqa: BLE001 - cantools raises several parse error types
+    except OSError as e:
+        raise ConfigError("dbc", str(path), f"cannot be read ({e.strerror})", str(path)) from None
+    except cantools.database.errors.Error as e:   # UnsupportedDatabaseFormatError and the strict checks' errors
         raise ConfigError("dbc", str(path), f"is not a valid DBC ({type(e).__name__}: {e})", str(path)) from None
 
 

@@ -1,26 +1,25 @@
 """The bridge node end to end on python-can's virtual bus. The virtual bus is shared between the
 threads of one process only, so the simulated ECU is a thread here and the node runs in-process."""
 import math
-
-import numpy as np
 import os
 import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 rclpy = pytest.importorskip("rclpy")
-import can  # noqa: E402
-from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from rclpy.parameter import Parameter  # noqa: E402
-from sensor_msgs.msg import FluidPressure, JointState, Joy  # noqa: E402
-from std_msgs.msg import Float64MultiArray  # noqa: E402
+import can
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import FluidPressure, JointState, Joy
+from std_msgs.msg import Float64MultiArray
 
-from hydrodamp_can_bridge.can_bridge_node import CanBridgeNode  # noqa: E402
-from hydrodamp_can_bridge.can_mapping import load_mapping  # noqa: E402
+from hydrodamp_can_bridge.can_bridge_node import CanBridgeNode
+from hydrodamp_can_bridge.can_mapping import load_mapping
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", str(20 + os.getpid() % 70))
@@ -199,9 +198,9 @@ def test_a_replayed_log_drives_the_estimator_to_the_simulators_load():
     import numpy as np
 
     from hydrodamp_can_bridge.frame_codec import FrameDecoder
+    from hydrodamp_common.description import load_machine
+    from hydrodamp_common.operator_profile import load_profiles
     from hydrodamp_estimator.h9 import H9Estimator
-    from hydrodamp_plant.machine import load_machine
-    from hydrodamp_plant.operator_profile import load_profiles
     from hydrodamp_plant.simulator import Simulator
 
     mapping = load_mapping(CONFIG / "can_mapping_crane.yaml")

@@ -5,7 +5,7 @@ import pytest
 
 from hydrodamp_can_bridge.can_mapping import load_mapping
 from hydrodamp_can_bridge.frame_codec import FrameDecoder, ValveEncoder
-from hydrodamp_plant.machine import ConfigError
+from hydrodamp_common.errors import ConfigError
 
 CONFIG = Path(__file__).resolve().parents[3] / "config"
 MAPPING = load_mapping(CONFIG / "can_mapping_crane.yaml")

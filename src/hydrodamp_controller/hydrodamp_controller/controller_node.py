@@ -15,21 +15,22 @@ import time
 from collections import deque
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
+from std_msgs.msg import Float64, Float64MultiArray
 
-from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
-from hydrodamp_plant.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, describe, spin_node
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, declare_table, describe, spin_node
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
-from rcl_interfaces.msg import SetParametersResult  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
-from rclpy.serialization import deserialize_message  # noqa: E402
-from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
-from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
-
-from .controller import DampingController, InputLimits  # noqa: E402
-from .gain_schedule import DIRECTIONS, GAIN_NAMES, load_schedule  # noqa: E402
-from .supervisor import Mode, SupervisorConfig  # noqa: E402
+from .controller import DampingController, InputLimits
+from .gain_schedule import DIRECTIONS, GAIN_NAMES, load_schedule
+from .supervisor import Mode, SupervisorConfig
 
 MODES = ("damping", "open_loop")
 LEVEL = {Mode.DAMPING: DiagnosticStatus.OK, Mode.OPEN_LOOP: DiagnosticStatus.OK,
@@ -39,27 +40,37 @@ LEVEL = {Mode.DAMPING: DiagnosticStatus.OK, Mode.OPEN_LOOP: DiagnosticStatus.OK,
 ANGLE_PARSE_S = 0.02     # s: how old the scheduling angle may be at most
 
 
+PARAMETERS = (
+    ("machine", "crane", describe("machine description (section names and order)")),
+    ("schedule", "gain_schedule_crane", describe("gain-schedule YAML: a name in config/ or a path")),
+    ("mode", "damping", describe("'damping': operator command + correction; 'open_loop': pass-through")),
+    ("sample_rate_hz", 500.0, describe("rate of the pressure samples (the controller's period)", 10.0, 5000.0)),
+    ("input_timeout_s", 0.05, describe("an input older than this is stale: the section falls back", 0.005, 5.0)),
+    ("angle_timeout_s", 0.2, describe("the estimator's joint angle older than this is stale (schedules over "
+     "angle_deg, the boom angle compensator)", 0.005, 10.0)),
+    ("load_timeout_s", 0.5, describe("the estimator's load mass older than this is stale (schedules over M_L)",
+     0.01, 60.0)),
+    ("command_timeout_s", 0.2, describe("no operator Joy for this long: the command is neutral (0)", 0.01, 10.0)),
+    ("watchdog_hz", 100.0, describe("publish rate while no pressure sample arrives (pass-through)", 1.0, 1000.0)),
+    ("authority", 0.3, describe("largest |correction| added to the operator command", 0.0, 1.0)),
+    ("slew_rate", 20.0, describe("largest change of the correction, 1/s", 0.0, 1e6)),
+    ("recovery_hold_s", 0.5, describe("inputs healthy this long before damping resumes", 0.0, 60.0)),
+    ("recovery_ramp_s", 0.5, describe("the correction ramps back in over this time", 0.0, 60.0)),
+    ("accelerometer", "", describe("IMU name for acceleration feedback; empty = the machine's first")),
+    ("allow_flagged_gains", False, describe("load a schedule with points the tuner's stability check flagged")),
+)
+
+
 class ControllerNode(Node):
+    NODE_NAME = "hydrodamp_controller"
+    PARAMETERS = PARAMETERS
+    PARAMETER_PATTERNS = (r"gains\.\w+\.(raise|lower)\.[PID]",)
+    HELP_NOTE = ("\n  gains.<section>.<raise|lower>.<P|I|D> (default nan)\n"
+                 "      live gains of one section and direction; NaN = from the schedule")
+
     def __init__(self) -> None:
-        super().__init__("hydrodamp_controller")
-        p = self.declare_parameter
-        p("machine", "crane", describe("machine description (section names and order)"))
-        p("schedule", "gain_schedule_crane", describe("gain-schedule YAML: a name in config/ or a path"))
-        p("mode", "damping", describe("'damping': operator command + correction; 'open_loop': pass-through"))
-        p("sample_rate_hz", 500.0, describe("rate of the pressure samples (the controller's period)", 10.0, 5000.0))
-        p("input_timeout_s", 0.05, describe("an input older than this is stale: the section falls back", 0.005, 5.0))
-        p("angle_timeout_s", 0.2, describe("the estimator's joint angle older than this is stale (schedules over "
-                                           "angle_deg, the boom angle compensator)", 0.005, 10.0))
-        p("load_timeout_s", 0.5, describe("the estimator's load mass older than this is stale (schedules over M_L)",
-                                          0.01, 60.0))
-        p("command_timeout_s", 0.2, describe("no operator Joy for this long: the command is neutral (0)", 0.01, 10.0))
-        p("watchdog_hz", 100.0, describe("publish rate while no pressure sample arrives (pass-through)", 1.0, 1000.0))
-        p("authority", 0.3, describe("largest |correction| added to the operator command", 0.0, 1.0))
-        p("slew_rate", 20.0, describe("largest change of the correction, 1/s", 0.0, 1e6))
-        p("recovery_hold_s", 0.5, describe("inputs healthy this long before damping resumes", 0.0, 60.0))
-        p("recovery_ramp_s", 0.5, describe("the correction ramps back in over this time", 0.0, 60.0))
-        p("accelerometer", "", describe("IMU name for acceleration feedback; empty = the machine's first"))
-        p("allow_flagged_gains", False, describe("load a schedule with points the tuner's stability check flagged"))
+        super().__init__(self.NODE_NAME)
+        declare_table(self, PARAMETERS)
         gp = self.get_parameter
         if gp("mode").value not in MODES:
             raise ConfigError("mode", gp("mode").value, f"must be one of {', '.join(MODES)}")
@@ -78,8 +89,7 @@ class ControllerNode(Node):
         for s in self.names:
             for d in DIRECTIONS:
                 for g in GAIN_NAMES:
-                    p(f"gains.{s}.{d}.{g}", math.nan,
-                      describe(f"{g}* for {s} while {'raising' if d == 'raise' else 'lowering'}; NaN = from the schedule"))
+                    self.declare_parameter(f"gains.{s}.{d}.{g}", math.nan, describe(f"{g}* for {s} while {'raising' if d == 'raise' else 'lowering'}; NaN = from the schedule"))
         self._apply_overrides({})
         self.open_loop = gp("mode").value == "open_loop"
         self.add_on_set_parameters_callback(self.on_set_parameters)
@@ -275,9 +285,9 @@ class ControllerNode(Node):
         self.pub_diag.publish(arr)
 
 
-def main(args=None) -> None:
-    raise SystemExit(spin_node(ControllerNode, args))
+def main(argv: list[str] | None = None) -> int:
+    return spin_node(ControllerNode, argv)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -29,7 +29,8 @@ import numpy as np
 import yaml
 from numba import njit
 
-from hydrodamp_plant.machine import ConfigError, read_yaml
+from hydrodamp_common.config_files import read_yaml
+from hydrodamp_common.errors import ConfigError
 
 from .boom_angle_compensator import AngleHoldConfig
 

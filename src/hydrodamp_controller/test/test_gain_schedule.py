@@ -6,8 +6,8 @@ import pytest
 import yaml
 from scipy.interpolate import RegularGridInterpolator
 
+from hydrodamp_common.errors import ConfigError
 from hydrodamp_controller.gain_schedule import load_schedule, parse_schedule
-from hydrodamp_plant.machine import ConfigError
 
 CONFIG = Path(__file__).resolve().parents[3] / "config"
 SECTIONS = ["main_boom", "outer_boom"]

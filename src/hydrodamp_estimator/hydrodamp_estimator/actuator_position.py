@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 from numba import njit
 
-from hydrodamp_plant.counterbalance_valve import opening_target
-from hydrodamp_plant.machine import Machine, Section, piston_areas
-from hydrodamp_plant.orifice import orifice_flow
+from hydrodamp_common.counterbalance_valve import opening_target
+from hydrodamp_common.machine import Machine, Section, piston_areas
+from hydrodamp_common.orifice import orifice_flow
 
 from .chamber_pressure import MotionCase, check_drop, line_drop, motion_case
 

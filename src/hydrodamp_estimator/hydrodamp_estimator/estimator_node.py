@@ -13,38 +13,45 @@ import time
 from collections import deque
 
 import numpy as np
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
+from std_msgs.msg import Float64, Float64MultiArray
 
-from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
-from hydrodamp_plant.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, describe, spin_node
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, declare_table, describe, spin_node
 
-from builtin_interfaces.msg import Time  # noqa: E402
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
-from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
-from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
-
-from .h9 import H9Estimator  # noqa: E402
-
+from .h9 import H9Estimator
 
 # how long an incomplete sample waits for its last topic before it is given up
 REORDER_WINDOW_S = 0.02
 
 
+PARAMETERS = (
+    ("machine", "crane", describe("machine description the estimator assumes (may differ from the plant's)")),
+    ("sensors", "workport", describe("'workport': p_WR, p_WL only (constant-flow supply, seed 6.2); "
+     "'full': also supply and tank pressure (6.4)")),
+    ("sample_rate_hz", 500.0, describe("rate of the pressure samples (the estimator's time step)", 10.0, 5000.0)),
+    ("command_source", "valve", describe("'valve': /hydrodamp/valve/command; 'joy': /hydrodamp/operator/joy "
+     "(open-loop machine without controller)")),
+    ("command_timeout_s", 0.1, describe("a valve command older than this means neutral, as at the valve driver",
+     0.005, 10.0)),
+    ("stale_timeout_s", 0.05, describe("no complete pressure sample for this long: estimate invalid", 0.005, 10.0)),
+    ("filter_cutoff_hz", 12.0, describe("Butterworth cut-off for rate and acceleration (7.5.3)", 1.0, 200.0)),
+)
+
+
 class EstimatorNode(Node):
+    NODE_NAME = "hydrodamp_estimator"
+    PARAMETERS = PARAMETERS
+
     def __init__(self) -> None:
-        super().__init__("hydrodamp_estimator")
-        p = self.declare_parameter
-        p("machine", "crane", describe("machine description the estimator assumes (may differ from the plant's)"))
-        p("sensors", "workport", describe("'workport': p_WR, p_WL only (constant-flow supply, seed 6.2); "
-                                          "'full': also supply and tank pressure (6.4)"))
-        p("sample_rate_hz", 500.0, describe("rate of the pressure samples (the estimator's time step)", 10.0, 5000.0))
-        p("command_source", "valve", describe("'valve': /hydrodamp/valve/command; 'joy': /hydrodamp/operator/joy "
-                                              "(open-loop machine without controller)"))
-        p("command_timeout_s", 0.1, describe("a valve command older than this means neutral, as at the valve driver",
-                                             0.005, 10.0))
-        p("stale_timeout_s", 0.05, describe("no complete pressure sample for this long: estimate invalid", 0.005, 10.0))
-        p("filter_cutoff_hz", 12.0, describe("Butterworth cut-off for rate and acceleration (7.5.3)", 1.0, 200.0))
+        super().__init__(self.NODE_NAME)
+        declare_table(self, PARAMETERS)
         gp = self.get_parameter
         if gp("sensors").value not in ("workport", "full"):
             raise ConfigError("sensors", gp("sensors").value, "must be 'workport' or 'full'")
@@ -235,9 +242,9 @@ class EstimatorNode(Node):
         self.pub_diag.publish(arr)
 
 
-def main(args=None) -> None:
-    raise SystemExit(spin_node(EstimatorNode, args))
+def main(argv: list[str] | None = None) -> int:
+    return spin_node(EstimatorNode, argv)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrodamp_plant.machine import Machine, piston_areas, section_geometry
+from hydrodamp_common.machine import Machine, piston_areas, section_geometry
 
 from .actuator_position import ActuatorEstimator
 from .chamber_pressure import MotionCase

@@ -11,8 +11,18 @@ import math
 import numpy as np
 from numba import njit
 
-from hydrodamp_plant.machine import Machine, angle_for_length, cylinder_lever, section_geometry
-from hydrodamp_plant.planar_chain import pivots, point_kinematics, point_on_link
+from hydrodamp_common.machine import (
+    Machine,
+    angle_for_length,
+    cylinder_lever,
+    section_geometry,
+)
+from hydrodamp_common.planar_chain import (
+    chain_arrays,
+    pivots,
+    point_kinematics,
+    point_on_link,
+)
 
 
 class StrokeAngleMap:
@@ -70,7 +80,6 @@ class AccelerometerModel:
     """What an accelerometer at (along, across) on a link reads: [f_along, f_across, omega]."""
 
     def __init__(self, machine: Machine):
-        from hydrodamp_plant.boom_model import chain_arrays
         self.links, self.base = chain_arrays(machine)
         self.g = machine.gravity
 

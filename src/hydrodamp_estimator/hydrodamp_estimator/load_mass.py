@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from hydrodamp_plant.boom_model import chain_arrays
-from hydrodamp_plant.machine import Machine
-from hydrodamp_plant.planar_chain import gravity_torques, mass_matrices
+from hydrodamp_common.machine import Machine
+from hydrodamp_common.planar_chain import chain_arrays, gravity_torques, mass_matrices
 
 
 class GravityModel:

@@ -18,28 +18,36 @@ from __future__ import annotations
 import math
 import time
 
-from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
-from hydrodamp_plant.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, describe, spin_node
-from hydrodamp_plant.wheel_loader import cylinder_length_lever
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.node import Node
+from sensor_msgs.msg import FluidPressure, JointState, Joy
+from std_msgs.msg import Float64, Float64MultiArray
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from sensor_msgs.msg import FluidPressure, JointState, Joy  # noqa: E402
-from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, declare_table, describe, spin_node
+from hydrodamp_common.wheel_loader import cylinder_length_lever
 
-from .loader_load_mass import LoaderLoadEstimator  # noqa: E402
+from .loader_load_mass import LoaderLoadEstimator
+
+PARAMETERS = (
+    ("machine", "wheel_loader", describe("wheel loader description the estimator assumes")),
+    ("sample_rate_hz", 500.0, describe("rate of the pressure samples", 10.0, 5000.0)),
+    ("command_source", "valve", describe("rest means 'valve': /hydrodamp/valve/command below the valve's dead band "
+     "(the seed's i_n = 0); 'joy': the operator's lever at zero")),
+    ("settle_s", 3.0, describe("the lever at zero this long: the means of p_WR and beta_rel give M_L "
+     "(3 s: the means of a rough-road drive settle within 3 %)", 0.1, 30.0)),
+)
 
 
 class LoaderEstimatorNode(Node):
+    NODE_NAME = "hydrodamp_loader_estimator"
+    PARAMETERS = PARAMETERS
+
     def __init__(self) -> None:
-        super().__init__("hydrodamp_loader_estimator")
-        p = self.declare_parameter
-        p("machine", "wheel_loader", describe("wheel loader description the estimator assumes"))
-        p("sample_rate_hz", 500.0, describe("rate of the pressure samples", 10.0, 5000.0))
-        p("command_source", "valve", describe("rest means 'valve': /hydrodamp/valve/command below the valve's dead band "
-                                              "(the seed's i_n = 0); 'joy': the operator's lever at zero"))
-        p("settle_s", 3.0, describe("the lever at zero this long: the means of p_WR and beta_rel give M_L "
-                                    "(3 s: the means of a rough-road drive settle within 3 %)", 0.1, 30.0))
+        super().__init__(self.NODE_NAME)
+        declare_table(self, PARAMETERS)
         gp = self.get_parameter
         self.machine = load_machine(resolve_config(gp("machine").value))
         if getattr(self.machine, "kind", "") != "wheel_loader":
@@ -118,9 +126,9 @@ class LoaderEstimatorNode(Node):
         self.pub_diag.publish(arr)
 
 
-def main(args=None) -> None:
-    raise SystemExit(spin_node(LoaderEstimatorNode, args))
+def main(argv: list[str] | None = None) -> int:
+    return spin_node(LoaderEstimatorNode, argv)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

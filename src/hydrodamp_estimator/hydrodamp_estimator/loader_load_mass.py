@@ -26,8 +26,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import RegularGridInterpolator
 
-from hydrodamp_plant.wheel_loader import (WheelLoader, beta_range, boom_gravity_moment, cylinder_length_lever,
-                                          lift_rate, piston_areas)
+from hydrodamp_common.wheel_loader import (
+    WheelLoader,
+    beta_range,
+    boom_gravity_moment,
+    cylinder_length_lever,
+    lift_rate,
+    piston_areas,
+)
 
 
 def static_load(m: WheelLoader, p_raise: float, beta: float, rod_pressure: float = 5e5) -> float:

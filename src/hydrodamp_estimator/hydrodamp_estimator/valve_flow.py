@@ -20,9 +20,9 @@ import numpy as np
 from numba import njit
 from scipy.signal import cont2discrete
 
-from hydrodamp_plant.machine import Machine, Valve
-from hydrodamp_plant.orifice import orifice_flow
-from hydrodamp_plant.valve_characteristic import edge_area, open_centre_area
+from hydrodamp_common.machine import Machine, Valve
+from hydrodamp_common.orifice import orifice_flow
+from hydrodamp_common.valve_characteristic import edge_area, open_centre_area
 
 
 class SpoolLag:

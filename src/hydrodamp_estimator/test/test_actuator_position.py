@@ -2,7 +2,10 @@
 import numpy as np
 import pytest
 
-from hydrodamp_estimator.actuator_position import stroke_extension_side, stroke_retraction_side
+from hydrodamp_estimator.actuator_position import (
+    stroke_extension_side,
+    stroke_retraction_side,
+)
 from hydrodamp_estimator.chamber_pressure import MotionCase, check_drop, motion_case
 
 BETA0, KB = 1.45e9, 10.0

@@ -4,9 +4,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_estimator.h9 import H9Estimator
-from hydrodamp_plant.machine import load_machine
-from hydrodamp_plant.operator_profile import load_profiles
 from hydrodamp_plant.simulator import Simulator
 
 CONFIG = Path(__file__).resolve().parents[3] / "config"

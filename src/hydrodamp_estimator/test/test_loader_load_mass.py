@@ -5,9 +5,14 @@ import math
 import numpy as np
 import pytest
 
-from hydrodamp_estimator.loader_load_mass import LoaderLoadEstimator, load_table, static_load
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.description import load_machine
+from hydrodamp_estimator.loader_load_mass import (
+    LoaderLoadEstimator,
+    load_table,
+    static_load,
+)
 from hydrodamp_plant.loader_dynamics import LoaderSimulator
-from hydrodamp_plant.machine import config_dir, load_machine
 
 LOADER = load_machine(config_dir() / "wheel_loader.yaml")
 

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy.signal import sosfilt
 
+from hydrodamp_common.description import load_machine
 from hydrodamp_estimator.kinematics import AccelerometerModel, StrokeAngleMap
 from hydrodamp_estimator.motion_filter import MotionFilter
-from hydrodamp_plant.machine import load_machine
 from hydrodamp_plant.simulator import Simulator
 
 CONFIG = Path(__file__).resolve().parents[3] / "config"

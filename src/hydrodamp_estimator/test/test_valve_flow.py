@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 from scipy import signal
 
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.machine import piston_areas
+from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_estimator.valve_flow import SpoolLag, WorkportFlowModel
-from hydrodamp_plant.machine import load_machine, piston_areas
-from hydrodamp_plant.operator_profile import load_profiles
 from hydrodamp_plant.simulator import Simulator
 
 CONFIG = Path(__file__).resolve().parents[3] / "config"

@@ -8,7 +8,7 @@ cylinder chambers p_CR, p_CL with pressure build-up (3.4-3.7) and beta(p) (6.39)
 Shared: constant-flow supply node p_P with relief (6.12), open-centre gallery to tank.
 
 The state is one flat float64 vector so that one compiled RK4 loop advances everything. Parameters
-are packed from the validated :class:`~hydrodamp_plant.machine.Machine` into two arrays, indexed by
+are packed from the validated :class:`~hydrodamp_common.machine.Machine` into two arrays, indexed by
 the named constants below (numba reads module-level ints as compile-time constants).
 """
 from __future__ import annotations
@@ -18,12 +18,18 @@ import math
 import numpy as np
 from numba import njit
 
-from .counterbalance_valve import opening_target
-from .fluid import bulk_modulus
-from .machine import Machine, piston_areas, section_geometry, wrap_into
-from .orifice import check_valve_flow, orifice_flow, relief_flow
-from .planar_chain import joint_accelerations_into, pivots, point_kinematics, point_on_link, potential_energy
-from .valve_characteristic import edge_area, open_centre_area
+from hydrodamp_common.counterbalance_valve import opening_target
+from hydrodamp_common.fluid import bulk_modulus
+from hydrodamp_common.machine import Machine, piston_areas, section_geometry, wrap_into
+from hydrodamp_common.orifice import check_valve_flow, orifice_flow, relief_flow
+from hydrodamp_common.planar_chain import (
+    joint_accelerations_into,
+    pivots,
+    point_kinematics,
+    point_on_link,
+    potential_energy,
+)
+from hydrodamp_common.valve_characteristic import edge_area, open_centre_area
 
 # --- state layout, per section ------------------------------------------------------------------
 Q, QD, PILOT, PILOT_D, SPOOL, SPOOL_D, P_WR, P_WL, P_CR, P_CL, CBV_R, CBV_L, S_WR, S_WL = range(14)
@@ -87,12 +93,6 @@ def pack(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
             r[B_FULL], r[B_AMAX], r[B_TAU] = cb.full_open_overpressure, cb.max_area, cb.time_constant
             r[B_CHKA], r[B_CHKC] = cb.check_area, cb.check_cracking
     return g, sp
-
-
-def chain_arrays(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
-    """(link rows N x 5 as planar_chain reads them, stand pivot [x, y]) of a machine description."""
-    _, sp = pack(machine)
-    return np.ascontiguousarray(sp[:, :5]), np.array(machine.stand_pivot, float)
 
 
 def state_size(n_sections: int) -> int:

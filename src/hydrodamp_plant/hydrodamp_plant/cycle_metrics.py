@@ -10,8 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .machine import Machine
-from .operator_profile import OperatorProfile
+from hydrodamp_common.machine import Machine
+from hydrodamp_common.operator_profile import OperatorProfile
+
 from .simulator import Simulator
 
 

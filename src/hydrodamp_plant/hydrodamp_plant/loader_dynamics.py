@@ -29,15 +29,22 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from .fluid import bulk_modulus
-from .machine import config_dir
-from .orifice import check_valve_flow, orifice_flow, relief_flow
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.fluid import bulk_modulus
+from hydrodamp_common.orifice import check_valve_flow, orifice_flow, relief_flow
+from hydrodamp_common.valve_characteristic import edge_area
+from hydrodamp_common.wheel_loader import (
+    WheelLoader,
+    beta_range,
+    boom_gravity_moment,
+    cylinder_length_lever,
+    piston_areas,
+)
+
 from .ride_control import accumulator_compliance, spool_areas, weighted_differential
 from .road_profile import RoadProfile, generate, read_profile
 from .sensors import Reading, SensorModel
-from .simulator import SectionTruth, Truth
-from .valve_characteristic import edge_area
-from .wheel_loader import WheelLoader, beta_range, boom_gravity_moment, cylinder_length_lever, piston_areas
+from .truth import SectionTruth, Truth
 
 # --- state ---------------------------------------------------------------------------------------
 Z, AL, BE, ZD, ALD, BED, XV, XVD, PR, PL, PACC, P4, SR, SL, ENERGY = range(15)

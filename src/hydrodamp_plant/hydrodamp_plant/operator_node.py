@@ -7,30 +7,37 @@ from __future__ import annotations
 
 import time
 
-from .machine import config_dir, load_machine, resolve_config
-from .operator_profile import load_profiles
-from .ros_runtime import describe, spin_node
+import rclpy
+from rclpy.node import Node
+from sensor_msgs.msg import JointState, Joy
 
-import rclpy  # noqa: E402  (plant_node set the loopback default before rclpy is imported)
-from rclpy.node import Node  # noqa: E402
-from sensor_msgs.msg import JointState, Joy  # noqa: E402
+from hydrodamp_common.config_files import config_dir, resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import load_profiles
+from hydrodamp_common.ros_runtime import declare_table, describe, spin_node
+
+PARAMETERS = (
+    ("machine", "crane", describe("machine description (for the section order)")),
+    ("cycles", "", describe("cycles YAML; empty = config/cycles.yaml")),
+    ("profile", "seed_7_1", describe("profile name in the cycles file")),
+    ("rate_hz", 100.0, describe("Joy publish rate", 1.0, 1000.0)),
+    ("start_delay_s", 0.5, describe("wait before the profile's t = 0", 0.0, 60.0)),
+    ("loop", False, describe("repeat the profile")),
+    ("exit_when_done", True, describe("shut the process down after the profile (when not looping)")),
+    ("min_subscribers", 1, describe("start the profile only once this many subscribers matched the Joy topic",
+     0, 100, 1, integer=True)),
+    ("wait_for_topic", "", describe("start the profile only once a message came on this topic "
+     "(JointState, e.g. /hydrodamp/sim/joint_states: the simulator runs)")),
+)
 
 
 class OperatorNode(Node):
+    NODE_NAME = "hydrodamp_operator"
+    PARAMETERS = PARAMETERS
+
     def __init__(self) -> None:
-        super().__init__("hydrodamp_operator")
-        p = self.declare_parameter
-        p("machine", "crane", describe("machine description (for the section order)"))
-        p("cycles", "", describe("cycles YAML; empty = config/cycles.yaml"))
-        p("profile", "seed_7_1", describe("profile name in the cycles file"))
-        p("rate_hz", 100.0, describe("Joy publish rate", 1.0, 1000.0))
-        p("start_delay_s", 0.5, describe("wait before the profile's t = 0", 0.0, 60.0))
-        p("loop", False, describe("repeat the profile"))
-        p("exit_when_done", True, describe("shut the process down after the profile (when not looping)"))
-        p("min_subscribers", 1, describe("start the profile only once this many subscribers matched the Joy topic",
-                                         0, 100, 1, integer=True))
-        p("wait_for_topic", "", describe("start the profile only once a message came on this topic "
-                                         "(JointState, e.g. /hydrodamp/sim/joint_states: the simulator runs)"))
+        super().__init__(self.NODE_NAME)
+        declare_table(self, PARAMETERS)
         gp = self.get_parameter
         self.sections = load_machine(resolve_config(gp("machine").value)).section_names
         cycles = gp("cycles").value or str(config_dir() / "cycles.yaml")
@@ -70,9 +77,9 @@ class OperatorNode(Node):
         self.pub.publish(msg)
 
 
-def main(args=None) -> None:
-    raise SystemExit(spin_node(OperatorNode, args))
+def main(argv: list[str] | None = None) -> int:
+    return spin_node(OperatorNode, argv)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -11,36 +11,51 @@ import threading
 import time
 
 import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+from std_srvs.srv import Trigger
 
-from .machine import ConfigError, load_machine, resolve_config
-from .ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, describe, seconds_of, spin_node, stamp_of  # sets the loopback default first
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.ros_runtime import (
+    SENSOR_PUB_QOS,
+    SENSOR_QOS,
+    declare_table,
+    describe,
+    seconds_of,
+    spin_node,
+    stamp_of,
+)
+
 from .simulator import make_simulator
 
-import rclpy  # noqa: E402
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from rosgraph_msgs.msg import Clock  # noqa: E402
-from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension  # noqa: E402
-from std_srvs.srv import Trigger  # noqa: E402
+PARAMETERS = (
+    ("machine", "crane", describe("machine description: a name in config/ or a YAML path")),
+    ("rate_hz", 500.0, describe("sensor sample and publish rate", 10.0, 2000.0)),
+    ("clock", "wall", describe("'wall': real time, stamps from the node clock; "
+     "'sim': publish /clock with simulated time (use_sim_time for the others)")),
+    ("time_scale", 1.0, describe("clock=sim only: simulated seconds per wall second", 0.1, 100.0)),
+    ("operator_passthrough", False, describe("drive the valves with /hydrodamp/operator/joy (open loop, no controller)")),
+    ("command_timeout_s", 0.1, describe("valve returns to neutral when no command came for this long", 0.005, 10.0)),
+    ("sensor_noise", True, describe("add the sensor model's noise and quantisation")),
+    ("seed", 0, describe("random seed of the sensor noise", 0, 2**31 - 1, 1, integer=True)),
+    ("load_kg", -1.0, describe("load at the tip; -1 keeps the machine description's", -1.0, 1e5)),
+    ("initial_deg", [math.nan], describe("initial published joint angles per section (deg); NaN keeps the description's")),
+)
 
 
 class PlantNode(Node):
-    def __init__(self) -> None:
-        super().__init__("hydrodamp_plant")
-        p = self.declare_parameter
-        p("machine", "crane", describe("machine description: a name in config/ or a YAML path"))
-        p("rate_hz", 500.0, describe("sensor sample and publish rate", 10.0, 2000.0))
-        p("clock", "wall", describe("'wall': real time, stamps from the node clock; "
-                                    "'sim': publish /clock with simulated time (use_sim_time for the others)"))
-        p("time_scale", 1.0, describe("clock=sim only: simulated seconds per wall second", 0.1, 100.0))
-        p("operator_passthrough", False, describe("drive the valves with /hydrodamp/operator/joy (open loop, no controller)"))
-        p("command_timeout_s", 0.1, describe("valve returns to neutral when no command came for this long", 0.005, 10.0))
-        p("sensor_noise", True, describe("add the sensor model's noise and quantisation"))
-        p("seed", 0, describe("random seed of the sensor noise", 0, 2**31 - 1, 1, integer=True))
-        p("load_kg", -1.0, describe("load at the tip; -1 keeps the machine description's", -1.0, 1e5))
-        p("initial_deg", [math.nan], describe("initial published joint angles per section (deg); NaN keeps the description's"))
+    NODE_NAME = "hydrodamp_plant"
+    PARAMETERS = PARAMETERS
 
+    def __init__(self) -> None:
+        super().__init__(self.NODE_NAME)
+        declare_table(self, PARAMETERS)
         gp = self.get_parameter
         path = resolve_config(gp("machine").value)
         machine = load_machine(path)         # ConfigError: refused at start, spin_node says why
@@ -146,7 +161,7 @@ class PlantNode(Node):
             next_t += self.tick_period
             delay = next_t - time.monotonic()
             # sleep() wakes ~0.1 ms late here; polling the last 0.3 ms took the period's p99 from
-            # ~2.5 to ~2.1 ms but cost 15 % of a core, more than the suite can spare (issue 6).
+            # ~2.5 to ~2.1 ms but cost 15 % of a core, more than the suite can spare.
             # The deadlines stay absolute, so the rate does not drift.
             if delay > 0.0:
                 time.sleep(delay)
@@ -265,9 +280,9 @@ class PlantNode(Node):
         self.pub_diag.publish(arr)
 
 
-def main(args=None) -> None:
-    raise SystemExit(spin_node(PlantNode, args))
+def main(argv: list[str] | None = None) -> int:
+    return spin_node(PlantNode, argv)
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

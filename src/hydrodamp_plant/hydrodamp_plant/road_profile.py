@@ -20,17 +20,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .machine import ConfigError
+from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.iso8608 import ISO_CLASSES, N0, iso_psd
 
-N0 = 0.1  # cycles/m, ISO 8608 reference spatial frequency
-ISO_CLASSES = {c: 16e-6 * 4.0 ** i for i, c in enumerate("ABCDEFGH")}  # G_d(n0), m^3
-
-
-def iso_psd(n: np.ndarray | float, road_class: str, waviness: float = 2.0) -> np.ndarray:
-    """G_d(n) in m^3 (m^2 per cycle/m) of an ISO 8608 class (its geometric mean)."""
-    if road_class not in ISO_CLASSES:
-        raise ConfigError("road.iso_class", road_class, f"not an ISO 8608 class ({', '.join(ISO_CLASSES)})")
-    return ISO_CLASSES[road_class] * (np.asarray(n, float) / N0) ** (-waviness)
+__all__ = ["ISO_CLASSES", "N0", "RoadProfile", "generate", "iso_psd", "read_profile"]
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .machine import Sensors
+from hydrodamp_common.machine import Sensors
 
 
 @dataclass

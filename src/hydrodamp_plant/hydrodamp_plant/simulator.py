@@ -9,40 +9,14 @@ This is the core that the plant node, the tuner's in-process backend and the ben
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from hydrodamp_common.machine import Machine, section_geometry
+
 from . import boom_model as bm
-from .machine import Machine, section_geometry
+from .loader_dynamics import LoaderSimulator
 from .sensors import Reading, SensorModel
-
-
-@dataclass
-class SectionTruth:
-    """Noise-free state of one section (SI)."""
-    angle: float          # published joint angle (rad)
-    rate: float           # rad/s
-    acceleration: float   # rad/s^2
-    stroke: float         # m, 0 = fully retracted
-    stroke_rate: float    # m/s
-    p_wr: float           # Pa, raise workport
-    p_wl: float
-    p_cr: float           # Pa, raise (bore) chamber
-    p_cl: float
-    force: float          # N, net cylinder force incl. friction and end stop
-    torque: float         # N m, cylinder torque about the joint
-
-
-@dataclass
-class Truth:
-    time: float
-    sections: list[SectionTruth]
-    p_supply: float
-    p_tank: float
-    supply_power: float   # W, p_P * Q_P
-    supply_energy: float  # J since reset
-    accelerometers: np.ndarray  # rows [f_along, f_across, omega] per accelerometer
+from .truth import SectionTruth, Truth
 
 
 class Simulator:
@@ -123,6 +97,5 @@ def make_simulator(machine, seed: int | None = 0, noise: bool = True, initial_an
     """The simulator for a machine description: the crane's :class:`Simulator`, or the wheel loader's
     :class:`~hydrodamp_plant.loader_dynamics.LoaderSimulator` (same interface)."""
     if getattr(machine, "kind", "") == "wheel_loader":
-        from .loader_dynamics import LoaderSimulator
         return LoaderSimulator(machine, seed=seed, noise=noise, initial_angles=initial_angles)
     return Simulator(machine, seed=seed, noise=noise, initial_angles=initial_angles)

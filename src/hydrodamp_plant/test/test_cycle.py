@@ -6,9 +6,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_plant.cycle_metrics import run_profile, stop_oscillations
-from hydrodamp_plant.machine import load_machine
-from hydrodamp_plant.operator_profile import load_profiles
 
 CONFIG = Path(__file__).resolve().parents[3] / "config"
 CRANE = load_machine(CONFIG / "crane.yaml")

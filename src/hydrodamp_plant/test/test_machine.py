@@ -5,7 +5,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from hydrodamp_plant.machine import ConfigError, load_machine, piston_areas, section_geometry
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.machine import piston_areas, section_geometry
 
 CONFIG = Path(__file__).resolve().parents[3] / "config"
 

@@ -7,11 +7,17 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from hydrodamp_common.counterbalance_valve import opening_pilot_pressure
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.fluid import bulk_modulus, density
+from hydrodamp_common.machine import cylinder_lever, piston_areas, section_geometry
+from hydrodamp_common.planar_chain import (
+    joint_accelerations,
+    pivots,
+    point_on_link,
+    potential_energy,
+)
 from hydrodamp_plant import boom_model as bm
-from hydrodamp_plant.counterbalance_valve import opening_pilot_pressure
-from hydrodamp_plant.fluid import bulk_modulus, density
-from hydrodamp_plant.machine import cylinder_lever, load_machine, piston_areas, section_geometry
-from hydrodamp_plant.planar_chain import joint_accelerations, pivots, point_on_link, potential_energy
 from hydrodamp_plant.simulator import Simulator
 
 CONFIG = Path(__file__).resolve().parents[3] / "config"
@@ -44,7 +50,7 @@ def test_chain_is_at_rest_when_torques_cancel_gravity(q):
 
 @pytest.mark.parametrize("q", [(0.8, -1.5), (0.3, -0.5)])
 def test_closed_form_gravity_torques_match_the_potential(q):
-    from hydrodamp_plant.planar_chain import gravity_torques
+    from hydrodamp_common.planar_chain import gravity_torques
     t0, t1 = gravity_torques(np.array(q), LINKS, BASE[0], BASE[1], 9.81)
     assert t0 + 700.0 * t1 == pytest.approx(gravity_torque(np.array(q), 700.0), rel=1e-6)
 
@@ -69,7 +75,7 @@ def kinetic_energy(q, qd, tip_mass):
 @pytest.mark.parametrize("q", [(0.8, -1.5), (0.3, -0.5)])
 def test_mass_matrices_give_the_kinetic_energy_and_the_dynamics(q):
     """M_0 + M_L M_1 against 1/2 qd^T M qd from point velocities, and M^-1 against the forward dynamics."""
-    from hydrodamp_plant.planar_chain import mass_matrices
+    from hydrodamp_common.planar_chain import mass_matrices
     q = np.array(q)
     m0, m1 = mass_matrices(q, LINKS, BASE[0], BASE[1])
     mm = m0 + 700.0 * m1

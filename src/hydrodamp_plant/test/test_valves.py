@@ -3,9 +3,9 @@ import math
 
 import pytest
 
-from hydrodamp_plant.counterbalance_valve import opening_pilot_pressure, opening_target
-from hydrodamp_plant.orifice import check_valve_flow, orifice_flow, relief_flow
-from hydrodamp_plant.valve_characteristic import edge_area, open_centre_area
+from hydrodamp_common.counterbalance_valve import opening_pilot_pressure, opening_target
+from hydrodamp_common.orifice import check_valve_flow, orifice_flow, relief_flow
+from hydrodamp_common.valve_characteristic import edge_area, open_centre_area
 
 CD, RHO, DPTR = 0.7, 870.0, 0.5e5
 

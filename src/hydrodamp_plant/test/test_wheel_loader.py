@@ -11,12 +11,26 @@ import pytest
 import yaml
 from scipy import signal
 
-from hydrodamp_plant.fluid import bulk_modulus
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.fluid import bulk_modulus
+from hydrodamp_common.wheel_loader import cylinder_length_lever, piston_areas
 from hydrodamp_plant.loader_dynamics import LoaderSimulator
-from hydrodamp_plant.machine import ConfigError, config_dir, load_machine
-from hydrodamp_plant.ride_control import P_ATM, accumulator_compliance, gas_stiffness, gas_volume, spool_areas
-from hydrodamp_plant.road_profile import ISO_CLASSES, RoadProfile, generate, iso_psd, read_profile
-from hydrodamp_plant.wheel_loader import cylinder_length_lever, piston_areas
+from hydrodamp_plant.ride_control import (
+    P_ATM,
+    accumulator_compliance,
+    gas_stiffness,
+    gas_volume,
+    spool_areas,
+)
+from hydrodamp_plant.road_profile import (
+    ISO_CLASSES,
+    RoadProfile,
+    generate,
+    iso_psd,
+    read_profile,
+)
 
 CONFIG = config_dir()
 LOADER = load_machine(CONFIG / "wheel_loader.yaml")

@@ -12,14 +12,14 @@ Fig. 30) and ``<point>_response.png`` (Fig. 53) into DIR; Ctrl-C keeps the finis
 schedule is rewritten after each). ``--bag BAG`` replaces every episode's lever input by the operator
 commands recorded in a bag. ``live`` tunes over ROS against running nodes (see
 :mod:`hydrodamp_tuner.live`). Exit code 0 when every point was tuned, 1 when one failed or was
-interrupted, 2 for a bad plan.
+interrupted, 2 for bad input (a plan or schedule refused, an existing schedule without --force).
 """
 from __future__ import annotations
 
 import argparse
 import math
 import multiprocessing
-import re
+import queue
 import signal
 import sys
 import threading
@@ -28,13 +28,30 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
+from hydrodamp_common.cli import HelpFormatter, add_debug, refuse_existing, run
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
 from hydrodamp_controller.gain_schedule import load_schedule
-from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config
 
 from .episode import profile_from_bag, signals, with_start
-from .offline import FINE_SUFFIX, PointResult, QueueProgress, evaluate_schedule, run_episode, tune_plan
-from .plan import TuningPlan, load_plan
-from .results import plot_history, plot_response, schedule_from_results, table, write_history, write_schedule
+from .offline import (
+    FINE_SUFFIX,
+    PointResult,
+    QueueProgress,
+    evaluate_schedule,
+    run_episode,
+    tune_plan,
+)
+from .plan import TuningPlan, load_plan, select_episodes
+from .results import (
+    plot_history,
+    plot_response,
+    schedule_from_results,
+    table,
+    write_history,
+    write_schedule,
+)
 
 
 class ProgressBar:
@@ -81,13 +98,6 @@ class ProgressBar:
         self.out.flush()
 
 
-def _select(plan: TuningPlan, pattern: str | None):
-    eps = [e for e in plan.episodes if not pattern or re.search(pattern, e.name)]
-    if not eps:
-        raise ConfigError("--points", pattern, f"matches no point of the plan ({', '.join(e.name for e in plan.episodes)})")
-    return eps
-
-
 def _with_bag(plan: TuningPlan, bag: str) -> TuningPlan:
     machine = load_machine(resolve_config(plan.machine))
     prof = profile_from_bag(bag, machine.section_names, [s.joint.angle_name for s in machine.sections])
@@ -113,11 +123,11 @@ def offline(args) -> int:
         plan = replace(plan, max_iterations=args.max_iterations, min_iterations=min(plan.min_iterations, args.max_iterations))
     if args.bag:
         plan = _with_bag(plan, args.bag)
-    eps = _select(plan, args.points)
+    eps = select_episodes(plan, args.points)
     machine = load_machine(resolve_config(plan.machine))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    sched_path = Path(args.write) if args.write else out / "schedule.yaml"
+    sched_path = refuse_existing(Path(args.write) if args.write else out / "schedule.yaml", args.force, "write")
     header = (f"# Gain schedule written by hydrodamp_tuner (offline, in-process) from {Path(plan.source).name}.\n"
               f"# Tuned: {', '.join(b.name + '*' for b in plan.gains)} of {plan.section} by extremum seeking from zero gains;\n"
               f"# the 'tuning' record lists every point's cost, open-loop cost, iterations and convergence.\n")
@@ -169,8 +179,8 @@ def offline(args) -> int:
                     while not stop.is_set():
                         try:
                             bar.update(*q.get(timeout=0.2))
-                        except Exception:       # queue.Empty, or the manager going away at the end
-                            pass
+                        except (queue.Empty, EOFError, OSError):
+                            pass   # nothing new, or the manager going away at the end
                 th = threading.Thread(target=pump, daemon=True)
                 th.start()
                 ctx = multiprocessing.get_context("forkserver")
@@ -201,7 +211,7 @@ def evaluate(args) -> int:
     machine = load_machine(resolve_config(plan.machine))
     sched = load_schedule(resolve_config(args.schedule), machine.section_names)
     rows = ["| point | J open loop | J with schedule | reduction % | final angle diff deg |", "|---|---|---|---|---|"]
-    results = evaluate_schedule(plan, sched, _select(plan, args.points))
+    results = evaluate_schedule(plan, sched, select_episodes(plan, args.points))
     for r in results:
         rows.append(f"| {r.episode.name} | {r.open_loop_cost:.4g} | {r.cost:.4g} | {r.reduction_pct:.1f} | "
                     f"{r.final_angle_diff_deg:+.2f} |")
@@ -212,8 +222,9 @@ def evaluate(args) -> int:
 
 def stability(args) -> int:
     """Seed 6.3 for every point of a tuned schedule: modes open against closed loop, root loci."""
+    from hydrodamp_common.config_files import read_yaml
+
     from .stability import check_point, plot_root_locus, root_locus
-    from hydrodamp_plant.machine import read_yaml
     path = resolve_config(args.schedule)
     d = read_yaml(path)
     tuning = d.get("tuning") if isinstance(d, dict) else None
@@ -251,57 +262,60 @@ def stability(args) -> int:
 
 
 def live(args) -> int:
-    from .live import main as live_main   # rclpy only for this sub-command
+    from .live import main as live_main  # rclpy only for this sub-command
     return live_main(args)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="tuner", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(prog="tuner", description=__doc__, formatter_class=HelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
-    o = sub.add_parser("offline", help="tune in-process on the simulator cores")
-    o.add_argument("plan")
-    o.add_argument("--out", default="out/tuning")
-    o.add_argument("--write", default="", help="write the schedule here (default: OUT/schedule.yaml)")
-    o.add_argument("--jobs", type=int, default=max(1, multiprocessing.cpu_count()))
-    o.add_argument("--points", default=None, help="regular expression of the point names to tune")
-    o.add_argument("--max-iterations", type=int, default=0)
+
+    def command(name: str, text: str) -> argparse.ArgumentParser:
+        p = sub.add_parser(name, help=text, description=text, formatter_class=HelpFormatter)
+        add_debug(p)
+        return p
+    o = command("offline", "tune in-process on the simulator cores")
+    o.add_argument("plan", help="tuning plan: a name in config/ or a path")
+    o.add_argument("--out", default="out/tuning", help="directory of the histories, plots and schedule.yaml")
+    o.add_argument("--write", default="", help="write the schedule here instead of OUT/schedule.yaml")
+    o.add_argument("--force", action="store_true", help="replace an existing schedule (OUT/schedule.yaml or --write)")
+    o.add_argument("--jobs", type=int, default=max(1, multiprocessing.cpu_count()), help="worker processes")
+    o.add_argument("--points", default=None, help="regular expression of the point names to tune (default: all)")
+    o.add_argument("--max-iterations", type=int, default=0, help="iterations per search (0: the plan's)")
     o.add_argument("--bag", default="", help="replay the operator commands of this bag as every episode's input")
     o.set_defaults(func=offline)
-    e = sub.add_parser("evaluate", help="score a gain schedule on the plan's episodes")
-    e.add_argument("plan")
-    e.add_argument("schedule")
-    e.add_argument("--points", default=None)
+    e = command("evaluate", "score a gain schedule on the plan's episodes")
+    e.add_argument("plan", help="tuning plan: a name in config/ or a path")
+    e.add_argument("schedule", help="gain schedule: a name in config/ or a path")
+    e.add_argument("--points", default=None, help="regular expression of the point names (default: all)")
     e.set_defaults(func=evaluate)
-    st = sub.add_parser("stability", help="poles open against closed loop at every point of a tuned schedule")
-    st.add_argument("schedule")
-    st.add_argument("--machine", default="crane")
-    st.add_argument("--out", default="out/stability")
+    st = command("stability", "poles open against closed loop at every point of a tuned schedule")
+    st.add_argument("schedule", help="gain schedule: a name in config/ or a path")
+    st.add_argument("--machine", default="crane", help="machine description: a name in config/ or a path")
+    st.add_argument("--out", default="out/stability", help="directory of the root-locus PNGs")
     st.add_argument("--lever", type=float, default=None, help="linearise at this lever instead of each point's")
     st.add_argument("--angles-deg", type=float, nargs="+", default=[45.0, 90.0],
                     help="the other sections' angles (the tuned one comes from the point)")
     st.set_defaults(func=stability)
-    li = sub.add_parser("live", help="tune over ROS against running nodes (simulator or machine)")
-    li.add_argument("plan")
-    li.add_argument("--out", default="out/tuning_live")
-    li.add_argument("--points", default=None)
-    li.add_argument("--iterations", type=int, default=0, help="iterations per point (default: the plan's)")
+    li = command("live", "tune over ROS against running nodes (simulator or machine)")
+    li.add_argument("plan", help="tuning plan: a name in config/ or a path")
+    li.add_argument("--out", default="out/tuning_live", help="directory of the histories, plots and schedule.yaml")
+    li.add_argument("--force", action="store_true", help="replace an existing OUT/schedule.yaml")
+    li.add_argument("--points", default=None, help="regular expression of the point names to tune (default: all)")
+    li.add_argument("--iterations", type=int, default=0, help="iterations per point (0: the plan's)")
     li.add_argument("--controller", default="/hydrodamp_controller", help="the controller node's name")
     li.add_argument("--reset", choices=("sim", "operator"), default="sim",
                     help="sim: call /hydrodamp/sim/reset before each episode; operator: wait for Enter")
     li.add_argument("--vibration-limit", type=float, default=math.inf,
                     help="abort an episode when |target| exceeds this (target's unit) and restore the last safe gains")
-    li.add_argument("--timeout", type=float, default=30.0, help="s to wait for the nodes and services")
+    li.add_argument("--timeout-s", type=float, default=30.0, help="how long to wait for the nodes and services, s")
     li.set_defaults(func=live)
     return ap
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    try:
-        return args.func(args)
-    except ConfigError as e:
-        print(f"tuner: {e}", file=sys.stderr)
-        return 2
+    return run("tuner", lambda: args.func(args), args.debug)
 
 
 if __name__ == "__main__":

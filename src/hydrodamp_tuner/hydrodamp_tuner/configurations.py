@@ -21,11 +21,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hydrodamp_controller.closed_loop import LoopRun, run_closed_loop
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import OperatorProfile
 from hydrodamp_controller.gain_schedule import load_schedule
 from hydrodamp_controller.supervisor import SupervisorConfig
-from hydrodamp_plant.machine import load_machine, resolve_config
-from hydrodamp_plant.operator_profile import OperatorProfile
+from hydrodamp_tuner.closed_loop import LoopRun, run_closed_loop
 
 from .costs import integral_abs
 

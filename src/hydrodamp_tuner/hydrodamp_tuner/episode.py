@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hydrodamp_plant.operator_profile import OperatorProfile
+from hydrodamp_common.operator_profile import OperatorProfile
 
 from .costs import CostSpec
 
@@ -97,7 +97,9 @@ def profile_from_bag(bag: str | Path, sections: list[str], angle_names: list[str
     (simulator) or ``/hydrodamp/joint_states`` (machine angle sensors) sample, the load the last
     ``/hydrodamp/estimator/load_mass`` if recorded. ``angle_names``: the sections' joint names
     (the machine description's ``joint.angle_name``)."""
-    from rosbags.highlevel import AnyReader   # only this entry point needs the bag reader
+    from rosbags.highlevel import (
+        AnyReader,  # only this entry point needs the bag reader
+    )
 
     bag = Path(bag)
     joy, first_angles, load = [], None, None

@@ -19,32 +19,39 @@ the seeker gets a cost of twice the open loop's, so it moves away from those gai
 from __future__ import annotations
 
 import math
-import os
 import sys
 import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")   # workplace rule: loopback only
+import numpy as np
+import rclpy
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import GetParameters, SetParameters
+from rclpy.node import Node
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
+from std_srvs.srv import Trigger
 
-import numpy as np  # noqa: E402
-import rclpy  # noqa: E402
-from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue  # noqa: E402
-from rcl_interfaces.srv import GetParameters, SetParameters  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
-from std_srvs.srv import Trigger  # noqa: E402
+from hydrodamp_common.cli import refuse_existing
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError, TuningError
+from hydrodamp_common.ros_runtime import SENSOR_QOS, loopback_default, seconds_of
+from hydrodamp_controller.gain_schedule import DIRECTIONS
 
-from hydrodamp_controller.gain_schedule import DIRECTIONS  # noqa: E402
-from hydrodamp_plant.machine import ConfigError, load_machine, resolve_config  # noqa: E402
-from hydrodamp_plant.ros_runtime import SENSOR_QOS, seconds_of  # noqa: E402
-
-from .costs import Cost  # noqa: E402
-from .episode import Episode  # noqa: E402
-from .extremum_seeking import ExtremumSeeker  # noqa: E402
-from .offline import Iteration, PointResult, converged, flat_note, gains_tuple  # noqa: E402
-from .plan import TuningPlan  # noqa: E402
+from .costs import Cost
+from .episode import Episode
+from .extremum_seeking import ExtremumSeeker
+from .offline import Iteration, PointResult, converged, flat_note, gains_tuple
+from .plan import TuningPlan, load_plan, select_episodes
+from .results import (
+    plot_history,
+    schedule_from_results,
+    table,
+    write_history,
+    write_schedule,
+)
 
 RATE_HZ = 500.0
 
@@ -133,12 +140,12 @@ class LiveTuner(Node):
     # -- calls from the tuning thread --------------------------------------------------------------
     def _call(self, client, request, what: str):
         if not client.wait_for_service(timeout_sec=self.cfg.timeout):
-            raise RuntimeError(f"{what}: service {client.srv_name} not available after {self.cfg.timeout:g} s")
+            raise TuningError(f"{what}: service {client.srv_name} not available after {self.cfg.timeout:g} s")
         fut = client.call_async(request)
         end = time.monotonic() + self.cfg.timeout
         while not fut.done():
             if time.monotonic() > end:
-                raise RuntimeError(f"{what}: no answer from {client.srv_name} in {self.cfg.timeout:g} s")
+                raise TuningError(f"{what}: no answer from {client.srv_name} in {self.cfg.timeout:g} s")
             time.sleep(0.005)
         return fut.result()
 
@@ -155,10 +162,10 @@ class LiveTuner(Node):
         res = self._call(self.set_client, req, "set gains")
         bad = [r.reason for r in res.results if not r.successful]
         if bad:
-            raise RuntimeError(f"the controller refused the gains: {bad[0]}")
+            raise TuningError(f"the controller refused the gains: {bad[0]}")
         got = self.get_gains()
         if any(abs(got[n] - v) > 1e-12 for n, v in values.items()):
-            raise RuntimeError(f"the controller reports {got}, not the gains just set {values}")
+            raise TuningError(f"the controller reports {got}, not the gains just set {values}")
         return got
 
     def get_gains(self) -> dict[str, float]:
@@ -172,7 +179,7 @@ class LiveTuner(Node):
         end = time.monotonic() + self.cfg.timeout
         while self.pub_joy.get_subscription_count() == 0:
             if time.monotonic() > end:
-                raise RuntimeError(f"nobody subscribes to /hydrodamp/operator/joy after {self.cfg.timeout:g} s")
+                raise TuningError(f"nobody subscribes to /hydrodamp/operator/joy after {self.cfg.timeout:g} s")
             time.sleep(0.05)
         self.t0_stamp = self.get_clock().now().nanoseconds * 1e-9
         with self.lock:
@@ -182,7 +189,7 @@ class LiveTuner(Node):
             while not all(self.samples[t] for t in self.targets):
                 if time.monotonic() > end:
                     missing = [t for t in self.targets if not self.samples[t]]
-                    raise RuntimeError(f"no samples of the target(s) {', '.join(missing)} after {self.cfg.timeout:g} s")
+                    raise TuningError(f"no samples of the target(s) {', '.join(missing)} after {self.cfg.timeout:g} s")
                 time.sleep(0.05)
         finally:
             self.recording = False
@@ -192,7 +199,7 @@ class LiveTuner(Node):
         if self.cfg.reset == "sim":
             res = self._call(self.reset_client, Trigger.Request(), "reset the simulator")
             if not res.success:
-                raise RuntimeError(f"simulator reset failed: {res.message}")
+                raise TuningError(f"simulator reset failed: {res.message}")
         else:
             print("put the machine at the episode's start, then press Enter", file=self.cfg.log, flush=True)
             sys.stdin.readline()
@@ -224,7 +231,7 @@ class LiveTuner(Node):
         out = {}
         for k, s in raw.items():
             if len(s) < 10:
-                raise RuntimeError(f"{ep.name}: only {len(s)} samples of the target '{k}' arrived")
+                raise TuningError(f"{ep.name}: only {len(s)} samples of the target '{k}' arrived")
             out[k] = np.interp(t, s[:, 0], s[:, 1])
         return t, out, self.aborted.is_set()
 
@@ -239,11 +246,11 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr) -> PointResult
     node.reset_machine()
     t, sig, aborted = node.run_episode(ep)
     if aborted:
-        raise RuntimeError(f"{ep.name}: the open-loop episode already exceeds the vibration limit")
+        raise TuningError(f"{ep.name}: the open-loop episode already exceeds the vibration limit")
     cost = Cost(ep.cost, t, sig, ep.t_step)
     j_ol = cost(t, sig)
     if not j_ol > 0.0:
-        raise RuntimeError(f"{ep.name}: the open-loop cost is {j_ol}: nothing to damp")
+        raise TuningError(f"{ep.name}: the open-loop cost is {j_ol}: nothing to damp")
     print(f"{ep.name}: open loop J = {j_ol:.4g}", file=log, flush=True)
     # one search, the seed's linear one: on a machine every episode is a real motion (the offline
     # tuner's second, fine search of a gain with a ``scale`` would double them)
@@ -283,16 +290,14 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr) -> PointResult
 
 def main(args) -> int:
     """``tuner live``: tune the selected points of a plan against running nodes."""
-    from .cli import _select
-    from .plan import load_plan
-    from .results import plot_history, schedule_from_results, table, write_history, write_schedule
-
     plan = load_plan(args.plan)
-    eps = _select(plan, args.points)
+    eps = select_episodes(plan, args.points)
     settings = LiveSettings(controller=args.controller, reset=args.reset, vibration_limit=args.vibration_limit,
-                            timeout=args.timeout, iterations=args.iterations)
+                            timeout=args.timeout_s, iterations=args.iterations)
     out = Path(args.out)
+    refuse_existing(out / "schedule.yaml", args.force, "out")
     out.mkdir(parents=True, exist_ok=True)
+    loopback_default()
     rclpy.init()
     node = LiveTuner(plan, settings)
     executor = rclpy.executors.SingleThreadedExecutor()
@@ -312,7 +317,7 @@ def main(args) -> int:
     except KeyboardInterrupt:
         rc = 1
         print(f"\ninterrupted: {len(results)} finished point(s) kept in {out / 'schedule.yaml'}", file=sys.stderr)
-    except RuntimeError as e:
+    except TuningError as e:
         rc = 1
         print(f"tuner live: {e}", file=sys.stderr)
     finally:

@@ -21,9 +21,11 @@ from typing import Callable
 
 import numpy as np
 
-from hydrodamp_controller.closed_loop import LoopRun, run_closed_loop
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.machine import Machine
 from hydrodamp_controller.gain_schedule import GAIN_NAMES, constant_schedule
-from hydrodamp_plant.machine import Machine, load_machine, resolve_config
+from hydrodamp_tuner.closed_loop import LoopRun, run_closed_loop
 
 from .costs import Cost
 from .episode import Episode, signals

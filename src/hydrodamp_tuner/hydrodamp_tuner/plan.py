@@ -11,13 +11,22 @@ See ``config/tuning_crane.yaml`` for a documented example.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from hydrodamp_controller.gain_schedule import FEEDBACKS, GAIN_NAMES, LoweringBalance, parse_angle_hold, parse_lowering_balance
+from hydrodamp_common.config_files import config_dir, read_yaml_extends, resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.operator_profile import load_profiles, parse_profile
+from hydrodamp_controller.gain_schedule import (
+    FEEDBACKS,
+    GAIN_NAMES,
+    LoweringBalance,
+    parse_angle_hold,
+    parse_lowering_balance,
+)
 from hydrodamp_controller.supervisor import SupervisorConfig
-from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, read_yaml_extends, resolve_config
-from hydrodamp_plant.operator_profile import _profile, load_profiles
 
 from .costs import COST_KINDS, CostSpec
 from .episode import DIRECTIONS, TARGETS, Episode, scale_lever, with_start
@@ -197,7 +206,7 @@ def load_plan(path: str | Path) -> TuningPlan:
                 raise ConfigError(f"{w}.profile", prof, f"not a profile of config/cycles.yaml ({', '.join(sorted(profiles))})", src)
             profile = profiles[prof]
         elif isinstance(prof, dict):
-            profile = _profile(name, prof, src)
+            profile = parse_profile(name, prof, src)
         else:
             raise ConfigError(f"{w}.profile", prof, "must name a profile of config/cycles.yaml or give one inline", src)
         try:
@@ -254,3 +263,14 @@ def load_plan(path: str | Path) -> TuningPlan:
         window=int(_num(it, "window", 20, 2, 10000, "iterations.", src)),
         delay_samples=int(_num(d, "delay_samples", 0, 0, 1000, "", src)),
         noise=bool(d.get("sensor_noise", True)), source=src)
+
+
+def select_episodes(plan: TuningPlan, pattern: str | None) -> list[Episode]:
+    """The plan's points whose name matches the regular expression ``pattern`` (all if None).
+
+    Raises:
+        ConfigError: nothing matches (the points are listed)."""
+    eps = [e for e in plan.episodes if not pattern or re.search(pattern, e.name)]
+    if not eps:
+        raise ConfigError("--points", pattern, f"matches no point of the plan ({', '.join(e.name for e in plan.episodes)})")
+    return eps

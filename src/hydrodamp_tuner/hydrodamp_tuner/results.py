@@ -13,8 +13,14 @@ from pathlib import Path
 
 import numpy as np
 
-from hydrodamp_controller.gain_schedule import AXIS_SCALE, DIRECTIONS, GAIN_NAMES, GainSchedule, GainTable
-from hydrodamp_plant.machine import config_dir
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_controller.gain_schedule import (
+    AXIS_SCALE,
+    DIRECTIONS,
+    GAIN_NAMES,
+    GainSchedule,
+    GainTable,
+)
 
 from .offline import PointResult, gains_tuple
 from .plan import TuningPlan

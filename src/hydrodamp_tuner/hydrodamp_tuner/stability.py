@@ -33,9 +33,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hydrodamp_common.machine import Machine
 from hydrodamp_controller.compensator import H10Compensator
 from hydrodamp_plant import boom_model as bm
-from hydrodamp_plant.machine import Machine
 from hydrodamp_plant.simulator import Simulator
 
 INTEGRATOR_TOL = 1e-4          # |z| - 1 allowed (slow position mode, integrator)

@@ -7,9 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from hydrodamp_plant.machine import config_dir
-from hydrodamp_plant.operator_profile import OperatorProfile, load_profiles
-from hydrodamp_tuner.configurations import CONFIGURATIONS, cycle_phases, plot_cycle, run_configuration
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.operator_profile import OperatorProfile, load_profiles
+from hydrodamp_tuner.configurations import (
+    CONFIGURATIONS,
+    cycle_phases,
+    plot_cycle,
+    run_configuration,
+)
 
 CYCLE = load_profiles(config_dir() / "cycles.yaml")["seed_7_4_fig56_cycle"]
 # a shorter cycle of the same shape with the empty hook, where the setting matters most

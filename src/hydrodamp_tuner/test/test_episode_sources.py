@@ -17,7 +17,7 @@ from sensor_msgs.msg import JointState, Joy
 from std_msgs.msg import Float64
 
 from hydrodamp_bringup.bag_writer import BagWriter
-from hydrodamp_plant.machine import config_dir
+from hydrodamp_common.config_files import config_dir
 from hydrodamp_tuner.episode import profile_from_bag
 from hydrodamp_tuner.offline import tune_plan
 from hydrodamp_tuner.plan import load_plan

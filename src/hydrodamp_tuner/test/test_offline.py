@@ -3,7 +3,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from hydrodamp_plant.machine import config_dir
+from hydrodamp_common.config_files import config_dir
 from hydrodamp_tuner.offline import FINE_SUFFIX, tune_plan
 from hydrodamp_tuner.plan import load_plan
 
@@ -72,6 +72,7 @@ def test_convergence_is_measured_in_the_searchs_own_units():
 def test_the_progress_bar_shows_a_points_running_search_only():
     import io
     from types import SimpleNamespace
+
     from hydrodamp_tuner.cli import ProgressBar
     bar = ProgressBar(2, 150, out=io.StringIO())
     bar.update("raise_100_80pct_0kg", 150, 150, 1.0)

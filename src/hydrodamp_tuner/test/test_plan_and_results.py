@@ -5,8 +5,10 @@ import numpy as np
 import pytest
 import yaml
 
+from hydrodamp_common.config_files import config_dir, resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
 from hydrodamp_controller.gain_schedule import load_schedule, parse_schedule
-from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, resolve_config
 from hydrodamp_tuner.offline import PointResult
 from hydrodamp_tuner.plan import load_plan
 from hydrodamp_tuner.results import schedule_from_results, write_history, write_schedule

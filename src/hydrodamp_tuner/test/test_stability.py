@@ -5,9 +5,11 @@ import numpy as np
 import pytest
 import yaml
 
+from hydrodamp_common.config_files import config_dir, resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
 from hydrodamp_controller.compensator import H10Compensator
 from hydrodamp_controller.gain_schedule import load_schedule
-from hydrodamp_plant.machine import ConfigError, config_dir, load_machine, resolve_config
 from hydrodamp_tuner.stability import check_point, compensator_state_space
 
 MACHINE = load_machine(resolve_config("crane"))

@@ -4,11 +4,11 @@ import pytest
 from conftest import Inbox, spin_until
 
 rclpy = pytest.importorskip("rclpy")
-from rosbags.typesys import Stores, get_typestore  # noqa: E402
-from rosgraph_msgs.msg import Clock  # noqa: E402
-from sensor_msgs.msg import FluidPressure, Joy  # noqa: E402
+from rosbags.typesys import Stores, get_typestore
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import FluidPressure, Joy
 
-from hydrodamp_bringup.bag_writer import BagWriter  # noqa: E402
+from hydrodamp_bringup.bag_writer import BagWriter
 
 TS = get_typestore(Stores.ROS2_JAZZY)
 

@@ -2,11 +2,11 @@
 valve on a constant-flow supply."""
 import re
 
-from hydrodamp_controller.grid_search import main
+from hydrodamp_tuner.grid_search import main
 
 
 def test_at_full_lever_a_correction_only_bleeds_travel(tmp_path, capsys):
-    rc = main(["--loads", "0", "--p", "-0.05", "0.05", "--d", "0", "--out", str(tmp_path)])
+    rc = main(["--loads-kg", "0", "--p", "-0.05", "0.05", "--d", "0", "--out", str(tmp_path)])
     cap = capsys.readouterr()
     vals = dict(re.findall(r"^(\w+): (\S+)$", cap.out, re.M))
     # open loop, the saturated valve passes the pump's delivery to the cylinder (less a few % that

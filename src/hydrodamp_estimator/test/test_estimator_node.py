@@ -1,4 +1,5 @@
-"""The estimator node in its own process: synthetic samples, bad input, staleness, and the plant graph."""
+"""The estimator node in its own process: synthetic samples, bad input, staleness (the graph with the
+plant: test/test_crane_graph.py)."""
 import math
 import time
 
@@ -7,9 +8,9 @@ import pytest
 from conftest import Inbox, spin_until
 
 rclpy = pytest.importorskip("rclpy")
-from builtin_interfaces.msg import Time  # noqa: E402
-from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import FluidPressure, Imu, JointState
 
 SECTIONS = ("main_boom", "outer_boom")
 TOPICS = [f"/hydrodamp/{s}/pressure/{side}" for side in ("raise", "lower") for s in SECTIONS]
@@ -80,44 +81,3 @@ def test_bad_input_marks_the_estimate_invalid_and_recovers(processes, ros_node):
     spin_until(ros_node, lambda: est_diag(diag) and "stale" in est_diag(diag)[-1].message, 3.0)
     assert "stale" in est_diag(diag)[-1].message
     assert processes.stop(proc) == 0
-
-
-def test_estimator_follows_the_simulated_crane(processes, ros_node):
-    """Plant and estimator as separate processes. The estimator node does not yet keep up with every
-    500 Hz sample (about a third are missed and stepped over; it reports them), which makes its
-    accuracy in a live graph vary from run to run: this checks that the estimate follows the boom's
-    travel (within a factor of three), the 2 % figure is the in-process test's (test_h9_stroke.py)."""
-    plant = processes.node("hydrodamp_plant.plant_node", "plant", {"operator_passthrough": True})
-    est = processes.node("hydrodamp_estimator.estimator_node", "estimator", {"command_source": "joy"})
-    truth, js, diag = Inbox(), Inbox(), Inbox()
-    ros_node.create_subscription(JointState, "/hydrodamp/sim/joint_states", truth, 10)
-    ros_node.create_subscription(JointState, "/hydrodamp/estimator/joint_states", js, 10)
-    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 50)
-    joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
-    assert spin_until(ros_node, lambda: truth and js, 40.0), processes.log(plant) + processes.log(est)
-    assert spin_until(ros_node, lambda: joy.get_subscription_count() >= 2, 10.0)
-
-    def push(value, seconds):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            m = Joy(axes=[0.0, value])
-            m.header.stamp = ros_node.get_clock().now().to_msg()   # as the operator node stamps it
-            joy.publish(m)
-            rclpy.spin_once(ros_node, timeout_sec=0.01)
-    push(0.0, 1.0)                      # the first messages of a new pair can be lost: warm up on zeros
-    x0_true, x0_est = truth[-1].position[3], js[-1].position[1]
-    # Raise until the boom has really moved (on a loaded VM a fixed push time moves it less), then hold
-    end = time.monotonic() + 6.0
-    while truth[-1].position[3] - x0_true < 0.06 and time.monotonic() < end:
-        push(1.0, 0.1)
-    push(0.0, 1.5)
-    travel_true = truth[-1].position[3] - x0_true
-    travel_est = js[-1].position[1] - x0_est
-    assert travel_true > 0.05                               # the boom really rose
-    assert travel_true / 3 < travel_est < 3 * travel_true
-    assert js[-1].name[1] == "outer_boom_cylinder"
-    stats = [{kv.key: kv.value for kv in d.status[0].values} for d in diag
-             if d.status and d.status[0].name.startswith("hydrodamp_estimator")]
-    assert stats and int(stats[-1]["samples"]) > 500 and "missed" in stats[-1]
-    assert processes.stop(est) == 0, processes.log(est)
-    assert processes.stop(plant) == 0, processes.log(plant)

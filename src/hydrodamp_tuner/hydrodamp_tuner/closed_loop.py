@@ -11,13 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrodamp_plant.machine import Machine
-from hydrodamp_plant.operator_profile import OperatorProfile
+from hydrodamp_common.machine import Machine
+from hydrodamp_common.operator_profile import OperatorProfile
+from hydrodamp_controller.controller import DampingController
+from hydrodamp_controller.gain_schedule import GainSchedule
+from hydrodamp_controller.supervisor import SupervisorConfig
 from hydrodamp_plant.simulator import make_simulator
-
-from .controller import DampingController
-from .gain_schedule import GainSchedule
-from .supervisor import SupervisorConfig
 
 
 @dataclass

@@ -1,4 +1,4 @@
-"""Coarse grid search of P*, D* on the simulated crane (the tuner issue replaces it).
+"""Coarse grid search of P*, D* on the simulated crane, in-process: what a gain can do at one point.
 
 For each load: the open-loop run of the profile gives psi_D (seed 6.41); every (P*, D*) of the grid
 runs in closed loop (``closed_loop``) and is scored by J_psi, the final angle and the raise time.
@@ -11,11 +11,12 @@ in open loop, and, among the gains that cut J_psi by ``--target`` or more, the s
 final angle: at the full lever the valve is saturated on a constant-flow supply, so a correction can
 only bleed flow to tank, and what it bleeds is travel lost (README, "Controller").
 
-    python -m hydrodamp_controller.grid_search --loads 0 1000 --out out/grid
+    python -m hydrodamp_tuner.grid_search --loads-kg 0 1000 --out out/grid
+
+Exit code: 0 every load has gains that meet the constraints; 1 one has none; 2 bad input.
 """
 from __future__ import annotations
 
-import argparse
 import itertools
 import sys
 import time
@@ -24,13 +25,15 @@ from pathlib import Path
 
 import numpy as np
 
-from hydrodamp_plant.machine import config_dir, load_machine, resolve_config
-from hydrodamp_plant.operator_profile import load_profiles
+from hydrodamp_common import cli
+from hydrodamp_common.config_files import config_dir, resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import load_profiles
+from hydrodamp_controller.gain_schedule import DIRECTIONS, GainSchedule, GainTable, constant_schedule
+from hydrodamp_controller.performance import j_psi, raise_time, reference_fit
+from hydrodamp_controller.supervisor import SupervisorConfig
 
 from .closed_loop import run_closed_loop
-from .gain_schedule import DIRECTIONS, GainSchedule, GainTable, constant_schedule
-from .performance import j_psi, raise_time, reference_fit
-from .supervisor import SupervisorConfig
 
 
 @dataclass
@@ -48,28 +51,38 @@ class Result:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--machine", default="crane")
-    ap.add_argument("--profile", default="seed_7_3_raise_step")
-    ap.add_argument("--section", default="outer_boom")
+    ap = cli.parser("grid_search", __doc__)
+    ap.add_argument("--machine", default="crane", help="machine description: a name in config/ or a path")
+    ap.add_argument("--profile", default="seed_7_3_raise_step", help="operator profile of config/cycles.yaml")
+    ap.add_argument("--section", default="outer_boom", help="the section whose gains are searched")
     ap.add_argument("--lever", type=float, default=1.0, help="scale the profile's lever commands")
-    ap.add_argument("--loads", type=float, nargs="+", default=[0.0, 1000.0])
-    ap.add_argument("--p", type=float, nargs="+", default=[-0.2, -0.1, -0.05, -0.02, 0.0, 0.02, 0.05])
-    ap.add_argument("--d", type=float, nargs="+", default=[-0.003, -0.001, 0.0, 0.001, 0.003])
+    ap.add_argument("--loads-kg", type=float, nargs="+", default=[0.0, 1000.0], help="tip loads, kg")
+    ap.add_argument("--p", type=float, nargs="+", default=[-0.2, -0.1, -0.05, -0.02, 0.0, 0.02, 0.05],
+                    help="P* values, normalised current per MPa")
+    ap.add_argument("--d", type=float, nargs="+", default=[-0.003, -0.001, 0.0, 0.001, 0.003],
+                    help="D* values, normalised current per MPa/s")
     ap.add_argument("--deadband", type=float, nargs="+", default=[None],
                     help="soft dead band of the high-passed feedback (MPa); the feedback's default if not given")
-    ap.add_argument("--hp-cutoff", type=float, nargs="+", default=[1.0], help="high-pass cutoff (Hz)")
-    ap.add_argument("--target", type=float, default=0.7, help="J_psi / open loop the issue asks for")
-    ap.add_argument("--authority", type=float, default=0.3)
-    ap.add_argument("--final-tol-deg", type=float, default=0.5)
+    ap.add_argument("--hp-cutoff-hz", type=float, nargs="+", default=[1.0], help="high-pass cutoff (Hz)")
+    ap.add_argument("--target", type=float, default=0.7, help="J_psi / open loop to reach")
+    ap.add_argument("--authority", type=float, default=0.3, help="largest |correction|, normalised current")
+    ap.add_argument("--final-tol-deg", type=float, default=0.5, help="largest final-angle difference to open loop, deg")
     ap.add_argument("--slower", type=float, default=1.05, help="largest raise time ratio against open loop")
-    ap.add_argument("--out", default="out/grid")
-    ap.add_argument("--write", default="", help="write the schedule YAML here")
+    ap.add_argument("--out", default="out/grid", help="directory of the table's PNG")
+    ap.add_argument("--write", default="", help="write the schedule YAML here (must not exist)")
+    ap.add_argument("--force", action="store_true", help="replace an existing --write file")
     args = ap.parse_args(argv)
+    args.loads, args.hp_cutoff = args.loads_kg, args.hp_cutoff_hz
     if args.write and (args.deadband != [None] or len(args.hp_cutoff) > 1):
         ap.error("--write: a gain schedule holds one high-pass cutoff and the feedback's own dead band; "
-                 "give one --hp-cutoff and no --deadband")
+                 "give one --hp-cutoff-hz and no --deadband")
+    return cli.run("grid_search", lambda: search(args), args.debug)
 
+
+def search(args) -> int:
+    """The grid of ``main``'s arguments: table on stdout, PNG, and the schedule with ``--write``."""
+    if args.write:
+        cli.refuse_existing(args.write, args.force, "write")
     machine = load_machine(resolve_config(args.machine))
     prof = load_profiles(config_dir() / "cycles.yaml")[args.profile]
     prof = replace(prof, commands={k: np.column_stack([v[:, 0], v[:, 1] * args.lever]) for k, v in prof.commands.items()})
@@ -140,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
             tv = vals if s == args.section else np.zeros_like(vals)
             tables[s] = {dn: GainTable(("load_kg",), [np.array(loads, float)], tv.copy()) for dn in DIRECTIONS}
         sched = GainSchedule("pressure", args.hp_cutoff[0], tables, machine.name)
-        header = (f"# Written by hydrodamp_controller.grid_search: profile {args.profile} x{args.lever:g}, "
+        header = (f"# Written by hydrodamp_tuner.grid_search: profile {args.profile} x{args.lever:g}, "
                   f"section {args.section}, authority {args.authority:g}.\n")
         Path(args.write).write_text(header + sched.to_yaml())
         print(f"wrote {args.write}", file=sys.stderr)

@@ -1,7 +1,7 @@
 """Wheel loader description (seed chapters 8-9, Fig. 12, 68, 73-79): schema and validated loading.
 
-A file with ``kind: wheel_loader`` is loaded by :func:`hydrodamp_plant.machine.load_machine` into a
-:class:`WheelLoader`. It answers what the controller, the tuner and the nodes ask of a machine
+A file with ``kind: wheel_loader`` is loaded by :func:`hydrodamp_common.description.load_machine`
+into a :class:`WheelLoader`. It answers what the controller, the tuner and the nodes ask of a machine
 (``name``, ``section_names``, ``with_load``, ``load``, ``sensors``, ``integration``), so the suite runs
 it unchanged in structure. Keys carry their unit as in the crane's file; the same ConfigError.
 
@@ -19,8 +19,22 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .machine import (ConfigError, Cylinder, Fluid, Integration, Joint, Link, Load, MeteringEdge, PressureSensor,
-                      _build, _check_edge, num)
+from hydrodamp_common.machine import (
+    Cylinder,
+    Fluid,
+    Integration,
+    Joint,
+    Link,
+    Load,
+    MeteringEdge,
+    PressureSensor,
+    check_edge,
+)
+
+from .errors import ConfigError
+from .iso8608 import ISO_CLASSES
+from .schema import build_dataclass
+from .units import num
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -238,6 +252,10 @@ def piston_areas(c: LiftCylinders) -> tuple[float, float]:
 
 
 def validate(m: WheelLoader) -> None:
+    """Checks across fields that the schema cannot express.
+
+    Raises:
+        ConfigError: naming the key path and the reason."""
     for nm in ("front_axle", "rear_axle", "boom_pivot"):
         if len(getattr(m.tractor, nm)) != 2:
             raise ConfigError(f"tractor.{nm}_m", getattr(m.tractor, nm), "needs [x, z]")
@@ -247,7 +265,7 @@ def validate(m: WheelLoader) -> None:
     if c.rod >= c.bore:
         raise ConfigError("boom.cylinder.rod_mm", c.rod * 1e3, f"must be smaller than the bore ({c.bore * 1e3} mm)")
     for nm in ("supply_to_workport", "workport_to_tank"):
-        _check_edge(getattr(m.boom.valve, nm), f"boom.valve.{nm}")
+        check_edge(getattr(m.boom.valve, nm), f"boom.valve.{nm}")
     lo, hi = beta_range(c)
     if not lo < hi:
         raise ConfigError("boom.cylinder", "geometry", "extending the cylinder must raise the boom (beta_rel grows)")
@@ -256,7 +274,6 @@ def validate(m: WheelLoader) -> None:
                           f"outside the cylinder's range [{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg")
     if m.load.mass > m.load.max_mass:
         raise ConfigError("load.mass_kg", m.load.mass, f"above load.max_mass_kg ({m.load.max_mass})")
-    from .road_profile import ISO_CLASSES
     if not m.drive.road.file and m.drive.road.iso_class not in ISO_CLASSES:
         raise ConfigError("drive.road.iso_class", m.drive.road.iso_class, f"not an ISO 8608 class ({', '.join(ISO_CLASSES)})")
     for i, a in enumerate(m.sensors.accelerometers):
@@ -268,6 +285,10 @@ def validate(m: WheelLoader) -> None:
 
 
 def build(data: dict) -> WheelLoader:
-    m = _build(WheelLoader, data, "")
+    """A checked :class:`WheelLoader` from a description mapping (YAML units).
+
+    Raises:
+        ConfigError: the first key that is unknown, missing, out of range or inconsistent."""
+    m = build_dataclass(WheelLoader, data, "")
     validate(m)
     return m

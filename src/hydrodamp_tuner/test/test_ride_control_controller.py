@@ -9,13 +9,22 @@ import numpy as np
 import pytest
 import yaml
 
-from hydrodamp_controller.boom_angle_compensator import AngleHoldConfig, BoomAngleCompensator
-from hydrodamp_controller.closed_loop import run_closed_loop
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.operator_profile import OperatorProfile
+from hydrodamp_controller.boom_angle_compensator import (
+    AngleHoldConfig,
+    BoomAngleCompensator,
+)
 from hydrodamp_controller.controller import DampingController
-from hydrodamp_controller.gain_schedule import LoweringBalance, constant_schedule, parse_schedule
+from hydrodamp_controller.gain_schedule import (
+    LoweringBalance,
+    constant_schedule,
+    parse_schedule,
+)
 from hydrodamp_controller.supervisor import Mode, SupervisorConfig
-from hydrodamp_plant.machine import ConfigError, config_dir, load_machine
-from hydrodamp_plant.operator_profile import OperatorProfile
+from hydrodamp_tuner.closed_loop import run_closed_loop
 from hydrodamp_tuner.plan import load_plan
 
 DT = 0.002

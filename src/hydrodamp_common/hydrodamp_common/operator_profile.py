@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .machine import ConfigError, Machine
+from .errors import ConfigError
 
 
 @dataclass(frozen=True)
@@ -35,7 +35,8 @@ class OperatorProfile:
                 out[k] = bp[i, 1] if i >= 0 else 0.0
         return out
 
-    def check_against(self, machine: Machine) -> None:
+    def check_against(self, machine) -> None:
+        """Raises ConfigError if a command or an initial angle names a section ``machine`` does not have."""
         names = set(machine.section_names)
         for key in list(self.commands) + list(self.initial_angles):
             if key not in names:
@@ -43,6 +44,10 @@ class OperatorProfile:
 
 
 def load_profiles(path: str | Path) -> dict[str, OperatorProfile]:
+    """Every profile of a profiles file (``config/cycles.yaml``), by name.
+
+    Raises:
+        ConfigError: the file cannot be read, or a profile is malformed (key and reason)."""
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text())
@@ -50,10 +55,14 @@ def load_profiles(path: str | Path) -> dict[str, OperatorProfile]:
         raise ConfigError("file", str(path), f"cannot be read as YAML ({e})") from None
     if not isinstance(data, dict):
         raise ConfigError("file", str(path), "top level must be a mapping of profile names")
-    return {name: _profile(name, d, str(path)) for name, d in data.items()}
+    return {name: parse_profile(name, d, str(path)) for name, d in data.items()}
 
 
-def _profile(name: str, d: dict, source: str) -> OperatorProfile:
+def parse_profile(name: str, d: dict, source: str) -> OperatorProfile:
+    """One profile from its mapping (``duration_s``, ``commands``, ``initial_deg``, ...).
+
+    Raises:
+        ConfigError: naming the key and the reason."""
     allowed = {"description", "duration_s", "load_kg", "initial_deg", "commands", "stops_s"}
     if not isinstance(d, dict):
         raise ConfigError(name, d, "must be a mapping", source)

@@ -20,6 +20,14 @@ from numba import njit
 LENGTH, MASS, COM_X, COM_Y, INERTIA = 0, 1, 2, 3, 4
 
 
+def chain_arrays(machine) -> tuple[np.ndarray, np.ndarray]:
+    """(link rows N x 5 [length, mass, com_along, com_across, inertia], stand pivot [x, y]) of a
+    machine description (:class:`hydrodamp_common.machine.Machine`), in SI."""
+    rows = np.array([[s.link.length, s.link.mass, s.link.com[0], s.link.com[1], s.link.inertia]
+                     for s in machine.sections], float).reshape(-1, 5)
+    return np.ascontiguousarray(rows), np.array(machine.stand_pivot, float)
+
+
 @njit(cache=True)
 def pivots(q: np.ndarray, links: np.ndarray, base: np.ndarray) -> tuple:
     """(pivot positions (N+1)x2 including the tip, absolute angles theta (N))."""

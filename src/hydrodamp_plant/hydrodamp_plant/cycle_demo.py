@@ -1,14 +1,18 @@
-"""Main job (``make demo``): the seed 7.1 test cycle on the simulated crane, run as ROS 2 nodes.
+"""The seed 7.1 test cycle on the open-loop simulated crane, as ROS 2 nodes (plant and operator).
 
 Starts the plant node (open loop: the operator's lever drives the valve) and the operator node
 playing ``seed_7_1`` as separate processes, records what the plant publishes, and prints per load
 the peak-to-peak of the outer-boom angle oscillation after each sudden stop and the energy drawn
 from the supply over the cycle, with a PNG of angle, workport pressure and supply power.
-Everything is computed from the received messages, not from the simulator's memory.
+Everything is computed from the received messages, not from the simulator's memory. (The suite's
+main job, open loop against damped with every node, is ``hydrodamp demo``.)
+
+    python -m hydrodamp_plant.cycle_demo --out out/cycle_demo
+
+Exit code: 0 done; 1 a node did not start or the run was interrupted; 2 bad input (an existing table).
 """
 from __future__ import annotations
 
-import argparse
 import os
 import signal
 import subprocess
@@ -19,12 +23,13 @@ from pathlib import Path
 
 import numpy as np
 
-os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"   # the loopback rule, whatever the shell says
-os.environ.setdefault("ROS_DOMAIN_ID", "77")
+from hydrodamp_common import cli
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.dds import loopback_default
+from hydrodamp_common.errors import SuiteError
+from hydrodamp_common.operator_profile import load_profiles
 
-from .cycle_metrics import next_step_times, oscillation_after  # noqa: E402
-from .machine import config_dir  # noqa: E402
-from .operator_profile import load_profiles  # noqa: E402
+from .cycle_metrics import next_step_times, oscillation_after
 
 
 def _start(args: list[str], log: Path) -> subprocess.Popen:
@@ -86,7 +91,7 @@ def run_cycle(rec: Recorder, load: float, out: Path, profile: str) -> dict:
         deadline = time.monotonic() + 60
         while not rec.arrays()[0].size:
             if plant.poll() is not None or time.monotonic() > deadline:
-                raise RuntimeError(f"plant node did not start: see {out}/plant_{int(load)}kg.log")
+                raise SuiteError(f"plant node did not start: see {out}/plant_{int(load)}kg.log")
             time.sleep(0.1)
         rec.clear()
         op = _start([py, "-m", "hydrodamp_plant.operator_node", "--ros-args", "-p", f"profile:={profile}",
@@ -165,14 +170,25 @@ def plot(runs: list[dict], path: Path) -> None:
     fig.savefig(path, dpi=110)
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out/demo", help="folder for logs, table and plot")
-    ap.add_argument("--loads", default="0,1000", help="comma-separated loads in kg")
-    ap.add_argument("--profile", default="seed_7_1")
+def main(argv: list[str] | None = None) -> int:
+    ap = cli.parser("cycle_demo", __doc__)
+    ap.add_argument("--out", default="out/cycle_demo", help="folder for logs, table and plot")
+    ap.add_argument("--loads-kg", default="0,1000", help="comma-separated loads in kg")
+    ap.add_argument("--profile", default="seed_7_1", help="operator profile of config/cycles.yaml")
+    ap.add_argument("--force", action="store_true", help="replace an existing OUT/table.md")
     a = ap.parse_args(argv)
+    return cli.run("cycle_demo", lambda: run(a), a.debug)
+
+
+def run(a) -> int:
+    """The cycle at every load of ``main``'s arguments: table and PNG in OUT."""
     out = Path(a.out)
+    cli.refuse_existing(out / "table.md", a.force, "out")
     out.mkdir(parents=True, exist_ok=True)
+    # the loopback rule, and a domain of its own unless the caller chose one; rclpy is imported only
+    # once the arguments are parsed (function-level)
+    loopback_default()
+    os.environ.setdefault("ROS_DOMAIN_ID", "77")
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
@@ -192,7 +208,7 @@ def main(argv=None) -> int:
     print(f"hydrodamp demo: seed 7.1 cycle on the simulated crane (ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}, "
           f"DDS on loopback)")
     try:
-        runs = [run_cycle(rec, float(load), out, a.profile) for load in a.loads.split(",")]
+        runs = [run_cycle(rec, float(load), out, a.profile) for load in a.loads_kg.split(",")]
     finally:
         stop.set()              # the spin thread ends before the executor and the node are destroyed
         spin.join(2.0)

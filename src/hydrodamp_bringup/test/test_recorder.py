@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import Inbox, REPO, spin_until
+from conftest import REPO, Inbox, spin_until
 
 rclpy = pytest.importorskip("rclpy")
-from rosbags.highlevel import AnyReader  # noqa: E402
-from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from sensor_msgs.msg import FluidPressure  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray
+from rosbags.highlevel import AnyReader
+from sensor_msgs.msg import FluidPressure
 
 TOPIC = "/hydrodamp/outer_boom/pressure/raise"
 

@@ -7,10 +7,10 @@ import pytest
 from conftest import spin_until
 
 rclpy = pytest.importorskip("rclpy")
-from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy  # noqa: E402
-from std_msgs.msg import Float64MultiArray  # noqa: E402
-from std_srvs.srv import Trigger  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import Trigger
 
 
 class Inbox:
@@ -156,6 +156,7 @@ def test_sim_clock_mode_publishes_clock(processes, ros_node):
 def test_parameters_load_from_a_yaml_file(processes, ros_node, tmp_path):
     """Parameters come from --params-file like on a full ROS install: initial angles and load applied."""
     import yaml
+
     from conftest import CONFIG
     params = yaml.safe_load((CONFIG / "plant_node.yaml").read_text())
     params["hydrodamp_plant"]["ros__parameters"].update(initial_deg=[40.0, 120.0], load_kg=500.0)
@@ -194,6 +195,7 @@ def _policies(pid: int) -> list[int]:
 @pytest.mark.skipif(not _fifo_permitted(), reason="SCHED_FIFO is not permitted here")
 def test_realtime_priority_puts_every_thread_on_sched_fifo_and_is_not_changed_live(processes, ros_node):
     import os
+
     from rcl_interfaces.srv import SetParameters
     from rclpy.parameter import Parameter
     plant = processes.node("hydrodamp_plant.plant_node", "plant_rt", {"realtime_priority": 10})

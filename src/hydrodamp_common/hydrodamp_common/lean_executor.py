@@ -3,7 +3,7 @@
 rclpy's SingleThreadedExecutor runs one callback per ``spin_once`` and, for each, creates a timeout
 timer, builds a new wait set from every entity of every node and wraps the callback in a Task
 coroutine: about 100 us per message on this machine, which with four 500 Hz processes of the crane
-suite is more than the two cores have (issue 6). The C++ EventsExecutor is cheap, but its timers
+suite is more than the two cores have. The C++ EventsExecutor is cheap, but its timers
 starved behind bursts of subscription events in our tests, and a staleness watchdog that can starve
 is no safe default.
 

@@ -1,4 +1,4 @@
-"""H9 against the simulator's truth over the seed's cycles: the accuracy table of the estimator issue.
+"""H9 against the simulator's truth over the seed's cycles: the estimator's accuracy table.
 
 For each cycle (7.1 and the 7.5 test cycles 1 and 2), load, sensor set (workport only / with supply
 and tank) and estimator description (the plant's own, or bulk modulus, metering areas and link masses
@@ -16,11 +16,12 @@ and in brackets the same fit's floor on targets of the same spectrum that the re
 signals (both counterbalance valves shut the chambers in after the stop), and no estimator fed with
 them can follow it.
 
-    python -m hydrodamp_estimator.accuracy --out out/accuracy        (writes table.md, prints it)
+    python -m hydrodamp_bringup.estimator_accuracy --out out/accuracy        (writes table.md, prints it)
+
+Exit code: 0 table written; 1 a run failed or was interrupted; 2 bad input (an existing table without --force).
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import sys
 import time
@@ -29,11 +30,13 @@ from pathlib import Path
 import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
-from hydrodamp_plant.machine import Machine, config_dir, load_machine
-from hydrodamp_plant.operator_profile import load_profiles
+from hydrodamp_common import cli
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.machine import Machine
+from hydrodamp_common.operator_profile import load_profiles
+from hydrodamp_estimator.h9 import H9Estimator
 from hydrodamp_plant.simulator import Simulator
-
-from .h9 import H9Estimator
 
 DT = 0.002
 BAND = butter(2, [0.5, 20.0], btype="band", fs=1 / DT, output="sos")
@@ -130,13 +133,24 @@ def run(machine: Machine, est_machine: Machine, cycle, load: float, sensors: str
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--cycles", nargs="+", default=["seed_7_1", "seed_7_5_cycle_1", "seed_7_5_cycle_2"])
-    ap.add_argument("--loads", type=float, nargs="+", default=[0.0, 500.0, 1000.0])
-    ap.add_argument("--sensors", nargs="+", default=["workport", "full"])
-    ap.add_argument("--factors", type=float, nargs="+", default=[1.0, 1.1, 0.9])
-    ap.add_argument("--out", default="out/accuracy")
+    ap = cli.parser("estimator_accuracy", __doc__)
+    ap.add_argument("--cycles", nargs="+", default=["seed_7_1", "seed_7_5_cycle_1", "seed_7_5_cycle_2"],
+                    help="operator profiles of config/cycles.yaml")
+    ap.add_argument("--loads-kg", type=float, nargs="+", default=[0.0, 500.0, 1000.0], help="tip loads, kg")
+    ap.add_argument("--sensors", nargs="+", default=["workport", "full"], choices=["workport", "full"],
+                    help="sensor sets: workport pressures only, or with supply and tank")
+    ap.add_argument("--factors", type=float, nargs="+", default=[1.0, 1.1, 0.9],
+                    help="the estimator description's bulk modulus, metering areas and link masses times these")
+    ap.add_argument("--out", default="out/accuracy", help="directory of table.md")
+    ap.add_argument("--force", action="store_true", help="replace an existing OUT/table.md")
     a = ap.parse_args(argv)
+    return cli.run("estimator_accuracy", lambda: accuracy_table(a), a.debug)
+
+
+def accuracy_table(a) -> int:
+    """The table of ``main``'s arguments, printed and written to OUT/table.md."""
+    cli.refuse_existing(Path(a.out) / "table.md", a.force, "out")
+    a.loads = a.loads_kg
     machine = load_machine(config_dir() / "crane.yaml")
     cycles = load_profiles(config_dir() / "cycles.yaml")
     rows = ["| cycle | sensors | description | load kg | stroke RMS % | load 2 s after each stop, kg | tip accel corr after each stop (best lag ms) | bound from the readings (floor) |",

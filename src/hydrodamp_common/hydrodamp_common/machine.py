@@ -1,62 +1,24 @@
-"""Machine description: schema, units and validated loading of `config/<machine>.yaml`.
+"""Machine description of a valve-controlled boom (the crane's kind): schema, derived geometry, checks.
 
 One place for the numbers that the simulator, the estimator, the controller and the tuner all need
-(geometry, areas, valve maps). Importing this module pulls in numpy and PyYAML only, never the
-simulator or numba.
-
-YAML keys carry their unit as a suffix (``bore_mm``, ``relief_pressure_bar``, ``flow_lpm``); the
-dataclasses hold SI values (m, Pa, m^3/s, rad). A bad file is refused at load with a
-:class:`ConfigError` that names the key path, the value and the reason.
-
-A file may start with ``extends: other.yaml``: the other file is loaded first and this one's keys
-override it (mappings merge key by key, ``sections`` merge by ``name``), so a variant such as the
-energy-efficient counterbalance setting is a few lines, not a copy.
+(geometry, areas, valve maps). Importing this module pulls in numpy only, never the simulator or
+numba. YAML keys carry their unit as a suffix (``bore_mm``, ``relief_pressure_bar``, ``flow_lpm``);
+the dataclasses hold SI values (m, Pa, m^3/s, rad). Files are loaded by
+:func:`hydrodamp_common.description.load_machine`; :func:`build` makes and checks a :class:`Machine`
+from a mapping, refusing a bad one with a :class:`ConfigError` that names the key path, the value and
+the reason.
 """
 from __future__ import annotations
 
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, get_args, get_origin, get_type_hints
 
 import numpy as np
-import yaml
 
-
-class ConfigError(ValueError):
-    """A machine description that cannot be used: says which key, which value, and why."""
-
-    def __init__(self, key: str, value: Any, reason: str, source: str | None = None):
-        self.key, self.value, self.reason, self.source = key, value, reason, source
-        where = f"{source}: " if source else ""
-        super().__init__(f"{where}{key}: {value!r}: {reason}")
-
-
-# unit suffix -> factor to SI
-UNITS: dict[str, float] = {
-    "": 1.0, "m": 1.0, "mm": 1e-3, "mm2": 1e-6, "l": 1e-3, "kg": 1.0, "kg_m2": 1.0, "kg_m3": 1.0,
-    "bar": 1e5, "pa": 1.0, "pa_s": 1.0, "lpm": 1.0 / 60000.0, "lpm_per_bar": 1.0 / 60000.0 / 1e5,
-    "deg": math.pi / 180.0, "hz": 1.0, "rad_s": 1.0, "s": 1.0, "n_s_m": 1.0, "n_m": 1.0,
-    "m_s2": 1.0, "kmh": 1.0 / 3.6,
-}
-
-
-def num(unit: str = "", lo: float | None = None, hi: float | None = None, doc: str = "",
-        default: Any = dataclasses.MISSING, lo_open: bool = False) -> Any:
-    """A numeric field: YAML key is ``<name>_<unit>``, range [lo, hi] in the YAML unit."""
-    meta = {"unit": unit, "lo": lo, "hi": hi, "doc": doc, "lo_open": lo_open}
-    if default is dataclasses.MISSING:
-        return field(metadata=meta)
-    if isinstance(default, list):
-        return field(default_factory=lambda d=default: list(d), metadata=meta)
-    return field(default=default, metadata=meta)
-
-
-def yaml_key(f: dataclasses.Field) -> str:
-    unit = f.metadata.get("unit", "")
-    return f"{f.name}_{unit}" if unit else f.name
-
+from .errors import ConfigError
+from .schema import build_dataclass
+from .units import num
 
 # ---------------------------------------------------------------------------------------------
 # Schema
@@ -351,133 +313,10 @@ def wrap_into(q: float, lo: float, hi: float) -> float:
 
 
 # ---------------------------------------------------------------------------------------------
-# Loading and validation
+# Checks
 # ---------------------------------------------------------------------------------------------
 
-def _deep_merge(base: Any, over: Any, key: str = "") -> Any:
-    if isinstance(base, dict) and isinstance(over, dict):
-        out = dict(base)
-        for k, v in over.items():
-            out[k] = _deep_merge(base[k], v, f"{key}.{k}" if key else k) if k in base else v
-        return out
-    if key == "sections" and isinstance(base, list) and isinstance(over, list):
-        by_name = {s.get("name"): i for i, s in enumerate(base) if isinstance(s, dict)}
-        out = list(base)
-        for s in over:
-            name = s.get("name") if isinstance(s, dict) else None
-            if name not in by_name:
-                raise ConfigError("sections", name, "an overriding section must name a section of the base file")
-            out[by_name[name]] = _deep_merge(base[by_name[name]], s, "section")
-        return out
-    return over
-
-
-def read_yaml(path: str | Path) -> dict:
-    """A YAML file's top-level mapping; ConfigError (naming the file, and the line of a syntax error)
-    if it cannot be read, is not YAML or is not a mapping. Every config file of the suite comes in here."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ConfigError("file", str(path), f"cannot be read ({e.strerror})", str(path)) from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
-        raise ConfigError("file", str(path), f"is not valid YAML ({where}: {getattr(e, 'problem', e)})",
-                          str(path)) from None
-    if not isinstance(data, dict):
-        raise ConfigError("file", str(path), "top level must be a mapping", str(path))
-    return data
-
-
-def read_yaml_extends(path: str | Path, seen: tuple = ()) -> dict:
-    """:func:`read_yaml`, then the file named by its ``extends:`` key (relative to it) merged under it."""
-    path = Path(path)
-    if path in seen:
-        raise ConfigError("extends", str(path), "circular extends")
-    data = read_yaml(path)
-    parent = data.pop("extends", None)
-    if parent is not None:
-        base = read_yaml_extends((path.parent / str(parent)).resolve(), seen + (path,))
-        data = _deep_merge(base, data)
-    return data
-
-
-def _convert(tp: Any, value: Any, key: str, f: dataclasses.Field | None) -> Any:
-    origin = get_origin(tp)
-    if origin is not None and type(None) in get_args(tp):  # Optional[...]
-        if value is None:
-            return None
-        tp = next(a for a in get_args(tp) if a is not type(None))
-        origin = get_origin(tp)
-    if dataclasses.is_dataclass(tp):
-        return _build(tp, value, key)
-    if origin is list and get_args(tp) and dataclasses.is_dataclass(get_args(tp)[0]):
-        if not isinstance(value, list):
-            raise ConfigError(key, value, "must be a list")
-        return [_build(get_args(tp)[0], v, f"{key}[{i}]") for i, v in enumerate(value)]
-    if tp is bool:
-        if not isinstance(value, bool):
-            raise ConfigError(key, value, "must be true or false")
-        return value
-    if tp is str:
-        if not isinstance(value, str) or not value:
-            raise ConfigError(key, value, "must be a non-empty string")
-        return value
-    meta = f.metadata if f is not None else {}
-    scale = UNITS[meta.get("unit", "")]
-    if tp is list or origin is list:
-        if not isinstance(value, list) or not value:
-            raise ConfigError(key, value, "must be a non-empty list of numbers")
-        return [_number(v, f"{key}[{i}]", meta) * scale for i, v in enumerate(value)]
-    return _number(value, key, meta) * scale
-
-
-def _number(value: Any, key: str, meta: dict) -> float:
-    if isinstance(value, str):
-        # PyYAML (YAML 1.1) reads 1.5e9 without a sign or dot as a string; accept what float() reads
-        try:
-            value = float(value)
-        except ValueError:
-            pass
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(key, value, "must be a number")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ConfigError(key, value, "must be finite")
-    lo, hi = meta.get("lo"), meta.get("hi")
-    if lo is not None and (v < lo or (meta.get("lo_open") and v == lo)):
-        raise ConfigError(key, value, f"below the allowed range [{lo}, {hi}]")
-    if hi is not None and v > hi:
-        raise ConfigError(key, value, f"above the allowed range [{lo}, {hi}]")
-    return v
-
-
-def _build(cls: type, data: Any, key: str) -> Any:
-    if not isinstance(data, dict):
-        raise ConfigError(key or "(top)", data, f"must be a mapping ({cls.__name__})")
-    hints = get_type_hints(cls)
-    fields = {yaml_key(f): f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(data) - set(fields))
-    if unknown:
-        k = f"{key}.{unknown[0]}" if key else unknown[0]
-        raise ConfigError(k, data[unknown[0]], f"unknown key; allowed here: {', '.join(sorted(fields))}")
-    kwargs = {}
-    for yk, f in fields.items():
-        k = f"{key}.{yk}" if key else yk
-        if yk not in data:
-            if f.default is not dataclasses.MISSING or f.default_factory is not dataclasses.MISSING:
-                if f.default is None and dataclasses.is_dataclass(hints[f.name]):
-                    raise ConfigError(k, None, "missing")
-                continue
-            raise ConfigError(k, None, "missing")
-        kwargs[f.name] = _convert(hints[f.name], data[yk], k, f)
-    return cls(**kwargs)
-
-
-def _check_edge(e: MeteringEdge, key: str) -> None:
+def check_edge(e: MeteringEdge, key: str) -> None:
     if not e.start < e.end:
         raise ConfigError(f"{key}.start", e.start, f"must be below end ({e.end})")
     if len(e.shape) != 4:
@@ -490,7 +329,11 @@ def _check_edge(e: MeteringEdge, key: str) -> None:
         raise ConfigError(f"{key}.shape", e.shape, "area must not decrease as the spool opens")
 
 
-def _validate(m: Machine, source: str) -> None:
+def validate(m: Machine) -> None:
+    """Checks across fields that the schema cannot express (geometry, names, ranges).
+
+    Raises:
+        ConfigError: naming the key path and the reason."""
     if not m.sections:
         raise ConfigError("sections", [], "at least one section is needed")
     names = m.section_names
@@ -511,7 +354,7 @@ def _validate(m: Machine, source: str) -> None:
         if c.rod >= c.bore:
             raise ConfigError(f"{k}.cylinder.rod_mm", c.rod * 1e3, f"must be smaller than the bore ({c.bore * 1e3} mm)")
         for e in ("supply_to_workport", "workport_to_tank", "open_centre"):
-            _check_edge(getattr(s.valve, e), f"{k}.valve.{e}")
+            check_edge(getattr(s.valve, e), f"{k}.valve.{e}")
         g = section_geometry(s)
         lo, hi = math.degrees(g.q_min + g.angle_offset), math.degrees(g.q_max + g.angle_offset)
         if not lo - 1e-6 <= math.degrees(s.joint.initial) <= hi + 1e-6:
@@ -527,40 +370,11 @@ def _validate(m: Machine, source: str) -> None:
         raise ConfigError("sensors.pressure.range_min_bar", pr.range_min / 1e5, "must be below range_max_bar")
 
 
-def load_machine(path: str | Path) -> Machine:
-    """Load and validate a machine description; raises ConfigError naming key, value and reason.
+def build(data: dict) -> Machine:
+    """A checked :class:`Machine` from a description mapping (YAML units).
 
-    ``kind: wheel_loader`` selects the loader's schema (:mod:`hydrodamp_plant.wheel_loader`)."""
-    path = Path(path).resolve()
-    data = read_yaml_extends(path)
-    try:
-        if data.get("kind") == "wheel_loader":
-            from .wheel_loader import build
-            return build(data)
-        m = _build(Machine, data, "")
-        _validate(m, str(path))
-    except ConfigError as e:
-        raise ConfigError(e.key, e.value, e.reason, str(path)) from None
+    Raises:
+        ConfigError: the first key that is unknown, missing, out of range or inconsistent."""
+    m = build_dataclass(Machine, data, "")
+    validate(m)
     return m
-
-
-def config_dir() -> Path:
-    """The repository's config/ (source checkout), or share/hydrodamp_plant/config when installed."""
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        cand = parent / "config"
-        if (cand / "crane.yaml").is_file():
-            return cand
-    try:  # installed by colcon on a full ROS install
-        from ament_index_python.packages import get_package_share_directory
-        return Path(get_package_share_directory("hydrodamp_plant")) / "config"
-    except Exception:  # noqa: BLE001 - fall through to a clear error
-        raise FileNotFoundError("config/ not found next to the sources nor in the package share") from None
-
-
-def resolve_config(name_or_path: str) -> Path:
-    """``crane`` -> config/crane.yaml; a path is returned as is."""
-    p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.exists():
-        return p
-    return config_dir() / f"{name_or_path}.yaml"

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.signal import butter, sosfilt
 
-from hydrodamp_estimator.accuracy import linear_bound, surrogate_floor
+from hydrodamp_bringup.estimator_accuracy import linear_bound, surrogate_floor
 
 RNG = np.random.default_rng(7)
 N, START = 1400, 150

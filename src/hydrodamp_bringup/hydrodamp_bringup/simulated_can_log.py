@@ -5,21 +5,21 @@ accelerometer, the boom angles) stamped with the sample time; the log's format f
 suffix (python-can: .blf, .asc, .log). The bridge's tests replay it (``replay_log``) and check that
 the estimator reaches the same load as on the simulator itself.
 
-    python -m hydrodamp_can_bridge.simulated_log --cycle seed_7_5_cycle_2 --load 1000 --out cycle2.blf
+    python -m hydrodamp_bringup.simulated_can_log --cycle seed_7_5_cycle_2 --load-kg 1000 --out cycle2.blf
 """
 from __future__ import annotations
 
-import argparse
 import math
 from pathlib import Path
 
 import can
 
-from hydrodamp_plant.machine import config_dir, load_machine
-from hydrodamp_plant.operator_profile import load_profiles
+from hydrodamp_can_bridge.can_mapping import load_mapping
+from hydrodamp_common import cli
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_plant.simulator import Simulator
-
-from .can_mapping import load_mapping
 
 T0 = 1_800_000_000.0    # log start, epoch s (any fixed time keeps the file reproducible)
 
@@ -59,15 +59,20 @@ def write_log(out: Path, cycle: str, load: float, seed: int = 3, dt: float = 0.0
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--cycle", default="seed_7_5_cycle_2")
-    ap.add_argument("--load", type=float, default=1000.0)
-    ap.add_argument("--seed", type=int, default=3)
-    ap.add_argument("--out", required=True)
+    ap = cli.parser("simulated_can_log", __doc__ + "\n" + cli.EXIT_CODES)
+    ap.add_argument("--cycle", default="seed_7_5_cycle_2", help="operator profile of config/cycles.yaml")
+    ap.add_argument("--load-kg", type=float, default=1000.0, help="tip load, kg")
+    ap.add_argument("--seed", type=int, default=3, help="sensor noise seed")
+    ap.add_argument("--out", required=True, help="log file to write (.blf, .asc or .log); must not exist")
+    ap.add_argument("--force", action="store_true", help="replace an existing --out")
     a = ap.parse_args(argv)
-    n = write_log(Path(a.out), a.cycle, a.load, a.seed)
-    print(f"wrote {n} frames to {a.out}")
-    return 0
+
+    def body() -> int:
+        out = cli.refuse_existing(a.out, a.force, "out")
+        n = write_log(out, a.cycle, a.load_kg, a.seed)
+        print(f"wrote {n} frames to {out}")
+        return 0
+    return cli.run("simulated_can_log", body, a.debug)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""The controller node in its own process: supervisor paths, live parameters, and the closed loop."""
+"""The controller node in its own process: supervisor paths, live parameters, refused schedules (the
+closed loop with plant and estimator: test/test_crane_graph.py)."""
 import math
 import subprocess
 import sys
@@ -6,15 +7,15 @@ import time
 
 import pytest
 
-from conftest import CONFIG, Inbox, REPO, spin_until
+from conftest import CONFIG, REPO, Inbox, spin_until
 
 rclpy = pytest.importorskip("rclpy")
-from builtin_interfaces.msg import Time  # noqa: E402
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
-from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue  # noqa: E402
-from rcl_interfaces.srv import SetParameters  # noqa: E402
-from sensor_msgs.msg import FluidPressure, JointState, Joy  # noqa: E402
-from std_msgs.msg import Float64, Float64MultiArray  # noqa: E402
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+from sensor_msgs.msg import FluidPressure, JointState, Joy
+from std_msgs.msg import Float64, Float64MultiArray
 
 SECTIONS = ("main_boom", "outer_boom")
 TOPICS = [f"/hydrodamp/{s}/pressure/{side}" for side in ("raise", "lower") for s in SECTIONS]
@@ -163,43 +164,3 @@ def test_a_schedule_with_a_flagged_point_is_refused_at_start(tmp_path):
                         "-p", f"schedule:={bad}"], capture_output=True, text=True, timeout=60, cwd=REPO)
     assert r.returncode == 2
     assert "tuning.points[3]" in r.stderr and "allow_flagged_gains" in r.stderr
-
-
-def test_closed_loop_moves_the_simulated_boom(processes, ros_node):
-    """Plant, estimator and controller as separate processes: the lever reaches the valve through the
-    controller (damping on), the boom rises, and the controller is damping, not falling back."""
-    plant = processes.node("hydrodamp_plant.plant_node", "plant")
-    est = processes.node("hydrodamp_estimator.estimator_node", "estimator")
-    # three 500 Hz Python nodes and this test share two cores: a sample can wait ~70 ms, so the
-    # staleness timeout is the loaded-VM one here (the supervisor paths are tested above at 0.1 s)
-    ctl = processes.node("hydrodamp_controller.controller_node", "controller",
-                         {"input_timeout_s": 0.3, "load_timeout_s": 3.0, "angle_timeout_s": 1.0})
-    truth, cmd, diag = Inbox(), Inbox(), Inbox()
-    ros_node.create_subscription(JointState, "/hydrodamp/sim/joint_states", truth, 10)
-    ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 10)
-    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
-    joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
-    logs = lambda: processes.log(plant) + processes.log(est) + processes.log(ctl)  # noqa: E731
-    assert spin_until(ros_node, lambda: truth and cmd, 40.0), logs()
-    # damping once the estimator's load estimate flows (a fresh clone compiles the estimator first)
-    assert spin_until(ros_node, lambda: ctl_status(diag) and values(ctl_status(diag)[-1])["mode"] == "damping", 90.0), \
-        (ctl_status(diag)[-1].message if ctl_status(diag) else "no controller diagnostics", logs())
-
-    def push(value, seconds):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            m = Joy(axes=[0.0, value])
-            m.header.stamp = ros_node.get_clock().now().to_msg()
-            joy.publish(m)
-            rclpy.spin_once(ros_node, timeout_sec=0.01)
-    push(0.0, 1.5)
-    x0 = truth[-1].position[3]
-    end = time.monotonic() + 8.0
-    while truth[-1].position[3] - x0 < 0.05 and time.monotonic() < end:
-        push(0.8, 0.1)
-    assert truth[-1].position[3] - x0 >= 0.05, logs()
-    push(0.0, 1.0)
-    st = ctl_status(diag)[-1]
-    assert values(st)["mode"] in ("damping", "recovering"), (st.message, logs())
-    for p in (ctl, est, plant):
-        assert processes.stop(p) == 0, processes.log(p)
