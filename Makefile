@@ -27,20 +27,10 @@ test: $(STAMP)
 
 demo: $(STAMP)
 	$(PY) -m hydrodamp_bringup.demo --out out/demo --force
+	mkdir -p docs/images && cp out/demo/conditions.png docs/images/demo.png
 
 bench: $(STAMP)
-	$(PY) bench/sim_speed.py
-	$(PY) bench/estimator_step.py
-	$(PY) bench/controller_step.py
-	$(PY) bench/can_bridge_rate.py --seconds 20
-	$(PY) bench/loop_latency.py --seconds 60
-	$(PY) bench/record_throughput.py --seconds 600
-	$(PY) bench/plant_node_rate.py --seconds 60
-	$(PY) bench/es_convergence.py
-	$(PY) bench/schedule_quality.py
-	$(PY) bench/crane_feedback.py
-	$(PY) bench/crane_configurations.py
-	$(PY) bench/wheel_loader_ride.py
+	$(PY) bench/report.py
 
 colcon: $(STAMP)
 	cd ros2_ws && ../$(PY) -m colcon build --symlink-install

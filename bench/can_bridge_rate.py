@@ -119,6 +119,8 @@ def main() -> None:
     spin.join(2.0)
     bridge.destroy_node()
     rclpy.try_shutdown()
+    if not (received > 0.9 * sent and len(lat) > 0):
+        raise SystemExit(f"{received} of {sent} frames reached the subscriber: this would not measure the bridge")
     print(f"frames_sent: {sent}")
     print(f"frames_decoded: {decoded}")
     print(f"frames_lost_in_bridge: {sent - decoded}")

@@ -26,12 +26,13 @@ def main() -> None:
     m = load_machine(REPO / "config" / "crane.yaml")
     cycle = load_profiles(REPO / "config" / "cycles.yaml")["seed_7_1"]
     sim = Simulator(m.with_load(500.0), noise=True)
-    samples = []
+    samples, strokes = [], []
     for i in range(int(cycle.duration / 0.002)):
         cmd = cycle.command(i * 0.002, m.section_names)
         sim.step(cmd, 0.002)
         rd = sim.read_sensors()
         samples.append((rd.p_wr.copy(), rd.p_wl.copy(), cmd))
+        strokes.append([x.stroke for x in sim.truth().sections])
     for sensors in ("workport",):
         h9 = H9Estimator(m, 0.002, sensors)
         flows = WorkportFlowModel(m, 0.002, sensors)
@@ -48,6 +49,11 @@ def main() -> None:
             t_h9.append(t1 - t0)
             t_fl.append(t2 - t1)
         t_h9, t_fl = np.array(t_h9) * 1e6, np.array(t_fl) * 1e6
+        # what was timed is a working estimator: its stroke follows the simulator's at the end
+        est = h9.step(*samples[-1])
+        err = np.abs(np.asarray(est.stroke) - np.asarray(strokes[-1])).max()
+        if not err < 0.02:
+            raise SystemExit(f"the estimate is {err * 1e3:.0f} mm off the simulated stroke: this would not time H9")
         print(f"steps: {len(t_h9)}")
         print(f"flow_block_step_us_median: {np.median(t_fl):.1f}")
         print(f"step_us_p99: {np.percentile(t_h9, 99):.1f}")

@@ -96,6 +96,9 @@ def main() -> None:
     finally:
         rclpy.try_shutdown()
     ms = plant * 1e3
+    # what was measured is the plant at 500 Hz: the samples of the window arrived
+    if len(ms) < 0.9 * 500 * a.seconds * 0.8:
+        raise SystemExit(f"only {len(ms) + 1} samples in {a.seconds:g} s: this would not measure the plant's period")
     print(f"samples: {len(ms) + 1}")
     print(f"period_p50_ms: {np.percentile(ms, 50):.3f}")
     print(f"period_max_ms: {ms.max():.3f}")

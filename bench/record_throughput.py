@@ -3,13 +3,15 @@
 
 Starts plant, estimator, controller and recorder as processes (DDS on loopback, own domain; plant and
 controller at the crane suite's SCHED_FIFO priority unless `--normal-scheduler`) for
-``--seconds`` (default 600), then stops the recorder and reads the bag back. Published vs recorded:
-the plant's own /diagnostics (recorded in the bag) give its simulated time, which advances exactly
-one sample period per published sample, so between the first and the last of them the plant
-published (sim_time difference / period) samples of each sensor topic; the bag's count of each topic
-in that window is compared with it. The window is taken on the plant's own stamps (diagnostics and samples share its clock).
-Prints per topic, the recorder's own dropped count, the CPU share
-of every process, and last `dropped: N` (messages missing from the bag over all sensor topics).
+``--seconds`` (default 600), then stops the plant first, then the others, and reads the bag back.
+What was published is counted exactly: the plant runs on the simulated clock (in real time), so every
+sample's stamp is a whole multiple of the 2 ms period - a sequence number - and its final
+/diagnostics (in the bag) name the last sample it sent. Every topic of the plant (its sensor and
+truth topics: nine at 500 Hz, the bulk of the suite's traffic) must be in the bag without a gap from
+the first sample its subscription got to that last one; no slack. (The estimator publishes only the
+samples it steps, so a gap in its outputs is its own, counted as ``missed`` in its diagnostics.)
+Prints per topic published and recorded, the recorder's own dropped count, the CPU share of every
+process, and last `dropped: N` (samples missing from the bag over all those topics).
 """
 from __future__ import annotations
 
@@ -34,6 +36,7 @@ TOPICS = ["/hydrodamp/main_boom/pressure/raise", "/hydrodamp/main_boom/pressure/
           "/hydrodamp/outer_boom/pressure/raise", "/hydrodamp/outer_boom/pressure/lower",
           "/hydrodamp/supply/pressure", "/hydrodamp/tank/pressure", "/hydrodamp/outer_boom_tip/imu",
           "/hydrodamp/sim/joint_states", "/hydrodamp/sim/supply_power"]
+PERIOD_NS = 2_000_000
 
 
 
@@ -49,12 +52,13 @@ def main() -> None:
           for n in ("plant", "estimator", "controller", "recorder")}
 
     bag = Path(tempfile.mkdtemp(prefix="hydrodamp_rec_")) / "bag"
-    procs = {"plant": node("hydrodamp_plant.plant_node", rt["plant"])}
+    sim = "use_sim_time:=true"
+    procs = {"plant": node("hydrodamp_plant.plant_node", rt["plant"], "clock:=sim")}
     if "estimator" not in args.without:
-        procs["estimator"] = node("hydrodamp_estimator.estimator_node", rt["estimator"])
+        procs["estimator"] = node("hydrodamp_estimator.estimator_node", rt["estimator"], sim)
     if "controller" not in args.without:
-        procs["controller"] = node("hydrodamp_controller.controller_node", rt["controller"])
-    procs["recorder"] = node("hydrodamp_bringup.recorder_node", f"output:={bag}", rt["recorder"])
+        procs["controller"] = node("hydrodamp_controller.controller_node", rt["controller"], sim)
+    procs["recorder"] = node("hydrodamp_bringup.recorder_node", f"output:={bag}", rt["recorder"], sim)
     time.sleep(8.0)                                   # start-up, discovery, first compiled calls
     c0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
     t0 = time.monotonic()
@@ -64,40 +68,46 @@ def main() -> None:
         print(f"... {time.monotonic() - t0:.0f} / {args.seconds:.0f} s", file=sys.stderr, flush=True)
     dt = time.monotonic() - t0
     cpu = {n: (cpu_seconds(p.pid) - c0[n]) / dt for n, p in procs.items()}
+    stop(procs["plant"], timeout=30.0)               # first: its last word (the last sample sent) is recorded
+    stop(*(procs[n] for n in ("controller", "estimator") if n in procs), timeout=30.0)
+    time.sleep(1.0)
     stop(procs["recorder"], timeout=30.0)
-    stop(*(procs[n] for n in ("controller", "estimator", "plant") if n in procs), timeout=30.0)
 
+    checked = TOPICS
     with AnyReader([bag]) as r:
-        conns = [c for c in r.connections if c.topic in TOPICS or c.topic == "/diagnostics"]
-        counts = {t: [] for t in TOPICS}
-        plant_diag = []
+        conns = [c for c in r.connections if c.topic in checked or c.topic == "/diagnostics"]
+        stamps = {t: [] for t in checked}
+        last = None
         rec_dropped = 0
         for c, t_ns, raw in r.messages(connections=conns):
             m = r.deserialize(raw, c.msgtype)
             if c.topic == "/diagnostics":
-                stamp = m.header.stamp.sec * 10**9 + m.header.stamp.nanosec
                 for st in m.status:
                     vals = {kv.key: kv.value for kv in st.values}
                     if st.name.startswith("hydrodamp_plant"):
-                        plant_diag.append((stamp, float(vals["sim_time_s"])))
+                        last = int(vals["last_sample_stamp_ns"])
                     elif st.name == "hydrodamp_recorder":
                         rec_dropped = int(vals["dropped"])
             elif c.topic == "/hydrodamp/sim/supply_power":
-                counts[c.topic].append(round(m.data[0] * 1e9))
-            else:   # the plant's stamps, not the recorder's receive times: no edge effect of its latency
-                counts[c.topic].append(m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)
-    (ta, sa), (tb, sb) = plant_diag[1], plant_diag[-1]
-    expected = round((sb - sa) / 0.002)
+                stamps[c.topic].append(round(m.data[0] * 1e9))
+            else:
+                stamps[c.topic].append(m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)
+    if last is None:
+        raise SystemExit("the plant's final diagnostics are not in the bag: nothing to count against")
     missing = 0
-    for t in TOPICS:
-        n = sum(1 for x in counts[t] if ta <= x <= tb)
-        missing += max(expected - n - 2, 0)            # +-1 sample at each edge of the window
-        print(f"{t}: published {expected}, recorded {n}")
+    for t in checked:
+        k = {round(x / PERIOD_NS) for x in stamps[t]}
+        if not k:
+            raise SystemExit(f"{t}: not in the bag at all")
+        published = round(last / PERIOD_NS) - min(k) + 1
+        recorded = len([x for x in k if x <= round(last / PERIOD_NS)])
+        missing += published - recorded
+        print(f"{t}: published {published}, recorded {recorded}")
     for n, share in cpu.items():
         print(f"cpu_{n}_pct: {100 * share:.0f}")
     print(f"cpu_suite_cores: {sum(cpu.values()):.2f}")
     print(f"recorder_dropped: {rec_dropped}")
-    print(f"seconds_compared: {(tb - ta) * 1e-9:.0f}")
+    print(f"seconds_compared: {len(stamps[TOPICS[0]]) * PERIOD_NS * 1e-9:.0f}")
     print(f"dropped: {missing}")
 
 

@@ -28,6 +28,14 @@ def main() -> None:
     t0 = time.perf_counter()
     run_profile(m, cycle, noise=True)          # includes numba's load of the cached compiled code
     first = time.perf_counter() - t0
+    check = Simulator(m, noise=False, initial_angles=cycle.initial_angles)
+    a0, moved = check.angles().copy(), 0.0
+    for i in range(int(cycle.duration / 0.002)):
+        check.step(cycle.command(i * 0.002, m.section_names), 0.002)
+        moved = max(moved, float(abs(check.angles() - a0).max()))
+    # what is timed must be the cycle: the boom really moves through it
+    if moved < 0.05:
+        raise SystemExit("the cycle did not move the simulated boom: this would not time an episode")
     best_full = best_step = float("inf")
     for _ in range(a.repeats):
         t0 = time.perf_counter()

@@ -1,8 +1,8 @@
 # Which DBC signal feeds which topic field, and which frames drive which valve section.
-# A different machine needs a new DBC and a new mapping, not new code (README "CAN bridge").
-#   topic/type/field: where the value goes (types: FluidPressure, Joy, Imu, JointState)
+# A different machine needs a new DBC and a new mapping, not new code (docs/can_bridge.md).
+#   topic/type/field: where the value goes (types: FluidPressure, Joy, Imu, JointState, Bool)
 #   field: FluidPressure: fluid_pressure; Joy: axes[i]; Imu: linear_acceleration.x|y|z;
-#          JointState: position[i] with `name` (the joint's name)
+#          JointState: position[i] with `name` (the joint's name); Bool: data (true above 0.5)
 #   scale/offset: SI = signal * scale + offset (the DBC gives bar, deg; the topics want Pa, rad)
 #   timeout_s: no frame with this signal for longer: the topic stops and /diagnostics names it
 dbc: crane.dbc
@@ -23,6 +23,9 @@ sensors:
      message: OperatorLevers, signal: lever_main_boom, timeout_s: 0.2}
   - {topic: /hydrodamp/operator/joy, type: Joy, field: "axes[1]",
      message: OperatorLevers, signal: lever_outer_boom, timeout_s: 0.2}
+  # the live tuner's dead-man: a button on the lever console (a controller in commissioning mode only)
+  - {topic: /hydrodamp/tuning/enable, type: Bool, field: data,
+     message: OperatorLevers, signal: tuning_enable, timeout_s: 0.2}
   - {topic: /hydrodamp/outer_boom_tip/imu, type: Imu, field: linear_acceleration.x,
      message: TipAccelerometer, signal: acc_along, timeout_s: 0.05}
   - {topic: /hydrodamp/outer_boom_tip/imu, type: Imu, field: linear_acceleration.y,

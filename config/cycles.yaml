@@ -105,3 +105,39 @@ wheel_loader_drive:
   initial_deg: {boom: 70}
   commands:
     boom: [[0.0, 0.0]]
+
+excavator_stop_after_lower:
+  description: >-
+    The excavator's stop (config/excavator.yaml): the boom lowered at full lever for a second with
+    the rated 500 kg in the bucket from theta = 45 deg, then the lever released: the boom rings on
+    its oil springs at about 4-5 Hz.
+  duration_s: 5.0
+  load_kg: 500
+  initial_deg: {boom: 45}
+  commands:
+    boom: [[0.0, 0.0], [0.5, -1.0], [1.5, 0.0]]
+  stops_s: [1.5]
+
+excavator_stop_after_raise:
+  description: >-
+    The excavator's boom raised at full lever for a second from theta = 25 deg, empty bucket, then
+    released.
+  duration_s: 5.0
+  load_kg: 0
+  initial_deg: {boom: 25}
+  commands:
+    boom: [[0.0, 0.0], [0.5, 1.0], [1.5, 0.0]]
+  stops_s: [1.5]
+
+excavator_calibration:
+  description: >-
+    An open-loop recording session for calibrating the excavator's description (hydrodamp
+    calibrate): lever steps up and down at 60, 100 and 75 % from theta = 30 deg, each a second or
+    less, each followed by a stop of 1.2 s - the metered range, the saturated valve and the stops'
+    ringing, with the boom ending near where it started. The load is whatever the bucket holds.
+  duration_s: 13.0
+  initial_deg: {boom: 30}
+  commands:
+    boom: [[0.0, 0.0], [0.5, 0.6], [1.5, 0.0], [2.7, -0.6], [3.7, 0.0], [4.9, 1.0], [5.7, 0.0],
+           [6.9, -1.0], [7.7, 0.0], [8.9, 0.75], [9.7, 0.0], [10.9, -0.75], [11.7, 0.0]]
+  stops_s: [1.5, 3.7, 5.7, 7.7, 9.7, 11.7]

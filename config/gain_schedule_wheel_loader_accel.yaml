@@ -12,13 +12,13 @@ sections:
     axes:
       load_kg: [0.0, 2250.0, 4500.0]
     raise:
-      P: [0.0016122935839548366, -0.011256183688253445, -0.01857259049247475]
-      I: [1.7095769652888644, 2.0863619438119736, 1.2988554960062213]
-      D: [-0.0047413938834554884, -0.0032541994399127583, -0.002378843043450648]
+      P: [0.000260635840337399, -0.014298141795437903, -0.009336443212900548]
+      I: [2.747330837139283, 2.583852058032143, 2.2308119518725964]
+      D: [-0.005672299613935535, -0.004767474755555973, -0.006493796412021158]
     lower:
-      P: [0.0016122935839548366, -0.011256183688253445, -0.01857259049247475]
-      I: [1.7095769652888644, 2.0863619438119736, 1.2988554960062213]
-      D: [-0.0047413938834554884, -0.0032541994399127583, -0.002378843043450648]
+      P: [0.000260635840337399, -0.014298141795437903, -0.009336443212900548]
+      I: [2.747330837139283, 2.583852058032143, 2.2308119518725964]
+      D: [-0.005672299613935535, -0.004767474755555973, -0.006493796412021158]
 angle_hold:
   boom: {kp_per_deg: 0.1, ki_per_deg_s: 0.5, limit: 0.3}
 tuning:
@@ -30,40 +30,68 @@ tuning:
   tuned_gains: [P, I, D]
   delay_samples: 1
   authority: 0.5
+  gain_bounds:
+    P: [-0.06, 0.03]
+    I: [-1.0, 5.0]
+    D: [-0.012, 0.004]
   points:
   - episode: drive_0kg
     direction: raise
     load_kg: 0.0
     current: 1.0
     angle_deg: 70.0
-    gains: {P: 0.0016122935839548366, I: 1.7095769652888644, D: -0.0047413938834554884}
-    cost: 12.750769999998727
-    open_loop_cost: 17.739469999998214
-    reduction_pct: 28.12
+    gains: {P: 0.000260635840337399, I: 2.747330837139283, D: -0.005672299613935535}
+    cost: 12.199209999998782
+    open_loop_cost: 17.728319999998217
+    reduction_pct: 31.19
     iterations: 43
     converged: true
+    stability:
+      lever: 0.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.000001
+      open_loop: {f_hz: 17.719, zeta: 0.0305}
+      closed_loop: {f_hz: 2.067, zeta: 0.0524}
+    flagged: false
     tuned: true
   - episode: drive_2250kg
     direction: raise
     load_kg: 2250.0
     current: 1.0
     angle_deg: 70.0
-    gains: {P: -0.011256183688253445, I: 2.0863619438119736, D: -0.0032541994399127583}
-    cost: 10.739299999998945
-    open_loop_cost: 16.831009999998304
-    reduction_pct: 36.19
-    iterations: 45
+    gains: {P: -0.014298141795437903, I: 2.583852058032143, D: -0.004767474755555973}
+    cost: 10.438159999998973
+    open_loop_cost: 16.850389999998303
+    reduction_pct: 38.05
+    iterations: 43
     converged: true
+    stability:
+      lever: 0.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.000003
+      open_loop: {f_hz: 13.495, zeta: 0.0267}
+      closed_loop: {f_hz: 1.557, zeta: 0.0396}
+    flagged: false
     tuned: true
   - episode: drive_4500kg
     direction: raise
     load_kg: 4500.0
     current: 1.0
     angle_deg: 70.0
-    gains: {P: -0.01857259049247475, I: 1.2988554960062213, D: -0.002378843043450648}
-    cost: 10.191169999998948
-    open_loop_cost: 12.89128999999867
-    reduction_pct: 20.95
-    iterations: 42
-    converged: true
+    gains: {P: -0.009336443212900548, I: 2.2308119518725964, D: -0.006493796412021158}
+    cost: 9.796729999998977
+    open_loop_cost: 13.045369999998652
+    reduction_pct: 24.9
+    iterations: 50
+    converged: false
+    stability:
+      lever: 0.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.0
+      open_loop: {f_hz: 11.782, zeta: 0.0242}
+      closed_loop: {f_hz: 1.3, zeta: 0.0295}
+    flagged: false
     tuned: true

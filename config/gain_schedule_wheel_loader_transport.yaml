@@ -11,13 +11,13 @@ sections:
     axes:
       load_kg: [0.0, 2250.0, 4500.0]
     raise:
-      P: [-0.36340353280938625, -0.3561297050787052, -0.31417973647960296]
+      P: [-0.3480562673224036, -0.3770824547161153, -0.3476612869938611]
       I: [0.0, 0.0, 0.0]
-      D: [0.00027990656923624724, 0.0001047885418410467, 0.0019702175499151024]
+      D: [-0.0009782919832681926, -0.000726487313640533, 0.0019361432726888034]
     lower:
-      P: [-0.36340353280938625, -0.3561297050787052, -0.31417973647960296]
+      P: [-0.3480562673224036, -0.3770824547161153, -0.3476612869938611]
       I: [0.0, 0.0, 0.0]
-      D: [0.00027990656923624724, 0.0001047885418410467, 0.0019702175499151024]
+      D: [-0.0009782919832681926, -0.000726487313640533, 0.0019361432726888034]
 angle_hold:
   boom: {kp_per_deg: 0.1, ki_per_deg_s: 0.1, limit: 0.15}
 tuning:
@@ -29,40 +29,68 @@ tuning:
   tuned_gains: [P, D]
   delay_samples: 1
   authority: 0.5
+  gain_bounds:
+    P: [-0.6, 0.1]
+    D: [-0.004, 0.004]
   points:
   - episode: drive_0kg
     direction: raise
     load_kg: 0.0
     current: 1.0
     angle_deg: 70.0
-    gains: {P: -0.36340353280938625, D: 0.00027990656923624724}
-    cost: 21.76059999999779
-    open_loop_cost: 26.934439999997227
-    reduction_pct: 19.21
-    iterations: 43
+    gains: {P: -0.3480562673224036, D: -0.0009782919832681926}
+    cost: 22.183839999997755
+    open_loop_cost: 26.908209999997233
+    reduction_pct: 17.56
+    iterations: 46
     converged: true
+    stability:
+      lever: 0.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.0
+      open_loop: {f_hz: 17.719, zeta: 0.0305}
+      closed_loop: {f_hz: 17.631, zeta: 0.0313}
+    flagged: false
     tuned: true
   - episode: drive_2250kg
     direction: raise
     load_kg: 2250.0
     current: 1.0
     angle_deg: 70.0
-    gains: {P: -0.3561297050787052, D: 0.0001047885418410467}
-    cost: 11.947949999998773
-    open_loop_cost: 19.64421999999794
-    reduction_pct: 39.18
-    iterations: 38
+    gains: {P: -0.3770824547161153, D: -0.000726487313640533}
+    cost: 12.538909999998717
+    open_loop_cost: 19.714159999997936
+    reduction_pct: 36.4
+    iterations: 42
     converged: true
+    note: 'the best gains were flagged by the stability check: iteration 28''s, the best that passes, written'
+    stability:
+      lever: 0.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.0
+      open_loop: {f_hz: 13.495, zeta: 0.0267}
+      closed_loop: {f_hz: 13.311, zeta: 0.0219}
+    flagged: false
     tuned: true
   - episode: drive_4500kg
     direction: raise
     load_kg: 4500.0
     current: 1.0
     angle_deg: 70.0
-    gains: {P: -0.31417973647960296, D: 0.0019702175499151024}
-    cost: 8.180809999999157
-    open_loop_cost: 13.849679999998543
-    reduction_pct: 40.93
-    iterations: 28
+    gains: {P: -0.3476612869938611, D: 0.0019361432726888034}
+    cost: 8.935089999999079
+    open_loop_cost: 14.026089999998522
+    reduction_pct: 36.3
+    iterations: 49
     converged: true
+    stability:
+      lever: 0.0
+      stable: true
+      flagged: false
+      max_abs_z: 1.00001
+      open_loop: {f_hz: 11.782, zeta: 0.0242}
+      closed_loop: {f_hz: 11.55, zeta: 0.0227}
+    flagged: false
     tuned: true

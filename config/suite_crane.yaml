@@ -2,7 +2,7 @@
 # params are ROS parameters (-p name:=value); a node may be switched off with `enabled: false` or
 # from the command line (`--without recorder`). realtime_priority: the machine (plant or CAN bridge)
 # and the control loop run at SCHED_FIFO 50, the estimator and the recorder with the normal scheduler
-# (README, "The nodes' executor"); 0 turns it off.
+# (docs/architecture.md); 0 turns it off.
 nodes:
   - name: plant
     module: hydrodamp_plant.plant_node

@@ -1,20 +1,24 @@
 # Tuning plan of the simulated crane's outer-boom gain schedule (hydrodamp_tuner, seed 4.5 / 7.2).
 #
-# Every load_kg x angle_deg of `axes`, for the raise and the lower table, is one scheduling point,
-# tuned on its own episode by extremum seeking from zero gains. Run (about 8 minutes on 2 cores):
-#     tuner offline tuning_crane --out out/tuning --write config/gain_schedule_crane.yaml
+# Every load_kg x angle_deg (x current, for the moving tables) of `axes`, for each tuned table, is one
+# scheduling point, tuned on its own episode by extremum seeking from zero gains. Run (about 25
+# minutes on 2 cores):
+#     tuner offline tuning_crane --out out/tuning --write config/gain_schedule_crane.yaml --force
 description: >-
-  Outer boom of the crane, pressure feedback (p_WR - p_WL, MPa), at the full lever: every episode is
-  the seed's Fig. 30 input, a lever step 0 -> 100 % (raise) or 0 -> -100 % (lower) held for 1.5 s,
-  for loads 0 / 500 / 1000 kg from two boom positions (psi 100 and 130 deg; lowering from lower
-  angles reaches the end stop psi_min = 57 deg within the episode). The controller schedules over
-  the angle at which the lever left zero, so each episode runs exactly the gains of its point. Target output: the tip
-  accelerometer (seed 4.5: "the undesired vibration is the one measured by the accelerometer at the
-  end of the boom"), cost Eq. 9.3 on its across-boom reading high-passed at 0.5 Hz, so the share of
-  g that changes with the boom angle is not counted as vibration; plus a penalty on lost travel
-  (bleeding flow off damps too, by slowing the boom down, which an operator would not accept). Sudden stops are not in these
-  episodes: with the lever at zero the open-centre valve's dead band (42 %) leaves the controller no
-  authority (see README, "Tuner").
+  Outer boom of the crane, pressure feedback (p_WR - p_WL, MPa). The moving tables (raise, lower) are
+  tuned on the seed's Fig. 30 input, a lever step 0 -> 100 % (raise) or 0 -> -100 % (lower) held for
+  1.5 s, scaled to the current axis's lever (80 and 100 %), for loads 0 / 500 / 1000 kg from two boom
+  positions (psi 100 and 130 deg; lowering from lower angles reaches the end stop psi_min = 57 deg
+  within the episode). The rest tables (rest_after_raise, rest_after_lower) are tuned on the stop
+  after a second at full lever (seed 7.4 test condition 2), their cost over the 2.5 s from the lever's
+  return to zero. The controller schedules over the angle at which the lever left zero, so each
+  episode runs exactly the gains of its point. Target output: the tip accelerometer (seed 4.5: "the
+  undesired vibration is the one measured by the accelerometer at the end of the boom"), cost Eq. 9.3
+  on its across-boom reading high-passed at 0.5 Hz, so the share of g that changes with the boom angle
+  is not counted as vibration; plus, for a motion, a penalty on lost travel (bleeding flow off damps
+  too, by slowing the boom down, which an operator would not accept), and for a stop one on where the
+  boom ends against the open loop beyond 0.3 deg. The correction is a share of the valve's metered
+  opening (hydrodamp_controller.valve_command): with the lever at rest it jumps the 42 % overlap.
 machine: crane
 section: outer_boom
 feedback: pressure
@@ -22,7 +26,7 @@ hp_cutoff_hz: 1.0
 supervisor: {authority: 0.3, slew_rate: 20.0}
 # sample-to-command latency of the node graph: 1 sample (2 ms) more than in-process
 delay_samples: 1
-# normalised current per MPa (P*), per MPa/s (D*); start 0. `scale`: a second search from zero in
+# share of the valve's full opening per MPa (P*), per MPa/s (D*); start 0. `scale`: a second search from zero in
 # asinh(gain / scale) units, fine near zero; each point keeps the better search. At the full lever
 # the cost is flat around zero gains and only the first, linear search's wide dither finds the slope;
 # at 80 % lever the best gains are ~0.005-0.013 (a grid, bench/schedule_quality.py --grid) and the
@@ -35,6 +39,7 @@ iterations: {max: 150, min: 40, window: 20, tolerance: 0.01}
 # a point whose gains the stability check flags (unstable, or less damped than open loop, at the
 # point's lever): 'safe' writes the best gains of its search that pass, 'keep' writes them flagged
 on_flagged: safe
+directions: [raise, lower, rest_after_raise, rest_after_lower]
 # vibration (Eq. 9.3 on the tip accelerometer) plus the motion lost beyond 5 % (the controller
 # issue's "no more than 5 % longer"): a controller that damps by slowing the boom pays 10 x the
 # excess, so 10 % slower costs as much as half the open-loop vibration
@@ -42,10 +47,10 @@ cost:
   kind: weighted
   terms:
   - [1.0, {kind: integral_abs, target: accelerometer, highpass_hz: 0.5}]
-  - [10.0, {kind: travel_loss, target: psi, tolerance: 0.05}]
+  - [10.0, {kind: travel_loss, target: angle, tolerance: 0.05}]
 # current: the lever magnitude |C_n|; each episode's lever is scaled to it. Gains tuned at the full
 # lever alone bleed a part-lever motion to a crawl or make it oscillate (the valve meters steeply
-# between 0.7 and 0.8): the stability check flags them there (README, "Tuner").
+# between 0.7 and 0.8): the stability check flags them there (docs/tuner.md).
 axes:
   load_kg: [0, 500, 1000]
   current: [0.8, 1.0]
@@ -67,3 +72,23 @@ episodes:
     direction: lower
     angle_deg: 130
     profile: {duration_s: 1.8, commands: {outer_boom: [[0.0, 0.0], [0.3, -1.0]]}, initial_deg: {main_boom: 45}}
+  stop_after_raise_100: &stop_raise
+    direction: rest_after_raise
+    angle_deg: 100
+    profile: {duration_s: 3.8, commands: {outer_boom: [[0.0, 0.0], [0.3, 1.0], [1.3, 0.0]]}, initial_deg: {main_boom: 45}}
+    cost: &stop_cost
+      kind: weighted
+      terms:
+      - [1.0, {kind: integral_abs, target: accelerometer, highpass_hz: 0.5}]
+      - [5.0, {kind: final_offset, target: angle, tolerance: 0.3}]
+  stop_after_raise_130:
+    <<: *stop_raise
+    angle_deg: 130
+  stop_after_lower_100: &stop_lower
+    direction: rest_after_lower
+    angle_deg: 100
+    profile: {duration_s: 3.8, commands: {outer_boom: [[0.0, 0.0], [0.3, -1.0], [1.3, 0.0]]}, initial_deg: {main_boom: 45}}
+    cost: *stop_cost
+  stop_after_lower_130:
+    <<: *stop_lower
+    angle_deg: 130

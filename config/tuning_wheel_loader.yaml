@@ -22,7 +22,7 @@ gains:                       # normalised current per MPa of p_WR (P*), per MPa/
   D: {lower: -0.004, upper: 0.004}
 extremum_seeking: {alpha: 0.4, gamma: 2.0, phi: -0.3, alpha_decay: 0.95, alpha_min: 0.03, max_step: 0.15}
 iterations: {max: 50, min: 20, window: 10, tolerance: 0.01}
-on_flagged: keep
+on_flagged: safe
 cost: {kind: integral_abs, target: accelerometer.cab, t1_s: 1.5}
 axes:
   load_kg: [0, 2250, 4500]

@@ -21,42 +21,33 @@ def values(status):
 
 
 def test_estimator_follows_the_simulated_crane(processes, ros_node):
-    """Plant and estimator as separate processes. The estimator node does not yet keep up with every
-    500 Hz sample (about a third are missed and stepped over; it reports them), which makes its
-    accuracy in a live graph vary from run to run: this checks that the estimate follows the boom's
-    travel (within a factor of three), the 2 % figure is the in-process test's (test_h9_stroke.py)."""
-    plant = processes.node("hydrodamp_plant.plant_node", "plant", {"operator_passthrough": True})
-    est = processes.node("hydrodamp_estimator.estimator_node", "estimator", {"command_source": "joy"})
+    """Plant, estimator and operator as separate processes in lockstep (the plant steps a sample only
+    once the estimator has answered the last; every node on /clock): every sample is estimated, none
+    stepped over, so the node's estimate of the boom's travel is as good as the core's in-process
+    (test_h9_stroke.py). The operator plays seed 7.4's raise and stop."""
+    plant = processes.node("hydrodamp_plant.plant_node", "plant",
+                           {"operator_passthrough": True, "clock": "sim", "lockstep": True, "lockstep_estimator": True,
+                            "initial_deg": "[45.0,105.0]", "load_kg": 0.0})
+    est = processes.node("hydrodamp_estimator.estimator_node", "estimator", {"command_source": "joy", "use_sim_time": True})
     truth, js, diag = Inbox(), Inbox(), Inbox()
-    ros_node.create_subscription(JointState, "/hydrodamp/sim/joint_states", truth, 10)
-    ros_node.create_subscription(JointState, "/hydrodamp/estimator/joint_states", js, 10)
+    ros_node.create_subscription(JointState, "/hydrodamp/sim/joint_states", truth, 1000)
+    ros_node.create_subscription(JointState, "/hydrodamp/estimator/joint_states", js, 1000)
     ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 50)
-    joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
     assert spin_until(ros_node, lambda: truth and js, 40.0), processes.log(plant) + processes.log(est)
-    assert spin_until(ros_node, lambda: joy.get_subscription_count() >= 2, 10.0)
-
-    def push(value, seconds):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            m = Joy(axes=[0.0, value])
-            m.header.stamp = ros_node.get_clock().now().to_msg()   # as the operator node stamps it
-            joy.publish(m)
-            rclpy.spin_once(ros_node, timeout_sec=0.01)
-    push(0.0, 1.0)                      # the first messages of a new pair can be lost: warm up on zeros
     x0_true, x0_est = truth[-1].position[3], js[-1].position[1]
-    # Raise until the boom has really moved (on a loaded VM a fixed push time moves it less), then hold
-    end = time.monotonic() + 6.0
-    while truth[-1].position[3] - x0_true < 0.06 and time.monotonic() < end:
-        push(1.0, 0.1)
-    push(0.0, 1.5)
+    op = processes.node("hydrodamp_plant.operator_node", "operator",
+                        {"profile": "seed_7_4_stop_after_raise", "use_sim_time": True, "min_subscribers": 2})
+    assert spin_until(ros_node, lambda: op.poll() is not None, 120.0), processes.log(op)
+    assert op.returncode == 0, processes.log(op)
+    spin_until(ros_node, lambda: False, 1.0)
     travel_true = truth[-1].position[3] - x0_true
     travel_est = js[-1].position[1] - x0_est
-    assert travel_true > 0.05                               # the boom really rose
-    assert travel_true / 3 < travel_est < 3 * travel_true
+    assert travel_true > 0.05, (travel_true, travel_est)    # the boom really rose
+    assert travel_est == pytest.approx(travel_true, rel=0.1)
     assert js[-1].name[1] == "outer_boom_cylinder"
     stats = [{kv.key: kv.value for kv in d.status[0].values} for d in diag
              if d.status and d.status[0].name.startswith("hydrodamp_estimator")]
-    assert stats and int(stats[-1]["samples"]) > 500 and "missed" in stats[-1]
+    assert stats and int(stats[-1]["samples"]) > 1500 and int(stats[-1]["missed"]) == 0, stats[-1]
     assert processes.stop(est) == 0, processes.log(est)
     assert processes.stop(plant) == 0, processes.log(plant)
 

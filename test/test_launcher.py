@@ -6,6 +6,7 @@ import subprocess
 import sys
 import time
 
+import pytest
 import yaml
 
 from conftest import CONFIG, REPO
@@ -84,7 +85,56 @@ def test_a_bad_suite_or_option_is_refused_with_the_reason(tmp_path):
     assert r.returncode == 2 and "plnt" in r.stderr
 
 
-def test_the_ros2_launch_file_compiles():
+def _fake_launch_modules(monkeypatch):
+    """Stand-ins for launch and launch_ros (not on PyPI) that record what a launch file builds."""
+    import types
+
+    class Recorded:
+        def __init__(self, *args, **kwargs):
+            self.args, self.kwargs = args, kwargs
+    mods = {"launch": types.ModuleType("launch"), "launch.actions": types.ModuleType("launch.actions"),
+            "launch.conditions": types.ModuleType("launch.conditions"),
+            "launch.substitutions": types.ModuleType("launch.substitutions"),
+            "launch_ros": types.ModuleType("launch_ros"), "launch_ros.actions": types.ModuleType("launch_ros.actions")}
+    mods["launch"].LaunchDescription = type("LaunchDescription", (Recorded,), {})
+    for name in ("DeclareLaunchArgument", "SetEnvironmentVariable"):
+        setattr(mods["launch.actions"], name, type(name, (Recorded,), {}))
+    mods["launch.conditions"].IfCondition = type("IfCondition", (Recorded,), {})
+    for name in ("EnvironmentVariable", "LaunchConfiguration"):
+        setattr(mods["launch.substitutions"], name, type(name, (Recorded,), {}))
+    mods["launch_ros.actions"].Node = type("Node", (Recorded,), {})
+    for k, m in mods.items():
+        monkeypatch.setitem(sys.modules, k, m)
+
+
+@pytest.mark.parametrize("launch_file, suite", [("crane_can", "suite_crane_can"), ("wheel_loader", "suite_wheel_loader"),
+                                                ("excavator", "suite_excavator")])
+def test_a_launch_file_starts_its_suite_files_nodes(monkeypatch, launch_file, suite):
+    """The launch files are built from the suite files: every node's package and console script
+    exist, its parameters are the suite file's, and DDS defaults to loopback."""
+    import importlib.util
+    from importlib.metadata import entry_points
+
+    from hydrodamp_bringup.suite import load_suite
+    _fake_launch_modules(monkeypatch)
+    path = REPO / "src" / "hydrodamp_bringup" / "launch" / f"{launch_file}.launch.py"
+    spec = importlib.util.spec_from_file_location(launch_file, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    ld = mod.generate_launch_description()
+    actions = ld.args[0]
+    env = [a for a in actions if type(a).__name__ == "SetEnvironmentVariable"]
+    assert env and env[0].args[0] == "ROS_AUTOMATIC_DISCOVERY_RANGE" and env[0].args[1].kwargs["default_value"] == "LOCALHOST"
+    nodes = [a.kwargs for a in actions if type(a).__name__ == "Node"]
+    scripts = {ep.name: ep.value for ep in entry_points(group="console_scripts")}
+    specs = [s for s in load_suite(suite) if s.enabled]
+    assert len(nodes) == len(specs)
+    for node, s in zip(nodes, specs):
+        assert scripts[node["executable"]] == f"{s.module}:main" and node["package"] == s.module.split(".")[0]
+        assert node["parameters"] == [s.params]
+
+
+def test_the_crane_launch_file_compiles():
     src = (REPO / "src" / "hydrodamp_bringup" / "launch" / "crane.launch.py").read_text()
     compile(src, "crane.launch.py", "exec")             # launch_ros is not on PyPI: syntax only here
     assert "generate_launch_description" in src and "LOCALHOST" in src

@@ -12,7 +12,10 @@
   <exec_depend>hydrodamp_controller</exec_depend>
   <exec_depend>hydrodamp_estimator</exec_depend>
   <exec_depend>hydrodamp_plant</exec_depend>
+  <exec_depend>hydrodamp_tuner</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>mcap-ros2-support</exec_depend>
@@ -21,6 +24,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>sensor_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>

@@ -73,6 +73,9 @@ class BagWriter:
 
     def write(self, topic: str, t_ns: int, data: bytes) -> bool:
         """Enqueue one serialized message; False (and counted) if the queue is full."""
+        if t_ns < 0:
+            # refused here, in the caller's thread: on the writer thread it would end the recording
+            raise ValueError(f"{topic}: log time {t_ns} ns: must not be negative (MCAP stores unsigned ns)")
         try:
             self.q.put_nowait(("msg", topic, t_ns, data))
             return True

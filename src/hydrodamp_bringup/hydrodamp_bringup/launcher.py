@@ -4,6 +4,9 @@ them and stop them all; or run one of the suite-level tools.
     hydrodamp launch [--suite suite_crane] [--without recorder] [-p controller.mode:=open_loop]
     hydrodamp report BAG [BAG ...] [--out DIR]      (tables and plots of recorded bags)
     hydrodamp demo [--out DIR]                      (the main job, as `make demo`)
+    hydrodamp calibrate BAG [BAG ...] --machine D   (fit a description to open-loop bags)
+    hydrodamp inspect [--once]                      (live view of the running suite)
+    hydrodamp param NODE [NAME [VALUE]]             (read or set a running node's parameters)
 
 ``launch``: every node runs in its own process group with DDS on loopback by default
 (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST unless the caller's environment says otherwise); its
@@ -26,7 +29,10 @@ from .suite import Suite, load_suite
 
 # sub-commands that are whole programs of their own: `hydrodamp X ARGS` runs `X.main(ARGS)`
 TOOLS = {"report": "table and plots of recorded bags (hydrodamp report -h)",
-         "demo": "the main job: the crane's test conditions, open loop against damped (hydrodamp demo -h)"}
+         "demo": "the main job: the crane's test conditions, open loop against damped (hydrodamp demo -h)",
+         "calibrate": "fit a machine description to recorded open-loop bags (hydrodamp calibrate -h)",
+         "inspect": "live view of the running suite: topics, rates, sections, diagnostics (hydrodamp inspect -h)",
+         "param": "read or set a running node's parameters (hydrodamp param -h)"}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -47,11 +53,9 @@ def build_parser() -> argparse.ArgumentParser:
 def tool_main(name: str):
     """The ``main`` of a sub-command that is a program of its own (imported only when asked for:
     they pull in rosbags and matplotlib)."""
-    if name == "report":
-        from .report import main
-    else:
-        from .demo import main
-    return main
+    import importlib
+    module = {"inspect": "inspect_node", "param": "param_tool"}.get(name, name)
+    return importlib.import_module(f"hydrodamp_bringup.{module}").main
 
 
 def launch(a) -> int:

@@ -90,7 +90,9 @@ class RecorderNode(Node):
         self.received += 1
         t = info["received_timestamp"]
         if self.sim_time:
-            t = self.get_clock().now().nanoseconds - max(time.time_ns() - t, 0)
+            # before the first /clock the node clock reads 0: what arrives then is logged at 0, the
+            # start of the simulation (negative times cannot be stored)
+            t = max(self.get_clock().now().nanoseconds - max(time.time_ns() - t, 0), 0)
         self.writer.write(topic, t, data)
 
     def stop(self) -> None:

@@ -1,186 +1,302 @@
-"""Figures of a recorded episode, from its bag: J_psi (seed 6.41), overshoot, settling time, energy.
+"""``hydrodamp report``: figures of recorded episodes from their bags - the simulator's or a machine's.
 
-Everything is read back with rosbags from what the suite published: the outer boom's true angle psi
-(/hydrodamp/sim/joint_states), the raise workport pressure, the supply energy
-(/hydrodamp/sim/supply_power) and the operator's lever (/hydrodamp/operator/joy), all on their own
-stamps. ``python -m hydrodamp_bringup.report BAG [BAG ...] --out DIR`` prints the table and draws
-psi and p_WR for every bag; pairs named ``<condition>_open_loop`` / ``<condition>_damping`` also get
-the reduction. J_psi is measured over the raise for a raise condition and over the settling for a
-stop condition (:func:`window`), each episode against the polynomial fit of its own angle (see
-:func:`table` for why not the open loop's, as the seed does in simulation).
+A bag is read back with rosbags; what is measured needs no simulator truth:
+
+- the operator's lever of the section (``/hydrodamp/operator/joy``) cuts the bag into **motions**
+  (the lever off zero) and **stops** (from its return to zero, ``--stop-window-s`` long);
+- per segment, the vibration from what the bag has: the accelerometer (Eq. 9.3, the reading
+  high-passed at 0.5 Hz, m/s), the workport pressures (the same on p_WR - p_WL, bar s), and the angle
+  (Eq. 6.41 against a polynomial fit of the segment: J_psi, deg s; overshoot beyond the final angle
+  and settling time into 0.2 deg for a stop). The angle comes from the machine's angle sensors
+  (``/hydrodamp/joint_states``) or, in a simulator's bag without them, from its truth
+  (``/hydrodamp/sim/joint_states``); the energy drawn from the supply only from the simulator.
+- two bags (before / after) are set side by side: every figure of each, and the reduction.
+
+    hydrodamp report BAG [BAG ...] [--machine crane] [--section outer_boom] [--out DIR]
+    hydrodamp report BEFORE AFTER --compare
+
+Exit code: 0 written; 1 a bag cannot be read; 2 bad input (no such bag, a bag without the topics the
+figures need, an existing table without --force).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from rosbags.highlevel import AnyReader
+from scipy.signal import butter, sosfiltfilt
 
 from hydrodamp_common import cli
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import BagError, ConfigError
 from hydrodamp_controller.performance import j_psi, reference_fit
 
-SECTION = 1          # the outer boom, whose angle psi the seed's crane tests look at
+JOY = "/hydrodamp/operator/joy"
+SENSOR_ANGLES = "/hydrodamp/joint_states"
+SIM_ANGLES = "/hydrodamp/sim/joint_states"
+SIM_POWER = "/hydrodamp/sim/supply_power"
+STOP_WINDOW_S = 2.5
+SETTLE_BAND_DEG = 0.2
+LEVER_ZERO = 1e-3
 
 
 @dataclass
-class Episode:
+class Series:
+    t: np.ndarray          # s, absolute (the messages' own stamps)
+    v: np.ndarray
+
+    def window(self, t0: float, t1: float) -> "Series":
+        s = (self.t >= t0) & (self.t <= t1)
+        return Series(self.t[s], self.v[s])
+
+
+@dataclass
+class BagSignals:
+    """What the bag holds of one section, SI but bar and deg for the figures."""
     name: str
-    t: np.ndarray            # s from the lever step, truth stamps
-    psi: np.ndarray          # deg
-    t_p: np.ndarray
-    p_wr: np.ndarray         # bar, outer-boom raise workport (the sensor)
-    t_e: np.ndarray
-    energy: np.ndarray       # J from the supply
-    t_step: float            # lever step, absolute s
-    t_release: float         # lever back to 0, s from the step
-    commands: int
+    section: str
+    lever: Series
+    p_raise: Series | None
+    p_lower: Series | None
+    accel: Series | None                # the first accelerometer's second reading, m/s^2
+    angle: Series | None                # the section's joint angle, deg
+    angle_source: str                   # 'angle sensors' | 'simulator truth' | ''
+    energy: Series | None = None        # J from the supply (simulator only)
+    commands: int = 0                   # valve commands recorded
+    topics: set = field(default_factory=set)
 
 
-def _s(stamp) -> float:
-    return stamp.sec + 1e-9 * stamp.nanosec
+def read_bag(bag: str | Path, machine, section: str | None = None) -> BagSignals:
+    """One section's signals from a bag directory (rosbag2 + MCAP, as the recorder writes it).
 
-
-def read_episode(bag: str | Path) -> Episode:
+    Raises:
+        ConfigError: no such bag, or a bag without the operator's lever.
+        BagError: the bag cannot be read."""
+    from rosbags.highlevel import AnyReader        # the bag reader only where a bag is read
+    from rosbags.rosbag2 import ReaderError
     bag = Path(bag)
-    js, pw, pe, joy, n_cmd = [], [], [], [], 0
-    with AnyReader([bag]) as r:
-        want = {"/hydrodamp/sim/joint_states", "/hydrodamp/outer_boom/pressure/raise", "/hydrodamp/sim/supply_power",
-                "/hydrodamp/operator/joy", "/hydrodamp/valve/command"}
-        conns = [c for c in r.connections if c.topic in want]
-        for c, _, raw in r.messages(connections=conns):
-            if c.topic == "/hydrodamp/valve/command":
-                n_cmd += 1
-                continue
-            m = r.deserialize(raw, c.msgtype)
-            if c.topic == "/hydrodamp/sim/joint_states":
-                i = list(m.name).index("psi")
-                js.append((_s(m.header.stamp), math.degrees(m.position[i])))
-            elif c.topic == "/hydrodamp/outer_boom/pressure/raise":
-                pw.append((_s(m.header.stamp), m.fluid_pressure / 1e5))
-            elif c.topic == "/hydrodamp/sim/supply_power":
-                pe.append((m.data[0], m.data[2]))
-            else:
-                joy.append((_s(m.header.stamp), m.axes[SECTION]))
-    if not js or not joy:
-        raise ValueError(f"{bag}: no /hydrodamp/sim/joint_states or /hydrodamp/operator/joy recorded")
-    js, pw, pe, joy = (np.array(sorted(x)) for x in (js, pw, pe, joy))
-    moving = np.nonzero(np.abs(joy[:, 1]) > 1e-3)[0]
-    if len(moving) == 0:
-        raise ValueError(f"{bag}: the lever never moved")
-    t_step = joy[moving[0], 0]
-    after = np.nonzero((joy[:, 0] > t_step) & (np.abs(joy[:, 1]) <= 1e-3))[0]
-    t_release = (joy[after[0], 0] if len(after) else joy[-1, 0]) - t_step
-    return Episode(bag.name, js[:, 0] - t_step, js[:, 1], pw[:, 0] - t_step, pw[:, 1],
-                   pe[:, 0] - t_step, pe[:, 1], t_step, t_release, n_cmd)
+    if not bag.exists():
+        raise ConfigError("bag", str(bag), "no such bag directory")
+    names = machine.section_names
+    section = section or names[-1]
+    if section not in names:
+        raise ConfigError("--section", section, f"not a section of {machine.name} ({', '.join(names)})")
+    k = names.index(section)
+    angle_name = machine.sections[k].joint.angle_name
+    acc = machine.sensors.accelerometers[0] if machine.sensors.accelerometers else None
+    acc_topic = f"/hydrodamp/{acc.name}/imu" if acc is not None else None
+    acc_axis = acc.message_axes[1] if acc is not None else "y"
+    p_topics = {f"/hydrodamp/{section}/pressure/raise": "raise", f"/hydrodamp/{section}/pressure/lower": "lower"}
+    rows: dict[str, list] = {"joy": [], "raise": [], "lower": [], "acc": [], "sensors": [], "sim": [], "energy": []}
+    commands = 0
+    try:
+        with AnyReader([bag]) as r:
+            topics = {c.topic for c in r.connections}
+            want = {JOY, SENSOR_ANGLES, SIM_ANGLES, SIM_POWER, "/hydrodamp/valve/command", *p_topics}
+            if acc_topic:
+                want.add(acc_topic)
+            for c, _, raw in r.messages(connections=[c for c in r.connections if c.topic in want]):
+                if c.topic == "/hydrodamp/valve/command":
+                    commands += 1
+                    continue
+                m = r.deserialize(raw, c.msgtype)
+                if c.topic == SIM_POWER:
+                    rows["energy"].append((m.data[0], m.data[2]))
+                    continue
+                t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+                if c.topic == JOY:
+                    if len(m.axes) > k:
+                        rows["joy"].append((t, float(m.axes[k])))
+                elif c.topic in p_topics:
+                    rows[p_topics[c.topic]].append((t, m.fluid_pressure / 1e5))
+                elif c.topic == acc_topic:
+                    rows["acc"].append((t, getattr(m.linear_acceleration, acc_axis)))
+                elif angle_name in m.name:
+                    key = "sensors" if c.topic == SENSOR_ANGLES else "sim"
+                    rows[key].append((t, math.degrees(m.position[list(m.name).index(angle_name)])))
+    except ReaderError as e:
+        raise BagError(f"{bag}: cannot be read ({e})") from None
+
+    def series(key: str) -> Series | None:
+        if not rows[key]:
+            return None
+        a = np.array(sorted(rows[key]))
+        return Series(a[:, 0], a[:, 1])
+    lever = series("joy")
+    if lever is None:
+        raise ConfigError("bag", str(bag), f"has no {JOY} messages: the lever cuts the episode into motions and stops "
+                                           f"(its topics: {', '.join(sorted(topics))})")
+    angle, source = series("sensors"), "angle sensors"
+    if angle is None:
+        angle, source = series("sim"), "simulator truth"
+    if angle is None:
+        source = ""
+    return BagSignals(bag.name, section, lever, series("raise"), series("lower"), series("acc"), angle, source,
+                      series("energy"), commands, topics)
 
 
-def overshoot_and_settling(ep: Episode, band_deg: float = 0.2) -> tuple[float, float]:
-    """After the lever returns to 0: the largest excursion beyond the final angle (deg), and the time
-    until psi stays within ``band_deg`` of it (s)."""
-    after = ep.t >= ep.t_release
-    t, psi = ep.t[after], ep.psi[after]
-    final = float(np.mean(psi[t >= t[-1] - 0.5]))
-    over = float(np.max(np.abs(psi - final)))
-    outside = np.nonzero(np.abs(psi - final) > band_deg)[0]
-    settle = float(t[outside[-1]] - ep.t_release) if len(outside) else 0.0
-    return over, settle
+@dataclass
+class Segment:
+    kind: str           # 'motion' | 'stop'
+    t0: float           # s, absolute
+    t1: float
+    direction: str      # 'raise' | 'lower' (the motion's, or the motion's the stop ends)
 
 
-def figures(ep: Episode, reference) -> dict:
-    over, settle = overshoot_and_settling(ep)
-    e = ep.energy
-    energy = float(e[-1] - e[np.searchsorted(ep.t_e, 0.0)]) if len(e) else float("nan")
-    return {"J_psi": j_psi(ep.t, ep.psi, reference), "overshoot_deg": over, "settling_s": settle,
-            "energy_kJ": energy / 1e3, "final_deg": float(ep.psi[-1])}
-
-
-def window(ep: Episode) -> tuple[float, float]:
-    """[t1, t2] of Eq. 6.41: for a stop condition (name with 'stop') the settling after the lever
-    returns to 0, else the commanded motion from the step to the release (seed Fig. 52), where the
-    polynomial psi_D is the smooth motion the vibration rides on."""
-    if "stop" in ep.name:
-        return float(ep.t_release), float(ep.t[-1])
-    return 0.0, float(ep.t_release)
-
-
-def reference_of(ep: Episode):
-    return reference_fit(ep.t, ep.psi, *window(ep))
-
-
-def table(episodes: list[Episode]) -> str:
-    by = {e.name: e for e in episodes}
-    rows = ["| episode | J_psi deg s | overshoot deg | settling s | energy kJ | final psi deg |",
-            "|---|---|---|---|---|---|"]
-    reductions = []
-    for e in episodes:
-        cond = e.name.removesuffix("_open_loop").removesuffix("_damping")
-        ol = by.get(f"{cond}_open_loop", e)
-        # each episode against its own psi_D: in a live graph two runs of one profile end up to ~3 deg
-        # apart (lever timing through the executors), which against the other run's fit would swamp
-        # the vibration J_psi is meant to measure; in-process (tuner) runs use iteration 1's fit
-        f = figures(e, reference_of(e))
-        rows.append(f"| {e.name} | {f['J_psi']:.3f} | {f['overshoot_deg']:.2f} | {f['settling_s']:.2f} | "
-                    f"{f['energy_kJ']:.1f} | {f['final_deg']:.2f} |")
-        if e.name.endswith("_damping") and ol is not e:
-            f0 = figures(ol, reference_of(ol))
-            red = {k: 100 * (1 - f[k] / f0[k]) if f0[k] else float("nan") for k in ("J_psi", "overshoot_deg", "settling_s", "energy_kJ")}
-            reductions.append(f"| {cond} | " + " | ".join(f"{red[k]:+.0f} %" for k in red) + " |")
-    out = "\n".join(rows)
-    if reductions:
-        out += "\n\nReduction, damped against open loop (positive = better):\n\n"
-        out += "| condition | J_psi | overshoot | settling time | energy |\n|---|---|---|---|---|\n" + "\n".join(reductions)
+def segments(sig: BagSignals, stop_window_s: float = STOP_WINDOW_S) -> list[Segment]:
+    """Motions (the lever off zero) and the stops after them (from the release, ``stop_window_s``
+    long or until the next motion), in order."""
+    t, v = sig.lever.t, sig.lever.v
+    moving = np.abs(v) > LEVER_ZERO
+    out = []
+    i = 0
+    end = float(max(t[-1], *(s.t[-1] for s in (sig.p_raise, sig.accel, sig.angle) if s is not None)))
+    while i < len(t):
+        if not moving[i]:
+            i += 1
+            continue
+        j = i
+        while j < len(t) and moving[j]:
+            j += 1
+        direction = "raise" if np.mean(v[i:j]) > 0 else "lower"
+        t_rel = float(t[j]) if j < len(t) else end
+        out.append(Segment("motion", float(t[i]), t_rel, direction))
+        nxt = np.nonzero(moving[j:])[0]
+        t_next = float(t[j + nxt[0]]) if len(nxt) else end
+        if j < len(t):
+            out.append(Segment("stop", t_rel, min(t_rel + stop_window_s, t_next), direction))
+        i = j
     return out
 
 
-def plot(episodes: list[Episode], path: Path) -> None:
+def _vibration(s: Series | None, seg: Segment) -> float:
+    """Eq. 9.3 on a signal high-passed at 0.5 Hz (zero phase, over the whole bag), over the segment."""
+    if s is None or len(s.t) < 50:
+        return math.nan
+    fs = 1.0 / float(np.median(np.diff(s.t)))
+    hp = sosfiltfilt(butter(2, 0.5, "highpass", fs=fs, output="sos"), s.v)
+    w = (s.t >= seg.t0) & (s.t <= seg.t1)
+    return float(np.trapezoid(np.abs(hp[w]), s.t[w])) if w.sum() > 10 else math.nan
+
+
+def segment_figures(sig: BagSignals, seg: Segment) -> dict:
+    """The figures of one segment (NaN where the bag lacks the signal)."""
+    f = {"accel_vibration_m_s": _vibration(sig.accel, seg)}
+    if sig.p_raise is not None and sig.p_lower is not None and len(sig.p_lower.t) == len(sig.p_raise.t):
+        f["pressure_vibration_bar_s"] = _vibration(Series(sig.p_raise.t, sig.p_raise.v - sig.p_lower.v), seg)
+    elif sig.p_raise is not None:
+        f["pressure_vibration_bar_s"] = _vibration(sig.p_raise, seg)
+    else:
+        f["pressure_vibration_bar_s"] = math.nan
+    f.update(J_psi=math.nan, overshoot_deg=math.nan, settling_s=math.nan, final_deg=math.nan)
+    if sig.angle is not None:
+        a = sig.angle.window(seg.t0, seg.t1)
+        if len(a.t) > 20:
+            ref = reference_fit(a.t - seg.t0, a.v, 0.0, float(a.t[-1] - seg.t0))
+            f["J_psi"] = j_psi(a.t - seg.t0, a.v, ref)
+            final = float(np.mean(a.v[a.t >= a.t[-1] - 0.3]))
+            f["final_deg"] = final
+            if seg.kind == "stop":
+                f["overshoot_deg"] = float(np.max(np.abs(a.v - final)))
+                out = np.nonzero(np.abs(a.v - final) > SETTLE_BAND_DEG)[0]
+                f["settling_s"] = float(a.t[out[-1]] - seg.t0) if len(out) else 0.0
+    if sig.energy is not None and len(sig.energy.t):
+        e = sig.energy
+        f["energy_kJ"] = float(np.interp(seg.t1, e.t, e.v) - np.interp(seg.t0, e.t, e.v)) / 1e3
+    return f
+
+
+FIGURES = [("accel_vibration_m_s", "tip vibration m/s"), ("pressure_vibration_bar_s", "pressure vibration bar s"),
+           ("J_psi", "J_psi deg s"), ("overshoot_deg", "overshoot deg"), ("settling_s", "settling s"),
+           ("final_deg", "final angle deg")]
+
+
+def _fmt(x: float) -> str:
+    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.3g}"
+
+
+def table(bags: list[BagSignals], stop_window_s: float = STOP_WINDOW_S) -> str:
+    """One row per bag and segment."""
+    rows = ["| bag | segment | " + " | ".join(h for _, h in FIGURES) + " |", "|---|---|" + "---|" * len(FIGURES)]
+    for sig in bags:
+        for i, seg in enumerate(segments(sig, stop_window_s)):
+            f = segment_figures(sig, seg)
+            rows.append(f"| {sig.name} | {i + 1}: {seg.kind} ({seg.direction}) | "
+                        + " | ".join(_fmt(f[k]) for k, _ in FIGURES) + " |")
+    return "\n".join(rows)
+
+
+def compare(before: BagSignals, after: BagSignals, stop_window_s: float = STOP_WINDOW_S) -> str:
+    """The two bags' segments side by side (in order), with the reduction of each figure."""
+    sa, sb = segments(before, stop_window_s), segments(after, stop_window_s)
+    if [s.kind for s in sa] != [s.kind for s in sb]:
+        raise ConfigError("bags", f"{before.name}, {after.name}",
+                          f"the levers differ: {[s.kind for s in sa]} against {[s.kind for s in sb]}")
+    rows = [f"| segment | figure | {before.name} | {after.name} | reduction |", "|---|---|---|---|---|"]
+    for i, (a, b) in enumerate(zip(sa, sb)):
+        fa, fb = segment_figures(before, a), segment_figures(after, b)
+        for key, head in FIGURES:
+            red = 100.0 * (1.0 - fb[key] / fa[key]) if key not in ("final_deg",) and fa[key] else math.nan
+            rows.append(f"| {i + 1}: {a.kind} ({a.direction}) | {head} | {_fmt(fa[key])} | {_fmt(fb[key])} | "
+                        + ("-" if math.isnan(red) else f"{red:+.0f} %") + " |")
+    return "\n".join(rows)
+
+
+def plot(bags: list[BagSignals], path: Path, stop_window_s: float = STOP_WINDOW_S) -> None:
+    """Angle, pressures and tip acceleration of each bag over time, the stops shaded."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    conds = list(dict.fromkeys(e.name.removesuffix("_open_loop").removesuffix("_damping") for e in episodes))
-    fig, axes = plt.subplots(len(conds), 2, figsize=(12, 3.3 * len(conds)), squeeze=False)
-    for row, cond in zip(axes, conds):
-        for e in episodes:
-            if e.name.removesuffix("_open_loop").removesuffix("_damping") != cond:
-                continue
-            label = "damped" if e.name.endswith("_damping") else ("open loop" if e.name.endswith("_open_loop") else e.name)
-            row[0].plot(e.t, e.psi, label=label)
-            row[1].plot(e.t_p, e.p_wr, label=label, lw=0.8)
-        row[0].set_title(f"{cond}: outer-boom angle psi (like seed Fig. 53)")
-        row[0].set_ylabel("psi, deg")
-        row[1].set_title(f"{cond}: raise workport pressure (like seed Fig. 55)")
-        row[1].set_ylabel("p_WR, bar")
-        for ax in row:
-            ax.grid(alpha=0.3)
-            ax.legend(loc="best")
-    for ax in axes[-1]:
-        ax.set_xlabel("time from the lever step, s")
+    fig, axes = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
+    for sig in bags:
+        t0 = sig.lever.t[0]
+        if sig.angle is not None:
+            axes[0].plot(sig.angle.t - t0, sig.angle.v, lw=0.9, label=f"{sig.name} ({sig.angle_source})")
+        if sig.p_raise is not None:
+            axes[1].plot(sig.p_raise.t - t0, sig.p_raise.v, lw=0.7, label=f"{sig.name} p_WR")
+        if sig.accel is not None:
+            axes[2].plot(sig.accel.t - t0, sig.accel.v - np.median(sig.accel.v), lw=0.6, label=sig.name)
+    for seg in segments(bags[0], stop_window_s):
+        if seg.kind == "stop":
+            for ax in axes:
+                ax.axvspan(seg.t0 - bags[0].lever.t[0], seg.t1 - bags[0].lever.t[0], color="0.9")
+    axes[0].set_ylabel(f"{bags[0].section} angle, deg")
+    axes[1].set_ylabel("raise workport, bar")
+    axes[2].set_ylabel("tip acceleration\n(about its median), m/s^2")
+    axes[2].set_xlabel("time from the bag's first lever message, s (stops shaded)")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
 
 
-def write(episodes: list[Episode], out: Path, png_name: str) -> str:
-    """table.md and the PNG into ``out``; returns the table's text (the demo and `report` both)."""
-    out.mkdir(parents=True, exist_ok=True)
-    text = table(episodes)
-    (out / "table.md").write_text(text + "\n")
-    plot(episodes, out / png_name)
-    return text
-
-
 def main(argv: list[str] | None = None) -> int:
-    ap = cli.parser("hydrodamp report", __doc__ + "\n" + cli.EXIT_CODES)
+    ap = cli.parser("hydrodamp report", __doc__)
     ap.add_argument("bags", nargs="+", help="bag directories (rosbag2 + MCAP, as the recorder writes them)")
+    ap.add_argument("--machine", default="crane", help="machine description the bags come from: a name in config/ or a path")
+    ap.add_argument("--section", default=None, help="the section whose lever cuts the segments (default: the last)")
+    ap.add_argument("--stop-window-s", type=float, default=STOP_WINDOW_S, help="length of a stop's segment, s")
+    ap.add_argument("--compare", action="store_true", help="two bags, before and after: side by side with the reduction")
     ap.add_argument("--out", default="out/report", help="directory of table.md and episodes.png")
     ap.add_argument("--force", action="store_true", help="replace an existing OUT/table.md")
     a = ap.parse_args(argv)
 
     def body() -> int:
+        if a.compare and len(a.bags) != 2:
+            raise ConfigError("--compare", a.bags, "takes exactly two bags: before and after")
         out = Path(a.out)
         cli.refuse_existing(out / "table.md", a.force, "out")
-        print(write([read_episode(b) for b in a.bags], out, "episodes.png"))
+        machine = load_machine(resolve_config(a.machine))
+        bags = [read_bag(b, machine, a.section) for b in a.bags]
+        text = compare(*bags, a.stop_window_s) if a.compare else table(bags, a.stop_window_s)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "table.md").write_text(text + "\n")
+        plot(bags, out / "episodes.png", a.stop_window_s)
+        print(text)
         print(f"\nwrote {out / 'table.md'} and {out / 'episodes.png'}")
         return 0
     return cli.run("hydrodamp report", body, a.debug)

@@ -38,6 +38,16 @@ class NodeSpec:
         return args
 
 
+def executable_of(module: str) -> tuple[str, str]:
+    """(package, console script) that runs ``module``'s ``main``: what ``ros2 run`` and a launch
+    file's Node need for a suite file's node."""
+    from importlib.metadata import entry_points
+    for ep in entry_points(group="console_scripts"):
+        if ep.value == f"{module}:main":
+            return module.split(".")[0], ep.name
+    raise ConfigError("module", module, "no console script of the suite runs it (see the packages' setup.py)")
+
+
 def load_suite(path: str | Path) -> list[NodeSpec]:
     """A suite file, by path or by name in config/ (``suite_wheel_loader``)."""
     path = resolve_config(str(path))
@@ -77,7 +87,7 @@ class Suite:
 
     def start(self) -> None:
         env = dict(os.environ)
-        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")   # the loopback rule (README)
+        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")   # the loopback rule (docs/architecture.md)
         for s in self.specs:
             p = subprocess.Popen(s.command(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                  env=env, start_new_session=True, bufsize=1)

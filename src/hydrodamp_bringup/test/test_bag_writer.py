@@ -83,3 +83,13 @@ def test_recovery_of_a_bag_without_metadata(tmp_path):
     out, n = recover(cut)
     assert n == 500
     assert [m.fluid_pressure for _, _, m in read(out)] == [1e5 + i for i in range(500)]
+
+
+def test_a_negative_log_time_is_refused_and_the_recording_goes_on(tmp_path):
+    w = BagWriter(tmp_path / "neg")
+    w.add_topic("/a", "sensor_msgs/msg/FluidPressure")
+    assert w.write("/a", 0, bytes(fp(0)))
+    with pytest.raises(ValueError, match="must not be negative"):
+        w.write("/a", -5, bytes(fp(1)))
+    assert w.write("/a", 10, bytes(fp(2)))
+    assert w.close().written == 2 and [t for _, t, _ in read(tmp_path / "neg")] == [0, 10]

@@ -52,7 +52,7 @@ def test_the_player_replays_selected_topics_with_the_recorded_timing(processes, 
     assert clk and clk[-1].clock.sec == 6                   # the bag's time on /clock (5 s + 2 s of samples)
     # timing: 200 Joy messages 10 ms apart in the bag -> ~2 s of playback
     rate = processes.node("hydrodamp_bringup.player_node", "player_fast",
-                          {"bag": str(bag), "rate": 4.0, "start_delay_s": 2.0})
+                          {"bag": str(bag), "rate": 4.0, "start_delay_s": 2.0, "min_subscribers": 1})
     n0 = len(p)
     assert spin_until(ros_node, lambda: rate.poll() is not None, 30.0)
     assert len(p) - n0 >= 950 and [m.fluid_pressure for m in p[n0:]] == sorted(m.fluid_pressure for m in p[n0:])

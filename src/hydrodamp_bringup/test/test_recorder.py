@@ -5,7 +5,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from conftest import REPO, Inbox, spin_until
@@ -37,47 +36,67 @@ def recorded(bag: Path, with_log_times: bool = False):
     return (set(conns), msgs, [t for t, _ in rows]) if with_log_times else (set(conns), msgs)
 
 
+def message_stamp(topic: str, m) -> int:
+    """A message's sample stamp in ns: the header's, the supply power's own stamp field."""
+    if topic == "/hydrodamp/sim/supply_power":
+        return round(m.data[0] * 1e9)
+    return m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+
+
 def test_recorded_messages_equal_the_published_ones(processes, ros_node, tmp_path):
-    plant = processes.node("hydrodamp_plant.plant_node", "plant")
+    """Every topic the plant publishes, none lost: on the simulated clock each sample's stamp is a
+    multiple of the 2 ms period, a sequence number the bag can be checked against, from the first
+    sample each topic's subscription got to the last one the plant says it sent (its final
+    /diagnostics). Half the real-time pace: the plant, the recorder and this test's subscriber share
+    two cores."""
+    plant = processes.node("hydrodamp_plant.plant_node", "plant", {"clock": "sim", "time_scale": 0.5})
     got = Inbox()
     ros_node.create_subscription(FluidPressure, TOPIC, got, 1000)
     assert spin_until(ros_node, lambda: len(got) > 50, 40.0), processes.log(plant)
     bag = tmp_path / "bag"
     diag = Inbox()
     ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
-    # a third of the suite's topics: with all nine at 500 Hz, the plant, the recorder and this test's
-    # subscriber saturate the two cores and the test would measure the machine, not the recorder
-    # (bench/record_throughput.py measures the whole suite)
-    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder",
-                         {"output": str(bag), "topics": "^/hydrodamp/outer_boom/.*|^/hydrodamp/sim/joint_states$|^/diagnostics$"})
-    assert spin_until(ros_node, lambda: recording(diag) > 1000, 30.0), processes.log(rec)
+    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder", {"output": str(bag)})
+    assert spin_until(ros_node, lambda: recording(diag) > 5000, 40.0), processes.log(rec)
     spin_until(ros_node, lambda: False, 2.0)
+    assert processes.stop(plant) == 0, processes.log(plant)       # first: its last word is in the bag
+    spin_until(ros_node, lambda: False, 1.0)
     assert processes.stop(rec) == 0, processes.log(rec)
-    topics, msgs, log_ns = recorded(bag, with_log_times=True)
-    # the log time is each message's receive time, not the 5 ms poll's wake: the 500 Hz samples keep
-    # their ~2 ms spacing (taken per wake, most would share a wake's time, spacing ~0)
-    spacing = np.diff(np.array(log_ns, dtype=np.int64)) * 1e-9
-    assert 1.5e-3 < float(np.median(spacing)) < 2.5e-3, float(np.median(spacing))
-    for t in (TOPIC, "/hydrodamp/outer_boom/pressure/lower", "/hydrodamp/sim/joint_states", "/diagnostics"):
-        assert t in topics, (t, topics)
-    assert "/hydrodamp/main_boom/pressure/raise" not in topics          # the topic filter holds
-    assert len(msgs) > 500
-    by_stamp = {stamp(m): m.fluid_pressure for m in got}
-    common = [m for m in msgs if stamp(m) in by_stamp]
-    assert len(common) > 0.9 * len(msgs)
-    assert all(m.fluid_pressure == by_stamp[stamp(m)] for m in common)   # decoded values, not CDR bytes
-    # none lost: every sample this test received while the recorder ran is in the bag
-    lo, hi = min(stamp(m) for m in msgs), max(stamp(m) for m in msgs)
-    in_bag = {stamp(m) for m in msgs}
-    missing = [s for s in by_stamp if lo <= s <= hi and s not in in_bag]
-    assert not missing, f"{len(missing)} of {len(in_bag)} samples missing from the bag"
+    with AnyReader([bag]) as r:
+        conns = {c.topic: c for c in r.connections}
+        stamps: dict[str, list[int]] = {}
+        last = None
+        for c, t, raw in r.messages(connections=list(conns.values())):
+            m = r.deserialize(raw, c.msgtype)
+            if c.topic == "/diagnostics":
+                for st in m.status:
+                    if st.name.startswith("hydrodamp_plant"):
+                        last = int({kv.key: kv.value for kv in st.values}["last_sample_stamp_ns"])
+            elif c.topic != "/clock":
+                stamps.setdefault(c.topic, []).append(message_stamp(c.topic, m))
+    plant_topics = {"/hydrodamp/main_boom/pressure/raise", "/hydrodamp/main_boom/pressure/lower", TOPIC,
+                    "/hydrodamp/outer_boom/pressure/lower", "/hydrodamp/supply/pressure", "/hydrodamp/tank/pressure",
+                    "/hydrodamp/outer_boom_tip/imu", "/hydrodamp/sim/joint_states", "/hydrodamp/sim/supply_power"}
+    assert plant_topics <= set(stamps), set(stamps)
+    assert last is not None, "the plant's final diagnostics are not in the bag"
+    for topic in sorted(plant_topics):
+        k = sorted(round(x / 2_000_000) for x in stamps[topic])
+        expected = range(k[0], round(last / 2_000_000) + 1)
+        assert len(k) == len(set(k)), f"{topic}: a sample recorded twice"
+        missing = sorted(set(expected) - set(k))
+        assert not missing and len(k) == len(expected), (topic, len(missing), len(k), len(expected))
+    # decoded values, not CDR bytes: the test's own copy of the raise workport equals the bag's
+    with AnyReader([bag]) as r:
+        c = next(c for c in r.connections if c.topic == TOPIC)
+        in_bag = {stamp(m): m.fluid_pressure for m in (r.deserialize(raw, c.msgtype) for _, _, raw in r.messages([c]))}
+    common = [g for g in got if stamp(g) in in_bag]
+    assert len(common) > 1000 and all(in_bag[stamp(g)] == g.fluid_pressure for g in common)
     # the mcap reader with the ROS 2 decoder opens it too
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
     with (bag / "bag.mcap").open("rb") as f:
         n = sum(1 for _s, _c, _m, dec in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages(topics=[TOPIC]))
-    assert n == len(msgs)
-    processes.stop(plant)
+    assert n == len(in_bag)
 
 
 def test_a_killed_recorder_leaves_a_recoverable_bag(processes, ros_node, tmp_path):

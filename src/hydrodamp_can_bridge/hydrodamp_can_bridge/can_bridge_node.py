@@ -21,7 +21,7 @@ from rclpy.exceptions import InvalidHandle
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
-from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import Bool, Float64MultiArray
 
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
@@ -43,7 +43,7 @@ RCLError = _rclpy.RCLError
 # CanError, the OS's socket errors, an unknown interface name or a driver it cannot import)
 BUS_ERRORS = (can.CanError, OSError, ValueError, ImportError, NotImplementedError)
 
-MSG_TYPES = {"FluidPressure": FluidPressure, "Joy": Joy, "Imu": Imu, "JointState": JointState}
+MSG_TYPES = {"FluidPressure": FluidPressure, "Joy": Joy, "Imu": Imu, "JointState": JointState, "Bool": Bool}
 
 
 PARAMETERS = (
@@ -250,7 +250,8 @@ class CanBridgeNode(Node):
             m.position = [0.0] * n
         elif typ == "Imu":
             m.orientation_covariance[0] = -1.0       # no orientation from an accelerometer
-        m.header.frame_id = fields[0].topic.rsplit("/", 2)[-2] if typ == "Imu" else ""
+        if typ != "Bool":                            # a button (the tuning enable) has no header
+            m.header.frame_id = fields[0].topic.rsplit("/", 2)[-2] if typ == "Imu" else ""
         return m
 
     def on_frame(self, frame: can.Message) -> None:
@@ -266,7 +267,8 @@ class CanBridgeNode(Node):
             m = self.msgs[topic]
             for i in fields:
                 self._set(m, sensors[i], dec.values[i])
-            m.header.stamp = stamp_of(frame.timestamp)
+            if hasattr(m, "header"):
+                m.header.stamp = stamp_of(frame.timestamp)
             self.pubs[topic].publish(m)
             self.counts["published"] += 1
 
@@ -278,6 +280,8 @@ class CanBridgeNode(Node):
             m.axes[s.index] = value
         elif s.type == "JointState":
             m.position[s.index] = value
+        elif s.type == "Bool":
+            m.data = value >= 0.5                    # a button: pressed above half its range
         else:
             vec, axis = s.field.split(".")
             setattr(getattr(m, vec), axis, value)

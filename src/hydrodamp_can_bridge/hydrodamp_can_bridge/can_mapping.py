@@ -14,8 +14,9 @@ import cantools
 from hydrodamp_common.config_files import read_yaml
 from hydrodamp_common.errors import ConfigError
 
-TYPES = ("FluidPressure", "Joy", "Imu", "JointState")
+TYPES = ("FluidPressure", "Joy", "Imu", "JointState", "Bool")
 FIELD_RE = {
+    "Bool": re.compile(r"^data$"),
     "FluidPressure": re.compile(r"^fluid_pressure$"),
     "Joy": re.compile(r"^axes\[(\d+)\]$"),
     "Imu": re.compile(r"^linear_acceleration\.[xyz]$|^angular_velocity\.[xyz]$"),

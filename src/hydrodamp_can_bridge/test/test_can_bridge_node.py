@@ -131,9 +131,12 @@ def test_frames_become_topics_and_commands_become_valve_frames(graph):
     assert joy[-1].axes[1] == pytest.approx(0.5, abs=1e-4)
     assert list(js[-1].name) == ["theta", "psi"] and js[-1].position[1] == pytest.approx(math.radians(100.0), abs=1e-4)
     # stamps are the frames' receive times (the ECU's), not when the node got to them
-    sent = set(round(t, 6) for t in ecu.sent_stamps)
     stamps = [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in p[-20:]]
-    assert all(round(s, 6) in sent for s in stamps)
+    time.sleep(0.05)        # the ECU thread records a stamp after its frame is on the bus
+    # within 2 us of a sent one: a float of epoch seconds resolves only ~0.2 us, so a rounded
+    # comparison would flip at the 6th decimal; the node's own receive time would lag by >= RECEIVE_LAG
+    sent = np.array(ecu.sent_stamps)
+    assert all(np.min(np.abs(sent - s)) < 2e-6 for s in stamps)
 
     for _ in range(30):                                  # a command: the lower coil of the outer boom
         cmd.publish(Float64MultiArray(data=[0.0, -0.4]))
@@ -148,10 +151,12 @@ def test_frames_become_topics_and_commands_become_valve_frames(graph):
     assert len({f["alive"] for f in late}) > 5           # the driver's alive counter runs
 
     ecu.p_raise = 601.0                                  # out of the DBC range: counted, not published
+    time.sleep(0.3)                                      # what was in flight has arrived (a loaded PC lags)
     n = len(p)
     time.sleep(0.3)
     assert bridge.decoder.counts["out_of_range"] > 10
-    assert len(p) - n < 3                                # the topic stops (at most what was in flight)
+    assert len(p) == n                                   # the topic stops
+    assert all(m.fluid_pressure < 500e5 for m in p)      # and the bad value never went out
     assert wait(lambda: any("stale" in d.status[0].message and "WorkportPressures_OuterBoom.p_raise" in d.status[0].message
                             for d in diag if d.status), 3.0)
     ecu.p_raise = 200.0                                  # and recovers by itself

@@ -21,7 +21,12 @@ EXIT_CODES = "Exit code: 0 done; 1 the run failed or was interrupted; 2 bad inpu
 
 
 class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
-    """The module docstring as written, and every argument's default."""
+    """The module docstring as written, and every argument's default (unless its help states it)."""
+
+    def _get_help_string(self, action):
+        if "(default" in (action.help or ""):
+            return action.help
+        return super()._get_help_string(action)
 
 
 def parser(prog: str, doc: str | None, **kw) -> argparse.ArgumentParser:

@@ -23,7 +23,13 @@ def load_machine(path: str | Path) -> MachineDescription:
     Raises:
         ConfigError: naming the file, the key path, the value and the reason."""
     path = Path(path).resolve()
-    data = read_yaml_extends(path)
+    return machine_from_data(read_yaml_extends(path), str(path))
+
+
+def machine_from_data(data: dict, source: str = "") -> MachineDescription:
+    """A machine description from its mapping (YAML units, ``extends:`` already resolved), e.g. a
+    file's values changed in memory by the calibration; ``source`` names it in errors."""
+    data = dict(data)
     kind = data.get("kind", "boom")
     try:
         if kind not in KINDS:
@@ -32,4 +38,4 @@ def load_machine(path: str | Path) -> MachineDescription:
             data.pop("kind", None)
         return KINDS[kind](data)
     except ConfigError as e:
-        raise ConfigError(e.key, e.value, e.reason, str(path)) from None
+        raise ConfigError(e.key, e.value, e.reason, source) from None

@@ -36,14 +36,26 @@ class Fluid:
     laminar_transition: float = num("bar", 0.01, 10, "pressure drop below which orifice flow is laminar")
 
 
+SUPPLY_KINDS = ("constant_flow", "load_sensing")
+
+
 @dataclass(frozen=True, kw_only=True)
 class Supply:
-    """Constant-flow supply (flow-control valve, seed 5.1) with the inlet-section relief valve (6.12)."""
-    flow: float = num("lpm", 1, 500, "Q_P delivered by the pressure-compensated flow control")
-    relief_pressure: float = num("bar", 10, 450, "p_RVs")
+    """The valve's supply. ``constant_flow``: a constant flow Q_P (flow-control valve, seed 5.1) with
+    the inlet-section relief valve (6.12) and open-centre valve sections. ``load_sensing``: a
+    variable pump that holds p_P = max(p_LS) + margin (at least the standby pressure, at most the
+    cut-off ``relief_pressure``) through a regulator of ``response_time``, and post-compensated
+    closed-centre sections whose metered flow c_d A(i_n) sqrt(2 margin / rho) does not depend on the
+    load while the pump's ``flow`` suffices (seed 7.1, 8.1, 9.2.2); beyond it the sections share it."""
+    kind: str = field(default="constant_flow", metadata={"doc": "constant_flow or load_sensing"})
+    flow: float = num("lpm", 1, 500, "Q_P delivered (constant_flow), the pump's largest flow (load_sensing)")
+    relief_pressure: float = num("bar", 10, 450, "p_RVs (constant_flow), the pump's cut-off pressure (load_sensing)")
     relief_gain: float = num("lpm_per_bar", 0.01, 1000, "K_PF, Eq. 6.14")
-    volume: float = num("l", 0.01, 50, "oil volume between flow control and valve inlet")
+    volume: float = num("l", 0.01, 50, "oil volume between pump (flow control) and valve inlet")
     tank_pressure: float = num("bar", 0, 20, "p_T")
+    margin: float = num("bar", 1, 100, "load_sensing: p_P - p_LS, the compensated drop", 20.0)
+    standby_pressure: float = num("bar", 0, 100, "load_sensing: p_P with every section closed", 25.0)
+    response_time: float = num("s", 1e-3, 1.0, "load_sensing: time constant of the pump's regulator", 0.02)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -103,7 +115,7 @@ class Valve:
     spool_damping: float = num("", 0.05, 5)
     supply_to_workport: MeteringEdge = None  # P->R and P->L
     workport_to_tank: MeteringEdge = None    # R->T and L->T
-    open_centre: MeteringEdge = None         # P->T, closing
+    open_centre: MeteringEdge | None = None  # P->T, closing; none on a closed-centre (load-sensing) valve
     workport_leakage: float = num("lpm_per_bar", 0, 1, "spool clearance leakage workport -> tank")
     anti_cavitation_area: float = num("mm2", 0, 1000, "check from tank to workport")
     anti_cavitation_cracking: float = num("bar", 0, 10)
@@ -175,9 +187,18 @@ class Accelerometer:
 
 
 @dataclass(frozen=True, kw_only=True)
+class AngleSensors:
+    """Joint angle sensors, one per section (inclinometers or pin encoders): each section's published
+    joint angle (its ``angle_name``) on /hydrodamp/joint_states."""
+    noise: float = num("deg", 0, 5, "standard deviation of white noise")
+    resolution: float = num("deg", 0, 5, "quantisation step, 0 = none")
+
+
+@dataclass(frozen=True, kw_only=True)
 class Sensors:
     pressure: PressureSensor = None
     accelerometers: list[Accelerometer] = field(default_factory=list)
+    angles: AngleSensors | None = None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -336,6 +357,8 @@ def validate(m: Machine) -> None:
         ConfigError: naming the key path and the reason."""
     if not m.sections:
         raise ConfigError("sections", [], "at least one section is needed")
+    if m.supply.kind not in SUPPLY_KINDS:
+        raise ConfigError("supply.kind", m.supply.kind, f"must be one of {', '.join(SUPPLY_KINDS)}")
     names = m.section_names
     if len(set(names)) != len(names):
         raise ConfigError("sections", names, "section names must be unique")
@@ -353,8 +376,11 @@ def validate(m: Machine) -> None:
                 raise ConfigError(f"{k}.cylinder.{nm}_m", getattr(c, nm), "needs [x, y]")
         if c.rod >= c.bore:
             raise ConfigError(f"{k}.cylinder.rod_mm", c.rod * 1e3, f"must be smaller than the bore ({c.bore * 1e3} mm)")
+        if m.supply.kind == "constant_flow" and s.valve.open_centre is None:
+            raise ConfigError(f"{k}.valve.open_centre", None, "a constant_flow supply needs open-centre valve sections")
         for e in ("supply_to_workport", "workport_to_tank", "open_centre"):
-            check_edge(getattr(s.valve, e), f"{k}.valve.{e}")
+            if getattr(s.valve, e) is not None:
+                check_edge(getattr(s.valve, e), f"{k}.valve.{e}")
         g = section_geometry(s)
         lo, hi = math.degrees(g.q_min + g.angle_offset), math.degrees(g.q_max + g.angle_offset)
         if not lo - 1e-6 <= math.degrees(s.joint.initial) <= hi + 1e-6:

@@ -11,12 +11,12 @@ the node does not declare and a value outside a declared range.
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import re
 import signal
 import sys
 import threading
+import time
 from pathlib import Path
 
 import rclpy
@@ -39,7 +39,7 @@ from .dds import loopback_default
 from .errors import ConfigError
 
 __all__ = ["SENSOR_PUB_QOS", "SENSOR_QOS", "STOP_POLL_S", "declare_table", "describe", "loopback_default",
-           "make_executor", "seconds_of", "set_realtime_priority", "spin_node", "stamp_of"]
+           "make_executor", "monotonic_or_sim_clock", "seconds_of", "set_realtime_priority", "spin_node", "stamp_of"]
 
 SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 # What the publishers of the 500 Hz topics keep for reliable readers that fall behind: 0.5 s. A
@@ -74,9 +74,22 @@ def declare_table(node, table) -> None:
         node.declare_parameter(name, default, desc)
 
 
+def monotonic_or_sim_clock(node):
+    """The function a node reads its own time with, in s: the ROS clock when it runs on ``/clock``
+    (``use_sim_time``: a lockstep graph, where ages and timeouts count in simulated time), else the
+    monotonic wall clock (a machine, or the simulator in real time: sensor stamps may come from
+    another clock, but arrival times do not)."""
+    if node.get_parameter("use_sim_time").value:
+        clock = node.get_clock()
+        return lambda: clock.now().nanoseconds * 1e-9
+    return time.monotonic
+
+
 def stamp_of(seconds: float) -> TimeMsg:
-    sec = math.floor(seconds)
-    return TimeMsg(sec=int(sec), nanosec=int(round((seconds - sec) * 1e9)) % 1_000_000_000)
+    """A stamp of ``seconds``, rounded to the nanosecond (a value a hair below a whole second rounds
+    up into the next second, not back to the start of its own: 1.9999999999 s is 2 s, 0 ns)."""
+    ns = round(seconds * 1e9)
+    return TimeMsg(sec=int(ns // 1_000_000_000), nanosec=int(ns % 1_000_000_000))
 
 
 def seconds_of(stamp: TimeMsg) -> float:
@@ -145,7 +158,7 @@ def _refuse_live_realtime_priority(params) -> SetParametersResult:
     return SetParametersResult(successful=True)
 
 
-def _range_text(desc: ParameterDescriptor) -> str:
+def range_text(desc: ParameterDescriptor) -> str:
     if desc.floating_point_range:
         r = desc.floating_point_range[0]
         return f"{r.from_value:g}..{r.to_value:g}"
@@ -159,7 +172,7 @@ def parameter_help(table) -> str:
     """The parameter table as ``--help`` prints it."""
     lines = ["parameters (--ros-args -p NAME:=VALUE, or --params-file FILE):"]
     for name, default, desc in table:
-        rng = _range_text(desc)
+        rng = range_text(desc)
         head = f"  {name} (default {default!r}{', range ' + rng if rng else ''})"
         lines.append(head)
         lines.append(f"      {desc.description}")
@@ -181,6 +194,26 @@ def node_argument_parser(factory) -> argparse.ArgumentParser:
                           "2 bad input (argument, parameter or configuration file).",
         epilog=parameter_help(table) + getattr(factory, "HELP_NOTE", ""),
         formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
+def widen_integer_overrides(factory, argv: list[str]) -> list[str]:
+    """``-p load_kg:=120`` for a parameter declared as a double becomes ``120.0``: rcl types a value
+    by how it is written, and a commissioning engineer who types a whole number means the number."""
+    floats = {name for name, default, _ in getattr(factory, "PARAMETERS", ())
+              if isinstance(default, float) or (isinstance(default, list) and default and isinstance(default[0], float))}
+    if "--ros-args" not in argv or not floats:
+        return argv
+    out = list(argv)
+    start = out.index("--ros-args") + 1
+    for i in range(start, len(out) - 1):
+        if out[i] in ("-p", "--param"):
+            key, sep, text = out[i + 1].partition(":=")
+            name = key.split(":", 1)[-1]
+            if sep and name in floats and re.fullmatch(r"[+-]?\d+", text.strip()):
+                out[i + 1] = f"{key}:={int(text)}.0"
+            elif sep and name in floats and re.fullmatch(r"\[\s*[+-]?\d+(\s*,\s*[+-]?\d+)*\s*\]", text.strip()):
+                out[i + 1] = f"{key}:=[" + ",".join(f"{int(v)}.0" for v in text.strip()[1:-1].split(",")) + "]"
+    return out
 
 
 def parameter_overrides(argv: list[str], node_name: str) -> dict[str, object]:
@@ -284,6 +317,7 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
     except SystemExit as e:          # --help (0) or a bad flag (2): nothing was started
         return int(e.code or 0)
     prog = getattr(factory, "PROG", None) or Path(argv[0]).stem
+    argv = widen_integer_overrides(factory, argv)
     try:
         check_table_overrides(factory, argv)
     except ConfigError as e:

@@ -71,7 +71,8 @@ class H10Compensator:
             raise ValueError(f"lp_cutoff_hz: {lowpass_hz}: must lie between the high-pass ({hp_cutoff_hz:g} Hz) "
                              f"and {0.5 / dt:g} Hz")
         # one biquad, [b0, b1, b2, a1, a2] (a0 = 1), run in transposed direct form II
-        self.lowpass = None if lowpass_hz is None else butter(2, lowpass_hz, fs=1.0 / dt, output="sos")[0, [0, 1, 2, 4, 5]]
+        self.lowpass = None if lowpass_hz is None else tuple(float(c) for c in
+                                                             butter(2, lowpass_hz, fs=1.0 / dt, output="sos")[0, [0, 1, 2, 4, 5]])
         f_d = min(derivative_roll_off_hz, 0.45 / dt)
         w_hp, tau_d = 2 * np.pi * hp_cutoff_hz, 1.0 / (2 * np.pi * f_d)
         self.dt = dt
@@ -79,10 +80,18 @@ class H10Compensator:
         self.hp = first_order([1.0, 0.0], [1.0, w_hp], dt)           # 4.14
         self.der = first_order([1.0, 0.0], [tau_d, 1.0], dt)         # s / (tau_D s + 1)
         self.ramp_steps = max(1, int(round(gain_ramp_s / dt)))
-        self.gains = np.zeros(3)       # in use now
-        self._target = np.zeros(3)
-        self._step = np.zeros(3)
+        # plain floats, not arrays: the gains are touched every sample, and numpy's per-call cost on
+        # three numbers was most of the controller's step
+        self._g = [0.0, 0.0, 0.0]          # in use now
+        self._target = (0.0, 0.0, 0.0)
+        self._ramp = None                  # per-sample increments while ramping to the target
+        self._ramp_left = 0
         self.reset()
+
+    @property
+    def gains(self) -> tuple[float, float, float]:
+        """(P*, I*, D*) in use now."""
+        return (self._g[0], self._g[1], self._g[2])
 
     def reset(self) -> None:
         """Filters to rest (the supervisor calls this when a section drops to pass-through)."""
@@ -90,16 +99,22 @@ class H10Compensator:
         self._lp1 = self._lp2 = 0.0
         self._integral = self._integral_hp = 0.0
         self._primed = False
+        self.high_passed = 0.0          # y_U of the last sample (4.14), signal units
 
-    def set_gains(self, gains: Gains | np.ndarray, immediately: bool = False) -> None:
-        g = gains.as_array() if isinstance(gains, Gains) else np.asarray(gains, float)
+    def set_gains(self, gains, immediately: bool = False) -> None:
+        """New target gains (Gains, an array or a tuple [P*, I*, D*]): at once, or ramped linearly over
+        ``gain_ramp_s`` (P*, D*; the integral takes a new I* from now on, bumpless by construction)."""
+        g = gains.as_array() if isinstance(gains, Gains) else gains
+        target = (float(g[0]), float(g[1]), float(g[2]))
         if immediately:
-            self.gains[:] = g
-            self._target[:] = g
-            self._step[:] = 0.0
-        elif not np.array_equal(g, self._target):
-            self._target[:] = g
-            self._step[:] = (g - self.gains) / self.ramp_steps
+            self._g = list(target)
+            self._target = target
+            self._ramp, self._ramp_left = None, 0
+        elif target != self._target:
+            self._target = target
+            n = self.ramp_steps
+            self._ramp = tuple((t - c) / n for t, c in zip(target, self._g))
+            self._ramp_left = n
 
     def step(self, y: float) -> float:
         """Feedback sample y (signal units) -> damping correction u (current)."""
@@ -117,6 +132,7 @@ class H10Compensator:
         b0, b1, a1 = self.hp
         y_u = b0 * y + b1 * self._y_prev - a1 * self._hp_prev
         self._y_prev, self._hp_prev = y, y_u
+        self.high_passed = y_u
         if y_u > self.deadband:
             e = y_u - self.deadband
         elif y_u < -self.deadband:
@@ -126,12 +142,17 @@ class H10Compensator:
         c0, c1, c2 = self.der
         de = c0 * e + c1 * self._e_prev - c2 * self._der_prev
         self._e_prev, self._der_prev = e, de
-        g = self.gains
-        if self._step.any():
-            g += self._step
-            done = np.sign(self._step) * (g - self._target) >= 0.0
-            g[done] = self._target[done]
-            self._step[done] = 0.0
+        g = self._g
+        if self._ramp_left:
+            self._ramp_left -= 1
+            if self._ramp_left == 0:
+                g[0], g[1], g[2] = self._target
+                self._ramp = None
+            else:
+                r = self._ramp
+                g[0] += r[0]
+                g[1] += r[1]
+                g[2] += r[2]
         integral = self._integral + g[1] * e * self.dt
         i_u = b0 * integral + b1 * self._integral - a1 * self._integral_hp
         self._integral, self._integral_hp = integral, i_u

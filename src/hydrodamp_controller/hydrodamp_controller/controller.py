@@ -1,4 +1,4 @@
-"""The damping controller of seed Fig. 27: i_n = C_n + H10(s/(s + w_HP) y), per section, scheduled.
+"""The damping controller of seed Fig. 27, per section, scheduled: i_n = V(C_n, H10(s/(s + w_HP) y)).
 
 Feedback signal y per section (the schedule's ``feedback``), in the units the gains are given in:
 
@@ -9,22 +9,27 @@ Feedback signal y per section (the schedule's ``feedback``), in the units the ga
 | rod | the estimator's cylinder stroke (H9) | m |
 | acceleration | the across-boom specific force of the tip accelerometer (the variant of seed 4.6) | m/s^2 |
 
-The gains P*, I*, D* come from the gain schedule (Eq. 4.16) at the operating point (M_L, p_WR,
-p_WL, |C_n|, joint angle when the lever last left zero), raise or lower table by the sign of the
-operator command (the last non-zero sign while it is zero, so the stop after a raise keeps the raise
-gains); a gain set live overrides the table.
-A section with a boom angle compensator in the schedule (``angle_hold``, Fig. 80) adds its PI
-correction towards the angle at which its lever returned to zero. Every section's output goes
-through its :class:`SectionSupervisor`.
+H10's output is a demand for metered opening Delta m (a share of the valve's full opening) that
+:mod:`valve_command` turns into the coil current through the section's metering map V from the
+machine description: with the lever at rest the correction jumps the overlap, at the saturated
+top it acts at once, and a zero correction passes the lever as it is (exactly zero current for a
+boom at rest with a zero lever). The supervisor limits Delta m (authority, slew) before it is shaped.
 
-A schedule's ``valve_overlap`` (normalised current at which the valve's metering edges open) makes
-a non-zero correction jump the overlap while the lever is inside it: with the lever at rest the
-correction is all that can meter, and a small one would otherwise vanish in the spool's overlap (the
-wheel loader rides with the lever at zero and a 5 % overlap). Zero corrections stay zero, so the
-boom at rest still gets exactly zero current; a lever that meters on its own gets the correction as
-it is. Its ``lowering_balance`` (gain_schedule.LoweringBalance) scales a lowering correction, in
-the same condition, by the ratio of the valve's flow gains at the measured raise pressure, so the
-correction moves as much oil down as up.
+The gains P*, I*, D* come from the gain schedule (Eq. 4.16) at the operating point (M_L, p_WR,
+p_WL, |C_n|, joint angle when the lever last left zero): the raise or lower table by the sign of
+the operator command while the lever moves; once it is back at zero the schedule's
+``rest_after_raise`` / ``rest_after_lower`` table if it has one (the stop), else the last
+direction's table (the stop after a raise keeps the raise gains). A gain set live overrides the
+table it is set for (moving or rest). A new motion (the lever leaving zero or reversing) and a stop (the lever returning to
+zero onto a rest table) take their table's gains at once; otherwise gains ramp (bumpless).
+
+A section with a boom angle compensator in the schedule (``angle_hold``, Fig. 80) adds its PI
+demand towards the angle at which its lever returned to zero. A schedule's ``lowering_balance``
+(gain_schedule.LoweringBalance) scales a lowering demand while the lever is inside the overlap by
+the ratio of the valve's flow gains at the measured raise pressure, so the correction moves as
+much oil down as up. Every section's output goes through its :class:`SectionSupervisor`, and its
+workport readings through :mod:`hydrodamp_common.sensor_plausibility` (a frozen or contradictory
+reading is a fault, like a stale one).
 """
 from __future__ import annotations
 
@@ -33,16 +38,32 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from hydrodamp_common.sensor_plausibility import PlausibilityConfig, SectionPlausibility  # noqa: F401 - the type of ``plausibility``
+from hydrodamp_common.sensor_plausibility import config_for as plausibility_config
+
 from .boom_angle_compensator import BoomAngleCompensator
 from .compensator import H10Compensator
 from .gain_schedule import GainSchedule
 from .supervisor import Mode, SectionSupervisor, SupervisorConfig, input_fault
+from .valve_command import MeteringMap, metering_maps
 
 FEEDBACK_SCALE = {"pressure": 1e-6, "raise_pressure": 1e-6, "rod": 1.0, "acceleration": 1.0}
 # Soft dead band on the high-passed signal (signal units): about 5 sigma of the sensor noise
 # (0.3 bar pressure, 0.05 m/s^2 accelerometer, ~0.1 mm estimated stroke), so noise alone gives
 # exactly zero correction: the boom at rest with a zero command gets zero current.
 FEEDBACK_DEADBAND = {"pressure": 0.15, "raise_pressure": 0.15, "rod": 5e-4, "acceleration": 0.25}
+
+# Quiet at rest. With the lever at rest every non-zero demand jumps the valve's overlap, and the main
+# spool (zeta 0.8) overshoots such a step by exp(-pi zeta / sqrt(1 - zeta^2)) = 1.5 % of it: a demand
+# below that share of the overlap asks for less than the overshoot opens, and near the dead band such
+# demands kept a small limit cycle going at the metering edge (measured on the excavator: thousands
+# of non-zero commands in the seconds after a damped stop). So at rest a demand below
+# SPOOL_OVERSHOOT x overlap is zero, and once the demand has been zero for QUIET_S the correction
+# restarts only when the high-passed signal exceeds RESTART_DEADBANDS times the dead band (a new
+# disturbance, not the tail of the last one); a lever that moves re-arms it.
+SPOOL_OVERSHOOT = 0.015
+QUIET_S = 0.3
+RESTART_DEADBANDS = 3.0
 
 
 @dataclass(kw_only=True)
@@ -63,51 +84,102 @@ class SectionStatus:
     reason: str
     gains: np.ndarray = field(default_factory=lambda: np.zeros(3))
     in_table: bool = True
-    correction: float = 0.0
+    correction: float = 0.0          # current sent minus the lever
+    table: str = "raise"             # the gain table in use
 
 
 class DampingController:
     def __init__(self, sections: list[str], dt: float, schedule: GainSchedule,
                  supervisor: SupervisorConfig | None = None, limits: InputLimits | None = None,
-                 deadband: float | None = None):
+                 deadband: float | None = None, maps: list[MeteringMap] | None = None,
+                 plausibility: list[PlausibilityConfig] | None = None):
+        """``maps``: each section's metering map (valve_command.metering_maps of the machine
+        description); None: an opening linear in the current beyond the schedule's ``valve_overlap``.
+        ``plausibility``: each section's sensor-plausibility settings (sensor_plausibility.config_for);
+        None: no plausibility checks (a core fed with synthetic signals); :meth:`for_machine`, which
+        the node and the in-process loop use, always sets them."""
         missing = [s for s in sections if s not in schedule.tables]
         if missing:
             raise ValueError(f"gain schedule has no tables for section {missing[0]}")
+        n = len(sections)
         self.sections, self.dt, self.schedule = list(sections), dt, schedule
         self.limits = limits or InputLimits()
         cfg = supervisor or SupervisorConfig()
         db = FEEDBACK_DEADBAND[schedule.feedback] if deadband is None else deadband
         self.compensators = [H10Compensator(dt, schedule.hp_cutoff_hz, deadband=db, lowpass_hz=schedule.lp_cutoff_hz)
                              for _ in sections]
-        self.overlap = schedule.valve_overlap
-        self.balance = schedule.lowering_balance
+        self.maps = maps if maps is not None else [MeteringMap.linear(schedule.valve_overlap) for _ in sections]
+        if len(self.maps) != n:
+            raise ValueError(f"{len(self.maps)} metering maps for {n} sections")
+        # the maps of a machine description balance the flows at rest themselves (valve_command);
+        # a schedule's lowering_balance acts only for a controller built without one
+        self.balance = schedule.lowering_balance if all(m.at_rest is None for m in self.maps) else None
         self.supervisors = [SectionSupervisor(cfg, dt) for _ in sections]
         self.overrides: dict[tuple[str, str], np.ndarray] = {}
         self.status = [SectionStatus(Mode.FALLBACK, s.reason) for s in self.supervisors]
-        self._direction = ["raise"] * len(sections)
-        self._labels = [(f"{n} raise pressure", f"{n} lower pressure") for n in sections]   # not per sample
+        self._direction = ["raise"] * n
+        self._table = ["raise"] * n
+        self._labels = [(f"{s} raise pressure", f"{s} lower pressure") for s in sections]   # not per sample
+        self.plausibility = (None if plausibility is None else
+                             [SectionPlausibility(c, lb) for c, lb in zip(plausibility, self._labels)])
+        self._sent = np.zeros(n)
         self._point = np.zeros(5)
-        self.needs_load = any("load_kg" in t.axes for d in schedule.tables.values() for t in d.values())
+        tables = [t for d in schedule.tables.values() for t in d.values()]
+        self.needs_load = any("load_kg" in t.axes for t in tables)
         self.holds = [BoomAngleCompensator(schedule.angle_hold[s], dt) if schedule.angle_hold and s in schedule.angle_hold
                       else None for s in sections]
-        self.needs_angle = (any("angle_deg" in t.axes for d in schedule.tables.values() for t in d.values())
-                            or any(h is not None for h in self.holds))
-        self._latched_angle = np.full(len(sections), math.nan)
-        self._last_command = np.zeros(len(sections))
+        self.needs_angle = any("angle_deg" in t.axes for t in tables) or any(h is not None for h in self.holds)
+        self._latched_angle = np.full(n, math.nan)
+        self._last_command = np.zeros(n)
+        self._quiet_s = np.zeros(n)            # how long the demand has been zero with the lever at rest
+        self._restart = db * RESTART_DEADBANDS
+        self._min_demand = [SPOOL_OVERSHOOT * max(m.overlap(1.0), m.overlap(-1.0)) for m in self.maps]
         self.feedback = schedule.feedback
         self.scale = FEEDBACK_SCALE[self.feedback]
+        self._shapers = [m.command for m in self.maps]
         # load the compiled lookup now: its first call reads numba's cache (up to a second in a new
         # process), which in a node must not happen on the first sample with the lever moving
-        for dirs in schedule.tables.values():
-            for t in dirs.values():
-                t.lookup(self._point)
+        for t in tables:
+            t.lookup(self._point)
 
-    def set_override(self, section: str, direction: str, gains: np.ndarray | None) -> None:
-        """Gains set live (ROS parameters): used instead of the table until cleared with None."""
+    @classmethod
+    def for_machine(cls, machine, dt: float, schedule: GainSchedule, supervisor: SupervisorConfig | None = None,
+                    limits: InputLimits | None = None, deadband: float | None = None,
+                    balance_at_rest: bool = True) -> "DampingController":
+        """The controller for a machine description: its sections, their metering maps (the
+        schedule's ``valve_overlap`` as an override of the edges' overlap; ``balance_at_rest`` False
+        leaves the flows at rest unbalanced, to show what the balance is for) and the plausibility
+        checks' settings from its sensors and valves."""
+        overlap = schedule.valve_overlap or None
+        maps = metering_maps(machine, overlap)
+        if not balance_at_rest:
+            maps = [MeteringMap(m.raise_edge, m.lower_edge) for m in maps]
+        return cls(machine.section_names, dt, schedule, supervisor, limits, deadband, maps,
+                   [plausibility_config(machine, k) for k in range(len(machine.sections))])
+
+    def set_override(self, section: str, table: str, gains: np.ndarray | None) -> None:
+        """Gains set live (ROS parameters) for one of the section's tables (raise, lower, or a rest
+        table the schedule has): used instead of the table until cleared with None."""
+        if table not in self.schedule.tables[section]:
+            raise ValueError(f"{section} has no {table} table in its schedule")
         if gains is None:
-            self.overrides.pop((section, direction), None)
+            self.overrides.pop((section, table), None)
         else:
-            self.overrides[(section, direction)] = np.asarray(gains, float).copy()
+            self.overrides[(section, table)] = tuple(float(v) for v in gains)
+
+    def _quiet_at_rest(self, k: int, u: float, high_passed: float, starts: bool) -> float:
+        """The demand with the lever at rest, quieted (see SPOOL_OVERSHOOT, QUIET_S)."""
+        if starts:
+            self._quiet_s[k] = 0.0
+        if abs(u) < self._min_demand[k]:
+            u = 0.0
+        if self._quiet_s[k] >= QUIET_S and abs(high_passed) <= self._restart:
+            return 0.0
+        if u == 0.0:
+            self._quiet_s[k] += self.dt
+        else:
+            self._quiet_s[k] = 0.0
+        return u
 
     def leaves_zero(self, command) -> bool:
         """Whether this command moves a lever off zero: the sample at which a schedule over
@@ -118,23 +190,31 @@ class DampingController:
     def step(self, command, p_raise, p_lower, pressure_age, load_mass: float = 0.0, load_age: float = math.inf,
              stroke=None, estimate_age: float = math.inf, estimate_valid: bool = False,
              accel: float = math.nan, accel_age: float = math.inf, open_loop: bool = False,
-             angles=None) -> np.ndarray:
+             angles=None, p_supply: float | None = None) -> np.ndarray:
         """One control period. Arrays are per section (SI); ages in s since the input's sample.
 
         ``angles``: the sections' joint angles (rad, the estimator's, as old as ``estimate_age``),
-        needed only by a schedule over ``angle_deg``."""
+        needed only by a schedule over ``angle_deg``. ``p_supply`` (Pa): the supply pressure if it is
+        measured, for the plausibility check of the workports it feeds."""
         lim = self.limits
         out = np.empty(len(self.sections))
         load_fault = None
         if self.needs_load:
             load_fault = input_fault("load mass", load_mass, load_age, lim.load_timeout_s, 0.0, lim.load_max)
+        fb = self.feedback
         for k, name in enumerate(self.sections):
             c = float(command[k])
-            leaves_zero = c != 0.0 and self._last_command[k] == 0.0
+            c = min(max(c, -1.0), 1.0) if c == c else 0.0      # a NaN lever is neutral, as at the valve driver
+            last = self._last_command[k]
+            leaves_zero = c != 0.0 and last == 0.0
             raise_label, lower_label = self._labels[k]
-            fault = input_fault(raise_label, p_raise[k], pressure_age[k], lim.timeout_s, lim.pressure_min, lim.pressure_max)
-            if fault is None and self.feedback != "raise_pressure":
-                fault = input_fault(lower_label, p_lower[k], pressure_age[k], lim.timeout_s, lim.pressure_min, lim.pressure_max)
+            pr, pl = p_raise[k], p_lower[k]
+            fault = input_fault(raise_label, pr, pressure_age[k], lim.timeout_s, lim.pressure_min, lim.pressure_max)
+            if fault is None and fb != "raise_pressure":
+                fault = input_fault(lower_label, pl, pressure_age[k], lim.timeout_s, lim.pressure_min, lim.pressure_max)
+            if fault is None and self.plausibility is not None:
+                fault = self.plausibility[k].step(pr, pl if fb != "raise_pressure" else 0.0, self._sent[k], self.dt,
+                                                  p_supply)
             fault = fault or load_fault
             if self.needs_angle and fault is None:
                 ang = math.nan if angles is None else float(angles[k])
@@ -144,11 +224,11 @@ class DampingController:
                 if fault is None and (leaves_zero or math.isnan(self._latched_angle[k])):
                     self._latched_angle[k] = ang
             self._last_command[k] = c
-            if self.feedback == "pressure":
-                y = (p_raise[k] - p_lower[k]) * self.scale
-            elif self.feedback == "raise_pressure":
-                y = p_raise[k] * self.scale
-            elif self.feedback == "rod":
+            if fb == "pressure":
+                y = (pr - pl) * self.scale
+            elif fb == "raise_pressure":
+                y = pr * self.scale
+            elif fb == "rod":
                 x = math.nan if stroke is None else float(stroke[k])
                 fault = fault or input_fault("estimated stroke", x, estimate_age, lim.timeout_s, 0.0, lim.stroke_max)
                 if fault is None and not estimate_valid:
@@ -163,31 +243,41 @@ class DampingController:
             elif c < 0.0:
                 self._direction[k] = "lower"
             direction = self._direction[k]
-            # a new motion - the lever leaving zero, or reversing - takes its table's gains at once
-            # (the supervisor's slew limit keeps the correction continuous): ramping from the gains
-            # of the lever at rest or of the other direction would run the motion's first 0.2 s,
-            # where most of its vibration is, on gains nobody tuned for it
-            starts = leaves_zero or direction != previous
+            tables = self.schedule.tables[name]
+            table = direction
+            if c == 0.0:
+                rest = "rest_after_" + direction
+                if rest in tables:
+                    table = rest
+            # a new motion - the lever leaving zero, or reversing - and a stop onto a rest table take
+            # their table's gains at once (the supervisor's slew limit keeps the correction
+            # continuous): ramping from the gains of the lever at rest or of the other direction
+            # would run the motion's first 0.2 s, where most of its vibration is, on gains nobody
+            # tuned for it
+            starts = leaves_zero or direction != previous or table != self._table[k]
+            self._table[k] = table
             st = self.status[k]
             comp = self.compensators[k]
+            shaper = self.maps[k]
             if fault is None:
-                over = self.overrides.get((name, direction))
+                over = self.overrides.get((name, table))
                 if over is None:
-                    self._point[0] = load_mass
-                    self._point[1] = p_raise[k]
-                    self._point[2] = p_lower[k] if self.feedback != "raise_pressure" else 0.0
-                    self._point[3] = abs(c)
+                    pt = self._point
+                    pt[0] = load_mass
+                    pt[1] = pr
+                    pt[2] = pl if fb != "raise_pressure" else 0.0
+                    pt[3] = abs(c)
                     if self.needs_angle:
-                        self._point[4] = self._latched_angle[k]
-                    gains, st.in_table = self.schedule.tables[name][direction].lookup(self._point)
+                        pt[4] = self._latched_angle[k]
+                    gains, st.in_table = tables[table].lookup(pt)
                 else:
                     gains, st.in_table = over, True
                 comp.set_gains(gains, immediately=starts or not self.supervisors[k].healthy)
                 u = comp.step(y)
-                if u != 0.0 and abs(c) < self.overlap:        # the lever at rest: the correction meters alone
-                    if u < 0.0 and self.balance is not None:
-                        u *= self.balance.factor(float(p_raise[k]))
-                    u += math.copysign(self.overlap, u)
+                if c == 0.0:
+                    u = self._quiet_at_rest(k, u, comp.high_passed, starts)
+                if u < 0.0 and self.balance is not None and shaper.inside_overlap(c):
+                    u *= self.balance.factor(float(pr))     # the lever at rest: the correction meters alone
                 if self.holds[k] is not None:
                     u += self.holds[k].step(c, float(angles[k]))
             else:
@@ -195,7 +285,9 @@ class DampingController:
                 # carry angle down by whatever the boom sagged meanwhile
                 comp.reset()
                 u = 0.0
-            out[k] = self.supervisors[k].step(c, u, fault, open_loop)
-            st.mode, st.reason = self.supervisors[k].mode, self.supervisors[k].reason
-            st.gains, st.correction = comp.gains.copy(), out[k] - min(max(c, -1.0), 1.0)
+            dm = self.supervisors[k].limited(u, fault, open_loop)
+            out[k] = c if dm is None else shaper.command(c, dm, pr)
+            self._sent[k] = out[k]
+            st.mode, st.reason, st.table = self.supervisors[k].mode, self.supervisors[k].reason, table
+            st.gains, st.correction = comp.gains, out[k] - c
         return out

@@ -21,15 +21,22 @@ from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
-from std_msgs.msg import Float64, Float64MultiArray
+from std_msgs.msg import Bool, Float64, Float64MultiArray
 
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
-from hydrodamp_common.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, declare_table, describe, spin_node
+from hydrodamp_common.ros_runtime import (
+    SENSOR_PUB_QOS,
+    SENSOR_QOS,
+    declare_table,
+    describe,
+    monotonic_or_sim_clock,
+    spin_node,
+)
 
 from .controller import DampingController, InputLimits
-from .gain_schedule import DIRECTIONS, GAIN_NAMES, load_schedule
+from .gain_schedule import GAIN_NAMES, TABLES, load_schedule
 from .supervisor import Mode, SupervisorConfig
 
 MODES = ("damping", "open_loop")
@@ -58,19 +65,36 @@ PARAMETERS = (
     ("recovery_ramp_s", 0.5, describe("the correction ramps back in over this time", 0.0, 60.0)),
     ("accelerometer", "", describe("IMU name for acceleration feedback; empty = the machine's first")),
     ("allow_flagged_gains", False, describe("load a schedule with points the tuner's stability check flagged")),
+    ("commissioning", False, describe("commissioning mode, read at start-up only: live gains (gains.*) are "
+     "accepted inside the schedule's recorded gain bounds and act, with the tuner's lever, only while the "
+     "tuning enable (a dead-man) is held; released, the operator's lever passes through. Off: live gains "
+     "are refused", read_only=True)),
+    ("authority_ceiling", math.nan, describe("the largest authority a live change may set; NaN = the start "
+     "value of authority", read_only=True)),
+    ("slew_rate_ceiling", math.nan, describe("the largest slew_rate a live change may set, 1/s; NaN = the "
+     "start value of slew_rate", read_only=True)),
+    ("tuner_lever_topic", "/hydrodamp/tuner/joy", describe("commissioning: the live tuner's lever (Joy), taken "
+     "instead of the operator's only while the enable is held", read_only=True)),
+    ("enable_topic", "/hydrodamp/tuning/enable", describe("commissioning: the dead-man (std_msgs/Bool, True "
+     "while held: the operator's button, over CAN on a machine)", read_only=True)),
+    ("enable_timeout_s", 0.3, describe("commissioning: an enable older than this counts as released",
+     0.01, 10.0, read_only=True)),
 )
 
 
 class ControllerNode(Node):
     NODE_NAME = "hydrodamp_controller"
     PARAMETERS = PARAMETERS
-    PARAMETER_PATTERNS = (r"gains\.\w+\.(raise|lower)\.[PID]",)
-    HELP_NOTE = ("\n  gains.<section>.<raise|lower>.<P|I|D> (default nan)\n"
-                 "      live gains of one section and direction; NaN = from the schedule")
+    PARAMETER_PATTERNS = (r"gains\.\w+\.(raise|lower|rest_after_raise|rest_after_lower)\.[PID]",)
+    HELP_NOTE = ("\n  gains.<section>.<raise|lower|rest_after_raise|rest_after_lower>.<P|I|D> (default nan)\n"
+                 "      live gains of one of the section's tables (the rest tables if the schedule has them); "
+                 "NaN = from the schedule")
 
     def __init__(self) -> None:
         super().__init__(self.NODE_NAME)
         declare_table(self, PARAMETERS)
+        self.now = monotonic_or_sim_clock(self)   # ages in simulated time on a lockstep graph
+        self.sim_time = self.get_parameter("use_sim_time").value
         gp = self.get_parameter
         if gp("mode").value not in MODES:
             raise ConfigError("mode", gp("mode").value, f"must be one of {', '.join(MODES)}")
@@ -85,12 +109,26 @@ class ControllerNode(Node):
                              angle_timeout_s=gp("angle_timeout_s").value,
                              pressure_min=pr.range_min - 1e5, pressure_max=pr.range_max)
         sup = SupervisorConfig(**{k: gp(k).value for k in ("authority", "slew_rate", "recovery_hold_s", "recovery_ramp_s")})
-        self.ctl = DampingController(self.names, self.dt, self.schedule, sup, limits)
+        self.ctl = DampingController.for_machine(self.machine, self.dt, self.schedule, sup, limits)
+        # one set per table the schedule has: raise, lower and, if tuned, the rest tables of the stop
+        self.tables = {s: [t for t in TABLES if t in self.schedule.tables[s]] for s in self.names}
         for s in self.names:
-            for d in DIRECTIONS:
+            for d in self.tables[s]:
                 for g in GAIN_NAMES:
-                    self.declare_parameter(f"gains.{s}.{d}.{g}", math.nan, describe(f"{g}* for {s} while {'raising' if d == 'raise' else 'lowering'}; NaN = from the schedule"))
-        self._apply_overrides({})
+                    self.declare_parameter(f"gains.{s}.{d}.{g}", math.nan, describe(f"{g}* of {s}'s {d} table; NaN = from the schedule"))
+        self.commissioning = gp("commissioning").value
+        self.ceiling = {name: (gp(name).value if math.isnan(gp(f"{name}_ceiling").value) else gp(f"{name}_ceiling").value)
+                        for name in ("authority", "slew_rate")}
+        for name, cap in self.ceiling.items():
+            if gp(name).value > cap:
+                raise ConfigError(name, gp(name).value, f"above its ceiling {name}_ceiling ({cap:g})")
+        self.gain_bounds = {g: tuple(b) for g, b in ((self.schedule.tuning or {}).get("gain_bounds") or {}).items()}
+        self.live_log: deque[str] = deque(maxlen=5)     # the last live changes, accepted or refused
+        self.enabled = False                            # commissioning: the dead-man held (and fresh)
+        self.t_enable, self.enable_value = -math.inf, False
+        self.tuner_command, self.t_tuner = np.zeros(len(self.names)), -math.inf
+        if not self.commissioning:
+            self._apply_overrides({})      # gains given at start-up (-p gains...:=) are configuration, not a live change
         self.open_loop = gp("mode").value == "open_loop"
         self.add_on_set_parameters_callback(self.on_set_parameters)
 
@@ -117,6 +155,10 @@ class ControllerNode(Node):
         for i, t in enumerate(self.topics):
             self.create_subscription(FluidPressure, t, lambda m, i=i: self.on_pressure(i, m), fresh)
         self.create_subscription(Joy, f"{ns}/operator/joy", self.on_joy, SENSOR_QOS)
+        if self.commissioning:
+            self.enable_timeout = gp("enable_timeout_s").value
+            self.create_subscription(Joy, gp("tuner_lever_topic").value, self.on_tuner_joy, SENSOR_QOS)
+            self.create_subscription(Bool, gp("enable_topic").value, self.on_enable, SENSOR_QOS)
         # only what the schedule needs: every 500 Hz subscription costs ~10 % of a core in rclpy
         fb = self.schedule.feedback
         if fb == "rod":
@@ -153,7 +195,7 @@ class ControllerNode(Node):
     # -- parameters --------------------------------------------------------------------------
     def _apply_overrides(self, changed: dict) -> None:
         for s in self.names:
-            for d in DIRECTIONS:
+            for d in self.tables[s]:
                 vals = [changed.get(f"gains.{s}.{d}.{g}", self.get_parameter(f"gains.{s}.{d}.{g}").value)
                         for g in GAIN_NAMES]
                 if all(math.isnan(v) for v in vals):
@@ -161,43 +203,108 @@ class ControllerNode(Node):
                 else:   # once one gain of a set is given, the set replaces the table; a gain not given is 0
                     self.ctl.set_override(s, d, [0.0 if math.isnan(v) else v for v in vals])
 
+    def _refuse(self, text: str) -> SetParametersResult:
+        self._log_change(f"refused: {text}")
+        return SetParametersResult(successful=False, reason=text)
+
+    def _log_change(self, text: str) -> None:
+        """Every live change, accepted or refused, goes to /diagnostics at once."""
+        self.live_log.append(text)
+        self.get_logger().info(f"live parameter change {text}")
+        self.publish_diagnostics()
+
+    def _check_gain(self, name: str, value: float) -> str | None:
+        """Why a live gain cannot be taken (None if it can)."""
+        if not self.commissioning:
+            return (f"{name}: live gains need commissioning:=true at start-up (a node on the machine's network "
+                    "must not retune the controller)")
+        if math.isinf(value):
+            return f"{name}: must be finite (NaN = the schedule's)"
+        gain = name.rsplit(".", 1)[1]
+        # NaN hands the gain back to the schedule; 0 switches an untuned gain off, as the tuner sends
+        # the gains its plan leaves out
+        if math.isnan(value) or (value == 0.0 and gain not in self.gain_bounds):
+            return None
+        if gain not in self.gain_bounds:
+            return (f"{name}: {value:g}: the schedule records no tuning bounds for {gain}* "
+                    f"(its tuning.gain_bounds: {sorted(self.gain_bounds) or 'none'})")
+        lo, hi = self.gain_bounds[gain]
+        if not lo <= value <= hi:
+            return f"{name}: {value:g} outside the tuning plan's bounds [{lo:g}, {hi:g}]"
+        return None
+
     def on_set_parameters(self, params) -> SetParametersResult:
-        changed = {}
+        changed, accepted = {}, []
         for prm in params:
             if prm.name == "mode":
                 if prm.value not in MODES:
-                    return SetParametersResult(successful=False, reason=f"mode must be one of {', '.join(MODES)}")
+                    return self._refuse(f"mode must be one of {', '.join(MODES)}")
                 self.open_loop = prm.value == "open_loop"
+                accepted.append(f"mode = {prm.value}")
             elif prm.name.startswith("gains."):
                 v = float(prm.value)
-                if math.isinf(v):
-                    return SetParametersResult(successful=False, reason=f"{prm.name}: must be finite (NaN = schedule)")
+                why = self._check_gain(prm.name, v)
+                if why:
+                    return self._refuse(why)
                 changed[prm.name] = v
-            elif prm.name in ("authority", "slew_rate", "recovery_hold_s", "recovery_ramp_s"):
+                accepted.append(f"{prm.name} = {v:g}")
+            elif prm.name in ("authority", "slew_rate"):
+                v = float(prm.value)
+                if v > self.ceiling[prm.name]:
+                    return self._refuse(f"{prm.name} {v:g} above its ceiling {self.ceiling[prm.name]:g} (fixed at start-up)")
+                for sup in self.ctl.supervisors:
+                    setattr(sup.cfg, prm.name, v)
+                accepted.append(f"{prm.name} = {v:g}")
+            elif prm.name in ("recovery_hold_s", "recovery_ramp_s"):
                 for sup in self.ctl.supervisors:
                     setattr(sup.cfg, prm.name, float(prm.value))
+                accepted.append(f"{prm.name} = {float(prm.value):g}")
             elif prm.name in ("machine", "schedule", "sample_rate_hz", "input_timeout_s", "command_timeout_s", "load_timeout_s", "angle_timeout_s",
                               "watchdog_hz", "accelerometer", "allow_flagged_gains"):
-                return SetParametersResult(successful=False, reason=f"{prm.name} is read at start-up only")
-        if changed:
+                return self._refuse(f"{prm.name} is read at start-up only")
+        if changed and self.enabled:
             self._apply_overrides(changed)
+        if accepted:
+            self._log_change("accepted: " + ", ".join(accepted))
         return SetParametersResult(successful=True)
+
+    def on_tuner_joy(self, msg: Joy) -> None:
+        ax = list(msg.axes)[:len(self.names)]
+        self.tuner_command[:] = ax + [0.0] * (len(self.names) - len(ax))
+        self.t_tuner = self.now()
+
+    def on_enable(self, msg: Bool) -> None:
+        self.enable_value, self.t_enable = bool(msg.data), self.now()
+
+    def _update_enable(self, now: float) -> None:
+        """Commissioning: the tuner's gains act while the dead-man is held, and only then."""
+        enabled = self.enable_value and now - self.t_enable <= self.enable_timeout
+        if enabled != self.enabled:
+            self.enabled = enabled
+            if enabled:
+                self._apply_overrides({})          # the live gains set so far take effect
+            else:
+                for s in self.names:               # withdrawn: the lever passes through
+                    for d in self.tables[s]:
+                        self.ctl.set_override(s, d, None)
+            self._log_change("tuning enable " + ("held: the tuner's lever and gains act" if enabled
+                                                 else "released: the tuner's gains withdrawn, the operator's lever passes through"))
 
     # -- inputs ------------------------------------------------------------------------------
     def on_joy(self, msg: Joy) -> None:
         ax = list(msg.axes)[:len(self.names)]
         self.command[:] = ax + [0.0] * (len(self.names) - len(ax))
-        self.t_command = time.monotonic()
+        self.t_command = self.now()
 
     def on_estimate(self, msg: JointState) -> None:
         n = len(self.names)
-        if len(msg.position) >= 2 * n:        # the strokes, then the joint angles (README topic table)
+        if len(msg.position) >= 2 * n:        # the strokes, then the joint angles (docs/topics.md)
             self.stroke[:] = msg.position[:n]
             self.angles[:] = msg.position[n:2 * n]
-            self.t_estimate = time.monotonic()
+            self.t_estimate = self.now()
 
     def on_estimate_raw(self, data: bytes) -> None:
-        now = time.monotonic()
+        now = self.now()
         self._raw_estimate = data
         if now - self._t_parsed >= ANGLE_PARSE_S:
             self._parse_estimate(now)
@@ -212,10 +319,10 @@ class ControllerNode(Node):
         self.estimate_valid = msg.linear_acceleration_covariance[0] >= 0.0
 
     def on_load(self, msg: Float64) -> None:
-        self.load_mass, self.t_load = msg.data, time.monotonic()
+        self.load_mass, self.t_load = msg.data, self.now()
 
     def on_imu(self, msg: Imu) -> None:
-        self.accel, self.t_accel = getattr(msg.linear_acceleration, self.accel_axis), time.monotonic()
+        self.accel, self.t_accel = getattr(msg.linear_acceleration, self.accel_axis), self.now()
 
     def on_pressure(self, i: int, msg: FluidPressure) -> None:
         key = (msg.header.stamp.sec, msg.header.stamp.nanosec)
@@ -232,23 +339,34 @@ class ControllerNode(Node):
         n = len(self.names)
         self.p_raise[:] = [sample[j] for j in range(n)]
         self.p_lower[:] = [sample[n + j] for j in range(n)]
-        self.t_pressure = time.monotonic()
+        self.t_pressure = self.now()
         self.counts["samples"] += 1
         self.step(key)
 
     # -- control -----------------------------------------------------------------------------
     def step(self, key=None) -> None:
-        now = time.monotonic()
-        command = self.command if now - self.t_command <= self.command_timeout else np.zeros(len(self.names))
+        now = self.now()
+        open_loop = self.open_loop
+        if self.commissioning:
+            self._update_enable(now)
+            if self.enabled:
+                # one lever source at a time: the tuner's, while the operator holds the enable
+                fresh = now - self.t_tuner <= self.command_timeout
+                command = self.tuner_command if fresh else np.zeros(len(self.names))
+            else:
+                open_loop = True
+                command = self.command if now - self.t_command <= self.command_timeout else np.zeros(len(self.names))
+        else:
+            command = self.command if now - self.t_command <= self.command_timeout else np.zeros(len(self.names))
         if self.ctl.needs_angle and self.schedule.feedback != "rod" and self.ctl.leaves_zero(command):
             self._parse_estimate(now)         # a lever leaves zero: the schedule latches the newest angle
         age = np.full(len(self.names), now - self.t_pressure)
         out = self.ctl.step(command, self.p_raise, self.p_lower, age, self.load_mass, now - self.t_load,
                             self.stroke, now - self.t_estimate, self.estimate_valid,
-                            self.accel, now - self.t_accel, self.open_loop, self.angles)
+                            self.accel, now - self.t_accel, open_loop, self.angles)
         self.msg_cmd.data = out.tolist()
         self.pub_cmd.publish(self.msg_cmd)
-        if key is not None:
+        if key is not None and not self.sim_time:      # on /clock the stamps are simulated: no latency
             self.latency.append(time.time() - (key[0] + 1e-9 * key[1]))
         modes = [s.mode for s in self.ctl.status]
         if modes != self.last_modes:          # a change of mode is reported at once, not at the next second
@@ -256,7 +374,7 @@ class ControllerNode(Node):
             self.publish_diagnostics()
 
     def watchdog(self) -> None:
-        if time.monotonic() - self.t_pressure > 2 * self.dt + 0.005:
+        if self.now() - self.t_pressure > 2 * self.dt + 0.005:
             self.counts["watchdog_steps"] += 1
             self.step()
 
@@ -275,11 +393,19 @@ class ControllerNode(Node):
             ds.message = st.reason if st.in_table else f"{st.reason}; operating point outside the gain table (clamped)"
             if not st.in_table and ds.level == DiagnosticStatus.OK:
                 ds.level = DiagnosticStatus.WARN
-            vals = {"mode": st.mode.value, "P": f"{st.gains[0]:.6g}", "I": f"{st.gains[1]:.6g}", "D": f"{st.gains[2]:.6g}",
+            vals = {"mode": st.mode.value, "table": st.table, "P": f"{st.gains[0]:.6g}", "I": f"{st.gains[1]:.6g}", "D": f"{st.gains[2]:.6g}",
                     "in_table": str(st.in_table).lower(), "correction": f"{st.correction:.4f}", "faults": str(sup.faults),
                     "feedback": self.schedule.feedback}
             vals.update({k: str(v) for k, v in self.counts.items()})
             vals.update(lat_vals)
+            vals["commissioning"] = str(self.commissioning).lower()
+            if self.commissioning:
+                vals["tuning_enabled"] = str(self.enabled).lower()
+                vals["lever_source"] = "tuner" if self.enabled else "operator (passes through)"
+            vals["authority"] = f"{self.ctl.supervisors[0].cfg.authority:g}"
+            vals["authority_ceiling"] = f"{self.ceiling['authority']:g}"
+            if self.live_log:
+                vals["last_live_change"] = self.live_log[-1]
             ds.values = [KeyValue(key=k, value=v) for k, v in vals.items()]
             arr.status.append(ds)
         self.pub_diag.publish(arr)

@@ -15,7 +15,7 @@ subset of the scheduling axes, always in this order:
 
 Inside the grid the gains are multilinear interpolations; outside they are clamped to the edge and
 the lookup says so (the controller reports it on /diagnostics). The file format is the one the tuner
-writes; see README "Gain schedule" for a worked example. The lookup is a compiled loop over the 2^n
+writes; see docs/formats.md for a worked example. The lookup is a compiled loop over the 2^n
 corners: scipy's RegularGridInterpolator gives the same numbers (the tests check it) but costs
 ~40 us per call, more than the controller's whole step budget.
 """
@@ -38,6 +38,10 @@ AXES = ("load_kg", "p_raise_bar", "p_lower_bar", "current", "angle_deg")
 AXIS_SCALE = {"load_kg": 1.0, "p_raise_bar": 1e5, "p_lower_bar": 1e5, "current": 1.0,
               "angle_deg": math.pi / 180.0}  # to SI
 DIRECTIONS = ("raise", "lower")
+# optional tables for the lever at rest after a motion (the stop): the section's axes without
+# ``current`` (|C_n| is 0 there); absent, the last direction's table acts at rest
+REST_TABLES = ("rest_after_raise", "rest_after_lower")
+TABLES = DIRECTIONS + REST_TABLES
 GAIN_NAMES = ("P", "I", "D")
 FEEDBACKS = ("pressure", "raise_pressure", "rod", "acceleration")
 
@@ -102,14 +106,15 @@ class GainTable:
         self._out = np.zeros(3)
         self._pick = [AXES.index(a) for a in self.axes]
 
-    def lookup(self, operating_point: np.ndarray) -> tuple[np.ndarray, bool]:
-        """Gains [P, I, D] at the operating point (all of AXES, SI); and whether it was inside."""
+    def lookup(self, operating_point: np.ndarray) -> tuple[tuple[float, float, float], bool]:
+        """Gains (P, I, D) at the operating point (all of AXES, SI); and whether it was inside."""
         if not self.axes:
-            return self.values.reshape(3).copy(), True
+            return tuple(self._table.tolist()), True
         for j, a in enumerate(self._pick):
             self._point[j] = operating_point[a]
         inside = multilinear(self._flat_grid, self._offsets, self._sizes, self._table, self._point, self._out)
-        return self._out.copy(), bool(inside)
+        # a tuple of floats: the compensator keeps its gains as plain floats (its step is per sample)
+        return tuple(self._out.tolist()), bool(inside)
 
 
 @dataclass(frozen=True)
@@ -161,7 +166,7 @@ class GainSchedule:
     valve_overlap: float = 0.0          # spool overlap the correction jumps at rest (controller.DampingController)
     lowering_balance: LoweringBalance | None = None   # lowering corrections scaled at rest (controller.DampingController)
 
-    def lookup(self, section: str, current: float, operating_point: np.ndarray) -> tuple[np.ndarray, bool]:
+    def lookup(self, section: str, current: float, operating_point: np.ndarray) -> tuple[tuple[float, float, float], bool]:
         return self.tables[section]["raise" if current >= 0.0 else "lower"].lookup(operating_point)
 
     def to_yaml(self) -> str:
@@ -178,9 +183,10 @@ class GainSchedule:
             d: dict = {}
             first = next(iter(dirs.values()))
             d["axes"] = {a: (g / AXIS_SCALE[a]).tolist() for a, g in zip(first.axes, first.grids)}
-            for name in DIRECTIONS:
-                t = dirs[name]
-                d[name] = {gn: t.values[..., i].tolist() for i, gn in enumerate(GAIN_NAMES)}
+            for name in TABLES:
+                if name in dirs:
+                    t = dirs[name]
+                    d[name] = {gn: t.values[..., i].tolist() for i, gn in enumerate(GAIN_NAMES)}
             out["sections"][sec] = d
         if self.angle_hold:
             out["angle_hold"] = {sec: angle_hold_yaml(c) for sec, c in self.angle_hold.items()}
@@ -194,8 +200,9 @@ def _table(values, shape: tuple[int, ...], key: str) -> np.ndarray:
     if arr.shape == ():
         arr = np.full(shape, float(arr))
     if arr.shape != shape:
-        raise ConfigError(key, values if arr.size < 20 else f"array of shape {arr.shape}",
-                          f"must be a number or a table of shape {list(shape)} (one entry per grid point)")
+        raise ConfigError(key, values if arr.size < 20 else f"array of shape {list(arr.shape)}",
+                          f"a table of shape {list(arr.shape)} where the axes want {list(shape)} "
+                          "(one entry per grid point) or one number")
     if not np.all(np.isfinite(arr)):
         raise ConfigError(key, values, "must be finite")
     return arr
@@ -249,17 +256,28 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
                 if g is None or len(g) == 0 or not np.all(np.isfinite(g)) or np.any(np.diff(g) <= 0):
                     raise ConfigError(f"{key}.axes.{a}", axes[a], "must be a non-empty list of strictly increasing numbers")
                 grids.append(g * AXIS_SCALE[a])
-            shape = tuple(len(g) for g in grids)
             tables[name] = {}
-            for d in DIRECTIONS:
+            extra_keys = set(sd) - {"axes", *TABLES}
+            if extra_keys:
+                k0 = sorted(extra_keys)[0]
+                raise ConfigError(f"{key}.{k0}", sd[k0], f"unknown key (axes, {', '.join(TABLES)})")
+            for d in TABLES:
                 gd = sd.get(d)
+                if d in REST_TABLES:
+                    if gd is None:
+                        continue
+                    keep = [i for i, a in enumerate(names) if a != "current"]
+                    t_names, t_grids = tuple(names[i] for i in keep), [grids[i] for i in keep]
+                else:
+                    t_names, t_grids = tuple(names), grids
+                t_shape = tuple(len(g) for g in t_grids)
                 if not isinstance(gd, dict):
                     raise ConfigError(f"{key}.{d}", gd, "must give the gains P, I, D for this direction")
                 extra = set(gd) - set(GAIN_NAMES)
                 if extra:
                     raise ConfigError(f"{key}.{d}.{sorted(extra)[0]}", gd[sorted(extra)[0]], "unknown gain (P, I, D)")
-                vals = np.stack([_table(gd.get(gn, 0.0), shape, f"{key}.{d}.{gn}") for gn in GAIN_NAMES], axis=-1)
-                tables[name][d] = GainTable(tuple(names), grids, vals)
+                vals = np.stack([_table(gd.get(gn, 0.0), t_shape, f"{key}.{d}.{gn}") for gn in GAIN_NAMES], axis=-1)
+                tables[name][d] = GainTable(t_names, t_grids, vals)
         missing = [s for s in (sections or []) if s not in tables]
         if missing:
             raise ConfigError("sections", sorted(tables), f"has no tables for section {missing[0]}")
@@ -319,12 +337,16 @@ def constant_schedule(sections: list[str], gains: dict[str, dict[str, tuple[floa
                       feedback: str = "pressure", hp_cutoff_hz: float = 1.0,
                       angle_hold: dict[str, AngleHoldConfig] | None = None, lp_cutoff_hz: float | None = None,
                       valve_overlap: float = 0.0, lowering_balance: LoweringBalance | None = None) -> GainSchedule:
-    """A schedule without axes (the same gains everywhere): the grid search and tests start here."""
+    """A schedule without axes (the same gains everywhere): the grid search and tests start here.
+    ``gains[section]`` maps raise, lower and optionally rest_after_raise / rest_after_lower to (P, I, D)."""
     tables = {}
     for s in sections:
         tables[s] = {}
-        for d in DIRECTIONS:
-            g = (gains or {}).get(s, {}).get(d, (0.0, 0.0, 0.0))
+        given = (gains or {}).get(s, {})
+        for d in TABLES:
+            if d in REST_TABLES and d not in given:
+                continue
+            g = given.get(d, (0.0, 0.0, 0.0))
             tables[s][d] = GainTable((), [], np.array(g, float).reshape(3))
     return GainSchedule(feedback, hp_cutoff_hz, tables, angle_hold=angle_hold, lp_cutoff_hz=lp_cutoff_hz,
                         valve_overlap=valve_overlap, lowering_balance=lowering_balance)

@@ -19,6 +19,16 @@ class Reference:
     t1: float
     t2: float
     poly: Polynomial
+    order: int = 0
+    meets_ends: bool = True    # False: no order up to the limit met the open loop at t1 and t2 within end_tol
+
+    @property
+    def note(self) -> str:
+        """What to tell the user about this fit ('' when it meets the seed's end condition)."""
+        if self.meets_ends:
+            return ""
+        return (f"psi_D: no polynomial up to order {self.order} meets the open loop at t1 and t2 within "
+                f"end_tol; the order-{self.order} fit is used")
 
     def __call__(self, t: np.ndarray) -> np.ndarray:
         return self.poly(t)
@@ -26,18 +36,21 @@ class Reference:
 
 def reference_fit(t: np.ndarray, psi: np.ndarray, t1: float, t2: float, end_tol: float = 0.1,
                   max_order: int = 15) -> Reference:
-    """psi_D from the open-loop run (angles in the caller's unit, end_tol in the same unit)."""
+    """psi_D from the open-loop run (angles in the caller's unit, end_tol in the same unit): the fit
+    of the smallest order up to ``max_order`` that meets the run at t1 and t2 within ``end_tol``; if
+    none does, the ``max_order`` fit with ``meets_ends`` False (its ``note`` says so).
+
+    Raises:
+        ValueError: the window holds fewer than 10 samples."""
     s = (t >= t1) & (t <= t2)
     if s.sum() < 10:
         raise ValueError(f"[t1, t2] = [{t1}, {t2}] holds fewer than 10 samples")
     e1, e2 = psi[s][0], psi[s][-1]
-    best = None
     for order in range(1, max_order + 1):
         p = Polynomial.fit(t[s], psi[s], order)
-        best = p
         if abs(p(t[s][0]) - e1) <= end_tol and abs(p(t[s][-1]) - e2) <= end_tol:
-            break
-    return Reference(t1, t2, best)
+            return Reference(t1, t2, p, order, True)
+    return Reference(t1, t2, p, max_order, False)
 
 
 def j_psi(t: np.ndarray, psi: np.ndarray, ref: Reference) -> float:

@@ -1,8 +1,9 @@
 """Safety supervisor: what stands between the damping correction and the valve.
 
 Per section, every sample:
-- the correction is limited to the configured authority and slew rate, then added to the operator
-  command, and the sum is clipped to [-1, 1];
+- the correction is limited to the configured authority and slew rate, then combined with the
+  operator command (added, or shaped through the valve's metering map: the limits then apply to the
+  metered opening, :mod:`valve_command`), and the result is in [-1, 1];
 - a fault on an input the section needs (stale, NaN, out of range, estimator invalid) drops the
   section to pass-through of the operator command in that same sample and keeps the reason;
 - recovery is deliberate: the inputs must stay healthy for ``recovery_hold_s``, then the correction
@@ -63,23 +64,31 @@ class SectionSupervisor:
         self._u = 0.0                 # correction after authority and slew limits
 
     def step(self, command: float, correction: float, fault: str | None, open_loop: bool = False) -> float:
-        """Operator command and raw correction -> valve current. Returns the current to send."""
-        cfg = self.cfg
+        """Operator command and raw correction -> valve current (the limited correction added to the
+        command as a current, the sum in [-1, 1]). The controller shapes it through the valve's
+        metering map instead: :meth:`limited`."""
         command = min(max(command, -1.0), 1.0) if command == command else 0.0
+        u = self.limited(correction, fault, open_loop)
+        return command if u is None else min(max(command + u, -1.0), 1.0)
+
+    def limited(self, correction: float, fault: str | None, open_loop: bool = False) -> float | None:
+        """The correction after the fault handling, recovery ramp, authority and slew limits; None
+        when the section passes the operator command through (open loop, a fault, recovering)."""
+        cfg = self.cfg
         if open_loop:
             self.mode, self.reason = Mode.OPEN_LOOP, "open loop (mode parameter)"
             self._drop()
-            return command
+            return None
         if fault is not None or correction != correction:
             if self.mode is not Mode.FALLBACK:
                 self.faults += 1
             self.mode, self.reason = Mode.FALLBACK, fault or "correction is NaN"
             self._drop()
-            return command
+            return None
         if self.mode in (Mode.FALLBACK, Mode.OPEN_LOOP):
             self._healthy_for += self.dt
             if self._healthy_for < cfg.recovery_hold_s:
-                return command
+                return None
             self.mode, self.reason = Mode.RECOVERING, "inputs healthy: ramping the correction in"
         if self.mode is Mode.RECOVERING:
             ramp = cfg.recovery_ramp_s
@@ -89,8 +98,7 @@ class SectionSupervisor:
         u = min(max(correction, -cfg.authority), cfg.authority)
         du = cfg.slew_rate * self.dt
         self._u += min(max(u - self._u, -du), du)
-        u = self._factor * self._u
-        return min(max(command + u, -1.0), 1.0)
+        return self._factor * self._u
 
     @property
     def healthy(self) -> bool:

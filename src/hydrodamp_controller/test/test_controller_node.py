@@ -61,7 +61,11 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
             t = k[0] * 0.002
             stamp = Time(sec=k[0] // 500, nanosec=(k[0] % 500) * 2_000_000)
             ring = 100e5 + 30e5 * math.sin(2 * math.pi * 3.0 * t)    # ringing on the raise side
-            vals = [ring if p_raise is None else p_raise, ring, 20e5, 20e5]   # TOPICS order: raise main, raise outer, lower...
+            # TOPICS order: raise main, raise outer, lower...; the lower sides carry a transducer's
+            # noise, or the plausibility check would rightly call them frozen: +-0.3 bar, beyond the
+            # description's 0.12 bar step from any anchor (+-0.1 bar stayed within it of a mid value)
+            noise = 0.3e5 * math.sin(2 * math.pi * 37.0 * t)
+            vals = [ring if p_raise is None else p_raise, ring, 20e5 + noise, 20e5 - noise]
             for pub, v in zip(pubs, vals):
                 m = FluidPressure(fluid_pressure=float(v))
                 m.header.stamp = stamp
@@ -93,15 +97,20 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
     st = settled("damping")
     assert values(st)["mode"] == "damping", (st.message, processes.log(proc))
     corr = [m.data[1] - 1.0 for m in cmd[-200:]]
-    assert max(abs(c) for c in corr) > 0.02 and max(abs(c) for c in corr) <= 0.3 + 1e-9   # damping, within authority
+    assert max(abs(c) for c in corr) > 0.02        # damping (the correction is an opening: at the saturated top it closes)
     assert all(-1.0 <= v <= 1.0 for m in cmd for v in m.data)
 
-    assert set_params(ros_node, client, **{"gains.outer_boom.raise.P": -0.2}) == [True]
-    send(1.0)
-    end = time.monotonic() + 5.0            # diagnostics come at 1 Hz, and a loaded node lags its inputs
-    while float(values(ctl_status(diag)[-1])["P"]) != pytest.approx(-0.2) and time.monotonic() < end:
-        send(0.1)
-    assert float(values(ctl_status(diag)[-1])["P"]) == pytest.approx(-0.2)
+    # a node on the machine's network cannot retune it: live gains only in commissioning mode, the
+    # authority and slew rate only up to their ceilings (the start values), every change reported
+    assert set_params(ros_node, client, **{"gains.outer_boom.raise.P": 0.2}) == [False]
+    assert set_params(ros_node, client, authority=1.0) == [False]
+    assert set_params(ros_node, client, slew_rate=1000.0) == [False]
+    send(0.3)
+    assert "refused: slew_rate 1000 above its ceiling 20" in values(ctl_status(diag)[-1])["last_live_change"]
+    assert set_params(ros_node, client, authority=0.2) == [True]
+    send(0.5)
+    st = ctl_status(diag)[-1]
+    assert values(st)["authority"] == "0.2" and "accepted: authority = 0.2" in values(st)["last_live_change"]
     assert set_params(ros_node, client, mode="bogus") == [False]
 
     assert set_params(ros_node, client, mode="open_loop") == [True]
@@ -164,3 +173,65 @@ def test_a_schedule_with_a_flagged_point_is_refused_at_start(tmp_path):
                         "-p", f"schedule:={bad}"], capture_output=True, text=True, timeout=60, cwd=REPO)
     assert r.returncode == 2
     assert "tuning.points[3]" in r.stderr and "allow_flagged_gains" in r.stderr
+
+
+def test_commissioning_takes_live_gains_inside_the_bounds_only_while_the_enable_is_held(processes, ros_node):
+    """Commissioning mode: the live tuner's gains and lever act only while the dead-man (the enable)
+    is held; a gain outside the schedule's recorded bounds is refused; released, the gains are
+    withdrawn and the operator's lever passes through."""
+    from std_msgs.msg import Bool
+    proc = processes.node("hydrodamp_controller.controller_node", "controller_c",
+                          {"commissioning": True, "recovery_hold_s": 0.1, "recovery_ramp_s": 0.1, "input_timeout_s": 0.2})
+    pubs = [ros_node.create_publisher(FluidPressure, t, 10) for t in TOPICS]
+    joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
+    tuner = ros_node.create_publisher(Joy, "/hydrodamp/tuner/joy", 10)
+    enable = ros_node.create_publisher(Bool, "/hydrodamp/tuning/enable", 10)
+    load = ros_node.create_publisher(Float64, "/hydrodamp/estimator/load_mass", 10)
+    est = ros_node.create_publisher(JointState, "/hydrodamp/estimator/joint_states", 10)
+    cmd, diag = Inbox(), Inbox()
+    ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 200)
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 200)
+    client = ros_node.create_client(SetParameters, "/hydrodamp_controller/set_parameters")
+    k = [0]
+
+    def send(seconds, held, operator=0.5, tuner_lever=0.8):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            k[0] += 1
+            t = k[0] * 0.002
+            stamp = Time(sec=k[0] // 500, nanosec=(k[0] % 500) * 2_000_000)
+            ring = 100e5 + 30e5 * math.sin(2 * math.pi * 3.0 * t)
+            noise = 0.3e5 * math.sin(977.0 * t)          # live sensors, not frozen ones
+            for pub, v in zip(pubs, [ring, ring, 20e5 + noise, 20e5 - noise]):
+                m = FluidPressure(fluid_pressure=float(v))
+                m.header.stamp = stamp
+                pub.publish(m)
+            joy.publish(Joy(axes=[0.0, operator]))
+            tuner.publish(Joy(axes=[0.0, tuner_lever]))
+            enable.publish(Bool(data=held))
+            if k[0] % 5 == 0:
+                load.publish(Float64(data=500.0))
+            est.publish(JointState(name=["main_boom_cylinder", "outer_boom_cylinder", "theta", "psi"],
+                                   position=[0.3, 0.4, 0.8, math.radians(115)]))
+            rclpy.spin_once(ros_node, timeout_sec=0.002)
+    deadline = time.monotonic() + 30
+    while not cmd and time.monotonic() < deadline:
+        send(0.2, False)
+    assert cmd, processes.log(proc)
+    assert client.wait_for_service(timeout_sec=10.0)
+    send(1.0, False)
+    assert all(m.data[1] == pytest.approx(0.5, abs=1e-6) for m in cmd[-100:])     # released: the operator's lever
+    assert set_params(ros_node, client, **{"gains.outer_boom.raise.P": 5.0}) == [False]   # outside the bounds
+    assert set_params(ros_node, client, **{"gains.outer_boom.raise.P": -0.05}) == [True]
+    send(2.0, True)
+    st = ctl_status(diag)[-1]
+    v = values(st)
+    assert v["tuning_enabled"] == "true" and v["lever_source"] == "tuner"
+    assert float(v["P"]) == pytest.approx(-0.05)
+    assert any(abs(m.data[1] - 0.8) > 1e-3 for m in cmd[-200:])                  # the tuner's lever, damped
+    send(1.0, False)
+    st = ctl_status(diag)[-1]
+    assert values(st)["tuning_enabled"] == "false" and "released" in values(st)["last_live_change"] or \
+        "released" in " ".join(values(s).get("last_live_change", "") for s in ctl_status(diag)[-5:])
+    assert all(m.data[1] == pytest.approx(0.5, abs=1e-6) for m in cmd[-100:])     # withdrawn: the operator's lever again
+    assert processes.stop(proc) == 0, processes.log(proc)

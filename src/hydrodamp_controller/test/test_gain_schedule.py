@@ -89,14 +89,14 @@ def test_broken_yaml_is_refused_with_the_line(tmp_path):
         load_schedule(f, SECTIONS)
 
 
-def test_the_readme_example_parses_and_gives_the_value_it_claims():
+def test_the_documented_example_parses_and_gives_the_value_it_claims():
     import re
-    text = (Path(__file__).resolve().parents[3] / "README.md").read_text()
+    text = (Path(__file__).resolve().parents[3] / "docs" / "formats.md").read_text()
     block = re.search(r"```yaml\n(machine: atlas_125_class_crane.*?)```", text, re.S).group(1)
     s = parse_schedule(yaml.safe_load(block), SECTIONS)
     gains, inside = s.lookup("outer_boom", 0.5, np.array([500.0, 175e5, 0.0, 0.5]))
     assert inside and gains[0] == pytest.approx(-0.04)
-    assert "-0.04 (a test reads this example" in text
+    assert "-0.04 (a test reads this example from this page" in text
 
 
 def outer_boom_controller(axes: dict, raise_p, lower_p):

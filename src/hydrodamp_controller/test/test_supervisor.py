@@ -152,3 +152,34 @@ def test_a_live_override_replaces_the_table_and_clearing_it_restores_it():
 def test_bad_supervisor_settings_are_refused():
     with pytest.raises(ValueError, match="authority"):
         SupervisorConfig(authority=1.5)
+
+
+def test_a_frozen_sensor_sends_the_section_to_fallback_and_it_recovers_when_it_moves_again():
+    """A raise reading frozen at a fresh timestamp (stale checks pass it) while the valve meters: the
+    plausibility check (the machine description's) drops the section to pass-through, names the
+    sensor, and the correction comes back once the reading lives again."""
+    from hydrodamp_common.config_files import config_dir
+    from hydrodamp_common.description import load_machine
+    m = load_machine(config_dir() / "crane.yaml")
+    sched = constant_schedule(SECTIONS, {s: {"raise": (-0.05, 0.0, 0.0), "lower": (-0.05, 0.0, 0.0)} for s in SECTIONS})
+    ctl = DampingController.for_machine(m, DT, sched, SupervisorConfig(recovery_hold_s=0.1, recovery_ramp_s=0.1))
+    rng = np.random.default_rng(3)
+
+    def step(i, frozen):
+        t = i * DT
+        live = ringing(t) + 0.3e5 * rng.standard_normal(2)
+        pr = np.array([live[0], 100.0e5 if frozen else live[1]])
+        pl = 20e5 + 0.3e5 * rng.standard_normal(2)
+        return ctl.step(np.array([0.0, 0.8]), pr, pl, np.zeros(2))
+    for i in range(500):
+        step(i, False)
+    assert ctl.status[1].mode is Mode.DAMPING
+    for i in range(500, 800):
+        out = step(i, True)
+    st = ctl.status[1]
+    assert st.mode is Mode.FALLBACK and "outer_boom raise pressure: frozen at 100.00 bar" in st.reason
+    assert out[1] == 0.8                                  # pass-through of the lever
+    assert ctl.status[0].mode is Mode.DAMPING             # the other section is not touched
+    for i in range(800, 1100):
+        step(i, False)
+    assert ctl.status[1].mode is Mode.DAMPING

@@ -9,7 +9,6 @@ complete sample for ``stale_timeout_s`` is reported the same way. Either recover
 from __future__ import annotations
 
 import math
-import time
 from collections import deque
 
 import numpy as np
@@ -23,7 +22,16 @@ from std_msgs.msg import Float64, Float64MultiArray
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
-from hydrodamp_common.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, declare_table, describe, spin_node
+from hydrodamp_common.ros_runtime import (
+    SENSOR_PUB_QOS,
+    SENSOR_QOS,
+    declare_table,
+    describe,
+    monotonic_or_sim_clock,
+    spin_node,
+)
+from hydrodamp_common.sensor_plausibility import SectionPlausibility
+from hydrodamp_common.sensor_plausibility import config_for as plausibility_config
 
 from .h9 import H9Estimator
 
@@ -52,6 +60,7 @@ class EstimatorNode(Node):
     def __init__(self) -> None:
         super().__init__(self.NODE_NAME)
         declare_table(self, PARAMETERS)
+        self.now = monotonic_or_sim_clock(self)   # ages in simulated time on a lockstep graph
         gp = self.get_parameter
         if gp("sensors").value not in ("workport", "full"):
             raise ConfigError("sensors", gp("sensors").value, "must be 'workport' or 'full'")
@@ -69,6 +78,10 @@ class EstimatorNode(Node):
                                                                     1e5, 1e5)
         pr = self.machine.sensors.pressure
         self.p_range = (pr.range_min, pr.range_max)
+        # frozen and contradictory readings (sensor_plausibility): invalid like a NaN, named
+        self.plausibility = [SectionPlausibility(plausibility_config(self.machine, k),
+                                                 (f"{s} raise pressure", f"{s} lower pressure"))
+                             for k, s in enumerate(self.names)]
         self.stale_timeout = gp("stale_timeout_s").value
         self.command_timeout = gp("command_timeout_s").value
         # (receive time on the node clock, command): the sample stamped t used the command in force at t,
@@ -98,7 +111,7 @@ class EstimatorNode(Node):
         self.last_sample_wall = -math.inf
         self.last = None              # last valid Estimate
         self.problem = "no pressure sample yet"
-        self.counts = {"samples": 0, "missed": 0, "rejected": 0, "stale": 0}
+        self.counts = {"samples": 0, "missed": 0, "rejected": 0, "stale": 0, "implausible": 0}
         self.last_stamp = None
         self._was_stale = False
         self._make_messages()
@@ -153,22 +166,30 @@ class EstimatorNode(Node):
         n = len(self.names)
         bad = [self.topics[j] for j in range(len(p))
                if not math.isfinite(p[j]) or not self.p_range[0] <= p[j] <= self.p_range[1]]
-        self.last_sample_wall = time.monotonic()
+        self.last_sample_wall = self.now()
         if bad:
             self.counts["rejected"] += 1
             self.problem = f"invalid pressure (NaN or outside {self.p_range[0] / 1e5:g}-{self.p_range[1] / 1e5:g} bar): " + ", ".join(bad)
             self.publish(key, valid=False)
             return
-        self.problem = ""
-        self.counts["samples"] += 1
         p_s, p_t = (p[2 * n], p[2 * n + 1]) if self.full else (None, None)
         # Eq. 6.37 integrates the flow sample by sample: a lost sample would lose its flow, so step
         # once per sample period elapsed since the last complete sample (inputs held), at most 10
         t = key[0] + 1e-9 * key[1]
         periods = 1 if self.last_stamp is None else int(min(max(round((t - self.last_stamp) / self.dt), 1), 10))
+        current = self.command_at(t)
+        implausible = [r for k in range(n)
+                       if (r := self.plausibility[k].step(p[k], p[n + k], float(current[k]), self.dt * periods, p_s))]
+        if implausible:
+            self.counts["implausible"] += 1
+            self.last_stamp = t
+            self.problem = "implausible pressure: " + "; ".join(implausible)
+            self.publish(key, valid=False)
+            return
+        self.problem = ""
+        self.counts["samples"] += 1
         self.counts["missed"] += periods - 1
         self.last_stamp = t
-        current = self.command_at(t)
         for _ in range(periods):
             est = self.h9.step(p[:n], p[n:2 * n], current, p_s, p_t)
         if all(np.all(np.isfinite(v)) for v in (est.stroke, est.stroke_rate, est.force, est.angle, est.accelerometers)):
@@ -179,7 +200,7 @@ class EstimatorNode(Node):
             self.publish(key, valid=False)
 
     def check_stale(self) -> None:
-        stale = time.monotonic() - self.last_sample_wall > self.stale_timeout
+        stale = self.now() - self.last_sample_wall > self.stale_timeout
         if stale and not self._was_stale and self.last_sample_wall > -math.inf:
             self.counts["stale"] += 1
             self.problem = f"stale: no complete pressure sample for {self.stale_timeout * 1e3:.0f} ms"
@@ -222,7 +243,7 @@ class EstimatorNode(Node):
 
     def publish_diagnostics(self) -> None:
         st = DiagnosticStatus(name="hydrodamp_estimator: H9", hardware_id=self.machine.name)
-        stale = time.monotonic() - self.last_sample_wall > self.stale_timeout
+        stale = self.now() - self.last_sample_wall > self.stale_timeout
         if self.problem or stale:
             st.level = DiagnosticStatus.ERROR
             st.message = self.problem or f"stale: no complete pressure sample for {self.stale_timeout * 1e3:.0f} ms"

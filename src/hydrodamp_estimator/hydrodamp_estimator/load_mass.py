@@ -24,17 +24,6 @@ class GravityModel:
     def torques(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return gravity_torques(np.asarray(q, float), self.links, self.base[0], self.base[1], self.g)
 
-    def bore_pressure_for(self, q: np.ndarray, k: int, mass: float, p_cr: float, a_e: float, a_r: float,
-                          lever: float) -> float:
-        """Bore-chamber pressure that holds section k statically with load ``mass`` (H8 at rest)."""
-        t0, t1 = self.torques(q)
-        force = -(t0[k] + mass * t1[k]) / lever
-        return (force + p_cr * a_r) / a_e
-
-
-def mass_from_equilibrium(tau_cyl: float, tau_g0: float, tau_g1: float) -> float:
-    """Solve tau_cyl + tau_g0 + M_L tau_g1 = 0 (Eq. 4.4 at rest) for M_L."""
-    return -(tau_cyl + tau_g0) / tau_g1
 
 
 class LoadMassEstimator:

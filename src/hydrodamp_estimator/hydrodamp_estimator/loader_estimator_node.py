@@ -16,7 +16,6 @@ A NaN or out-of-range pressure or angle holds the last estimate and says so on /
 from __future__ import annotations
 
 import math
-import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
@@ -26,7 +25,14 @@ from std_msgs.msg import Float64, Float64MultiArray
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
-from hydrodamp_common.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, declare_table, describe, spin_node
+from hydrodamp_common.ros_runtime import (
+    SENSOR_PUB_QOS,
+    SENSOR_QOS,
+    declare_table,
+    describe,
+    monotonic_or_sim_clock,
+    spin_node,
+)
 from hydrodamp_common.wheel_loader import cylinder_length_lever
 
 from .loader_load_mass import LoaderLoadEstimator
@@ -48,6 +54,7 @@ class LoaderEstimatorNode(Node):
     def __init__(self) -> None:
         super().__init__(self.NODE_NAME)
         declare_table(self, PARAMETERS)
+        self.now = monotonic_or_sim_clock(self)   # ages in simulated time on a lockstep graph
         gp = self.get_parameter
         self.machine = load_machine(resolve_config(gp("machine").value))
         if getattr(self.machine, "kind", "") != "wheel_loader":
@@ -91,21 +98,21 @@ class LoaderEstimatorNode(Node):
     def on_angle(self, msg: JointState) -> None:
         if self.boom.angle_name in msg.name:
             self.beta = msg.position[msg.name.index(self.boom.angle_name)]
-            self.t_beta = time.monotonic()
+            self.t_beta = self.now()
 
     def on_lower(self, msg: FluidPressure) -> None:
-        self.p_lower, self.t_lower = msg.fluid_pressure, time.monotonic()
+        self.p_lower, self.t_lower = msg.fluid_pressure, self.now()
 
     def on_pressure(self, msg: FluidPressure) -> None:
         p = msg.fluid_pressure
         fault = None
         if not math.isfinite(p) or not self.p_range[0] <= p <= self.p_range[1]:
             fault = f"raise pressure {p!r} Pa unusable"
-        elif not math.isfinite(self.beta) or time.monotonic() - self.t_beta > 0.1:
+        elif not math.isfinite(self.beta) or self.now() - self.t_beta > 0.1:
             fault = f"no {self.boom.angle_name} for 0.1 s"
         self.fault = fault
         if fault is None:
-            fresh = time.monotonic() - self.t_lower < 0.1 and self.p_range[0] <= self.p_lower <= self.p_range[1]
+            fresh = self.now() - self.t_lower < 0.1 and self.p_range[0] <= self.p_lower <= self.p_range[1]
             st = self.est.step(self.lever, p, self.beta, self.p_lower if fresh else None)
             length, _ = cylinder_length_lever(self.boom.cylinder, self.beta)
             self.msg_js.header.stamp = msg.header.stamp

@@ -9,7 +9,9 @@ Two sensor sets:
 - ``full``: supply and tank pressure measured (the general case of 6.4): Eq. 6.21-6.23 directly;
 - ``workport``: only p_WR, p_WL. The crane's supply delivers a constant flow (6.2), so p_P is the
   pressure at which that flow splits between the open centre (series of all sections) and the
-  metering edges to the workports; solved per sample by bisection (monotone in p_P).
+  metering edges to the workports; solved per sample by bisection (monotone in p_P). A
+  load-sensing supply holds p_P at the highest fed workport plus its margin, and the post-compensated
+  sections meter c_d A(y) sqrt(2 margin / rho) (shared out when the pump's flow does not suffice).
 """
 from __future__ import annotations
 
@@ -66,22 +68,26 @@ class FlowParams:
 
 
 def flow_params(machine: Machine) -> list[FlowParams]:
+    def centre(v):     # a closed-centre (load-sensing) valve has no open-centre edge: area 0
+        return _edge_args(v, "open_centre") if v.open_centre is not None else (0.0,) * 7
     return [FlowParams(_edge_args(s.valve, "supply_to_workport"), _edge_args(s.valve, "workport_to_tank"),
-                       _edge_args(s.valve, "open_centre")) for s in machine.sections]
+                       centre(s.valve)) for s in machine.sections]
 
 
 @njit(cache=True)
 def section_flows(y: float, p_p: float, p_t: float, p_wr: float, p_wl: float, pe: tuple, te: tuple,
-                  cd: float, rho: float, dp_tr: float) -> tuple:
-    """(Q_R, Q_L): flows out of the valve into the raise and lower lines (Eq. 6.21-6.23), m^3/s."""
+                  cd: float, rho: float, dp_tr: float, dp_cap: float = math.inf, share: float = 1.0) -> tuple:
+    """(Q_R, Q_L): flows out of the valve into the raise and lower lines (Eq. 6.21-6.23), m^3/s.
+    ``dp_cap``: a post-compensated section's metering drop at most (its margin); ``share``: the
+    section's share of its metered flow when the pump's does not suffice."""
     ya = min(abs(y), 1.0)
     a_pw = edge_area(ya, pe[0], pe[1], pe[2], pe[3], pe[4], pe[5], pe[6])
     a_wt = edge_area(ya, te[0], te[1], te[2], te[3], te[4], te[5], te[6])
     if y >= 0.0:
-        return (orifice_flow(a_pw, p_p - p_wr, cd, rho, dp_tr),
+        return (share * orifice_flow(a_pw, min(p_p - p_wr, dp_cap), cd, rho, dp_tr),
                 -orifice_flow(a_wt, p_wl - p_t, cd, rho, dp_tr))
     return (-orifice_flow(a_wt, p_wr - p_t, cd, rho, dp_tr),
-            orifice_flow(a_pw, p_p - p_wl, cd, rho, dp_tr))
+            share * orifice_flow(a_pw, min(p_p - p_wl, dp_cap), cd, rho, dp_tr))
 
 
 @njit(cache=True)
@@ -131,8 +137,11 @@ class WorkportFlowModel:
         self.lag = SpoolLag(v0.spool_frequency, v0.spool_damping, dt, len(machine.sections))
         f = machine.fluid
         self.cd, self.rho, self.dp_tr = f.discharge_coefficient, f.density, f.laminar_transition
-        self.q_supply, self.p_relief = machine.supply.flow, machine.supply.relief_pressure
-        self.p_tank = machine.supply.tank_pressure
+        sup = machine.supply
+        self.q_supply, self.p_relief = sup.flow, sup.relief_pressure
+        self.p_tank = sup.tank_pressure
+        self.load_sensing = sup.kind == "load_sensing"
+        self.margin, self.standby = sup.margin, sup.standby_pressure
         fp = flow_params(machine)
         self.pe = np.array([p.supply_edge for p in fp])
         self.te = np.array([p.tank_edge for p in fp])
@@ -152,15 +161,35 @@ class WorkportFlowModel:
         # workport sensors only: supply and tank readings are not part of the set, even if given
         full = self.sensors == "full"
         p_t = p_tank if full and p_tank is not None else self.p_tank
+        dp_cap, share = math.inf, 1.0
         if full and p_supply is not None:
             p_p = p_supply
+        elif self.load_sensing:
+            p_p, share = self._load_sensing(y, p_wr, p_wl)
         else:
             p_p = supply_pressure_constant_flow(self.q_supply, y, p_wr, p_wl, p_t, self.p_relief,
                                                 self.pe, self.ce, self.cd, self.rho, self.dp_tr)
+        if self.load_sensing:
+            dp_cap = self.margin
         self.p_supply = p_p
         q_r = np.empty(len(y))
         q_l = np.empty(len(y))
         for k in range(len(y)):
             q_r[k], q_l[k] = section_flows(y[k], p_p, p_t, p_wr[k], p_wl[k], self._pe_t[k], self._te_t[k],
-                                           self.cd, self.rho, self.dp_tr)
+                                           self.cd, self.rho, self.dp_tr, dp_cap, share)
         return q_r, q_l
+
+    def _load_sensing(self, y: np.ndarray, p_wr: np.ndarray, p_wl: np.ndarray) -> tuple[float, float]:
+        """(p_P, the sections' share of their metered flow) of the load-sensing pump: p_P at the
+        highest fed workport plus the margin (standby to cut-off), the flow shared out beyond Q_P."""
+        p_ls, fed = self.standby - self.margin, []
+        for k in range(len(y)):
+            ya = min(abs(y[k]), 1.0)
+            a = edge_area(ya, *self._pe_t[k])
+            if a > 0.0:
+                pw = p_wr[k] if y[k] >= 0.0 else p_wl[k]
+                p_ls = max(p_ls, pw)
+                fed.append((a, pw))
+        p_p = min(max(p_ls + self.margin, self.standby), self.p_relief)
+        q = sum(orifice_flow(a, min(p_p - pw, self.margin), self.cd, self.rho, self.dp_tr) for a, pw in fed)
+        return p_p, (1.0 if q <= self.q_supply or q <= 0.0 else self.q_supply / q)

@@ -40,8 +40,8 @@ NG = 3
 
 # --- global parameters ------------------------------------------------------------------------
 (RHO, BETA0, KBETA, PVAP, CD, DPTR, QPUMP, PRV, KRV, VP, PT, GRAV, MLOAD, BASE_X, BASE_Y,
- TAU_SENS, CHECK_BAND) = range(17)
-NGP = 17
+ TAU_SENS, CHECK_BAND, LS, LS_MARGIN, LS_STANDBY, LS_TAU) = range(21)
+NGP = 21
 # --- per-section parameters; the first five columns are planar_chain's link row -----------------
 (L_LEN, L_MASS, L_CX, L_CY, L_INERTIA,
  C_AX, C_AY, C_BX, C_BY, C_LMIN, C_STROKE, C_AR, C_AL, C_VDR, C_VDL, C_VISC, C_LEAK, C_KSTOP, C_CSTOP,
@@ -70,6 +70,8 @@ def pack(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
     g[BASE_X], g[BASE_Y] = machine.stand_pivot
     g[TAU_SENS] = machine.sensors.pressure.time_constant
     g[CHECK_BAND] = CHECK_BAND_PA
+    if sup.kind == "load_sensing":
+        g[LS], g[LS_MARGIN], g[LS_STANDBY], g[LS_TAU] = 1.0, sup.margin, sup.standby_pressure, sup.response_time
     sp = np.zeros((len(machine.sections), NSP))
     for k, s in enumerate(machine.sections):
         r = sp[k]
@@ -82,7 +84,8 @@ def pack(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
         r[C_KSTOP], r[C_CSTOP] = c.end_stop_stiffness, c.end_stop_damping
         r[V_WP], r[V_ZP], r[V_WS], r[V_ZS] = v.pilot_frequency, v.pilot_damping, 2 * math.pi * v.spool_frequency, v.spool_damping
         for base_i, e in ((E1_A, v.supply_to_workport), (E2_A, v.workport_to_tank), (E3_A, v.open_centre)):
-            r[base_i:base_i + 7] = [e.max_area, e.start, e.end, *e.shape]
+            if e is not None:      # a closed-centre valve has no open-centre edge: its row stays 0 (area 0)
+                r[base_i:base_i + 7] = [e.max_area, e.start, e.end, *e.shape]
         r[V_WLEAK], r[V_ACA], r[V_ACC] = v.workport_leakage, v.anti_cavitation_area, v.anti_cavitation_cracking
         r[V_PRP], r[V_PRK] = v.port_relief_pressure, v.port_relief_gain
         r[LN_VR], r[LN_VL], r[LN_AR], r[LN_AL] = s.line_raise.volume, s.line_lower.volume, s.line_raise.area, s.line_lower.area
@@ -136,9 +139,32 @@ def rhs(x: np.ndarray, u: np.ndarray, g: np.ndarray, sp: np.ndarray, dx: np.ndar
     pp = x[o + G_PP]
     q = x[Q:n * NS:NS]    # views, no copies: the chain reads link rows straight from sp
     qd = x[QD:n * NS:NS]
+    load_sensing = g[LS] > 0.5
     q_supply_out = 0.0
     inv_a2 = 0.0
     centre_closed = False
+    p_ls = g[LS_STANDBY] - g[LS_MARGIN]      # the load-sensing signal: the highest fed workport
+    for k in range(n):
+        r = sp[k]
+        j = k * NS
+        y = x[j + SPOOL]
+        if y != 0.0 and _edge(r, E1_A, min(abs(y), 1.0)) > 0.0:
+            p_ls = max(p_ls, x[j + P_WR] if y > 0.0 else x[j + P_WL])
+    # post-compensated sections see at most the margin across their metering edge (the compensator
+    # throttles the rest); with the pump behind its target they see what it gives
+    dp_comp = g[LS_MARGIN]
+    q_demand = 0.0
+    if load_sensing:
+        for k in range(n):
+            r = sp[k]
+            j = k * NS
+            y = x[j + SPOOL]
+            a = _edge(r, E1_A, min(abs(y), 1.0))
+            if a > 0.0:
+                pw = x[j + P_WR] if y > 0.0 else x[j + P_WL]
+                q_demand += orifice_flow(a, min(pp - pw, dp_comp), cd, rho, dptr)
+    # flow sharing: beyond the pump's largest flow every compensated section gets the same share
+    share = 1.0 if q_demand <= g[QPUMP] or q_demand <= 0.0 else g[QPUMP] / q_demand
     for k in range(n):
         r = sp[k]
         j = k * NS
@@ -165,8 +191,12 @@ def rhs(x: np.ndarray, u: np.ndarray, g: np.ndarray, sp: np.ndarray, dx: np.ndar
             a_pr, a_lt, a_pl, a_rt = 0.0, 0.0, a_pw, a_wt
 
         pwr, pwl, pcr, pcl = x[j + P_WR], x[j + P_WL], x[j + P_CR], x[j + P_CL]
-        q_pr = orifice_flow(a_pr, pp - pwr, cd, rho, dptr)
-        q_pl = orifice_flow(a_pl, pp - pwl, cd, rho, dptr)
+        if load_sensing:
+            q_pr = share * orifice_flow(a_pr, min(pp - pwr, dp_comp), cd, rho, dptr)
+            q_pl = share * orifice_flow(a_pl, min(pp - pwl, dp_comp), cd, rho, dptr)
+        else:
+            q_pr = orifice_flow(a_pr, pp - pwr, cd, rho, dptr)
+            q_pl = orifice_flow(a_pl, pp - pwl, cd, rho, dptr)
         q_rt = orifice_flow(a_rt, pwr - pt, cd, rho, dptr)
         q_lt = orifice_flow(a_lt, pwl - pt, cd, rho, dptr)
         q_supply_out += q_pr + q_pl
@@ -219,13 +249,20 @@ def rhs(x: np.ndarray, u: np.ndarray, g: np.ndarray, sp: np.ndarray, dx: np.ndar
         dx[j + S_WR] = (pwr - x[j + S_WR]) / g[TAU_SENS]
         dx[j + S_WL] = (pwl - x[j + S_WL]) / g[TAU_SENS]
 
-    # supply node: constant flow in, valve sections and the open-centre gallery out
-    a_centre = 0.0 if centre_closed else 1.0 / math.sqrt(inv_a2)  # orifices in series
-    q_pt = orifice_flow(a_centre, pp - pt, cd, rho, dptr)
-    q_rv = relief_flow(g[KRV], pp, g[PRV])
-    dx[o + G_PP] = bulk_modulus(pp, b0, kb, pvap) / g[VP] * (g[QPUMP] - q_supply_out - q_pt - q_rv)
+    if load_sensing:
+        # the pump's regulator drives p_P to the highest fed workport plus the margin, between the
+        # standby pressure and the cut-off; it delivers what the sections take
+        target = min(max(p_ls + g[LS_MARGIN], g[LS_STANDBY]), g[PRV])
+        dx[o + G_PP] = (target - pp) / g[LS_TAU]
+        dx[o + G_ENERGY] = pp * q_supply_out
+    else:
+        # supply node: constant flow in, valve sections and the open-centre gallery out
+        a_centre = 0.0 if centre_closed else 1.0 / math.sqrt(inv_a2)  # orifices in series
+        q_pt = orifice_flow(a_centre, pp - pt, cd, rho, dptr)
+        q_rv = relief_flow(g[KRV], pp, g[PRV])
+        dx[o + G_PP] = bulk_modulus(pp, b0, kb, pvap) / g[VP] * (g[QPUMP] - q_supply_out - q_pt - q_rv)
+        dx[o + G_ENERGY] = pp * g[QPUMP]
     dx[o + G_SP] = (pp - x[o + G_SP]) / g[TAU_SENS]
-    dx[o + G_ENERGY] = pp * g[QPUMP]
 
     joint_accelerations_into(q, qd, tau, sp, g[BASE_X], g[BASE_Y], g[MLOAD], g[GRAV], w_pv, w_thd, w_mm, qdd)
     for k in range(n):
@@ -313,8 +350,8 @@ def initial_state(machine: Machine, joint_angles: dict[str, float] | None = None
     Chamber pressures are set to hold the boom statically (gravity torque / moment arm), shared
     between the chambers as a real held cylinder would be after settling: the rod side at tank
     pressure plus a small residual, the bore side carrying the load. The workport volumes start at
-    tank pressure (valve in neutral, counterbalance valves closed), the supply at the open-centre
-    pressure. Anything not exactly in equilibrium settles in the first tenth of a second.
+    tank pressure behind closed counterbalance valves, at their chamber's pressure where the hose
+    connects them straight (no counterbalance valve); the supply at the open-centre pressure. Anything not exactly in equilibrium settles in the first tenth of a second.
     """
     g, sp = pack(machine)
     n = len(machine.sections)
@@ -344,7 +381,12 @@ def initial_state(machine: Machine, joint_angles: dict[str, float] | None = None
         j = k * NS
         x[j + Q] = q[k]
         x[j + P_CR], x[j + P_CL] = pcr, pcl
-        x[j + P_WR] = x[j + P_WL] = pt
-        x[j + S_WR] = x[j + S_WL] = pt
-    x[n * NS + G_PP] = x[n * NS + G_SP] = pt + 5e5
+        if s.counterbalance is None:      # the hoses connect workports and chambers: one pressure each side
+            x[j + P_WR] = x[j + S_WR] = pcr
+            x[j + P_WL] = x[j + S_WL] = pcl
+        else:                             # the counterbalance valves shut the chambers in
+            x[j + P_WR] = x[j + P_WL] = pt
+            x[j + S_WR] = x[j + S_WL] = pt
+    p_idle = machine.supply.standby_pressure if machine.supply.kind == "load_sensing" else pt + 5e5
+    x[n * NS + G_PP] = x[n * NS + G_SP] = p_idle
     return x

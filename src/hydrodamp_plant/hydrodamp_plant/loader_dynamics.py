@@ -400,6 +400,10 @@ class LoaderSimulator:
         self.time += duration
         self._fresh = False
 
+    def invalidate(self) -> None:
+        """After ``state``, ``time`` or ``command`` were set from outside: outputs are recomputed."""
+        self._fresh = False
+
     def _outputs(self) -> None:
         if not self._fresh:
             d = np.empty(NX)
@@ -445,6 +449,10 @@ class LoaderSimulator:
         if self.noise:
             b += self.machine.sensors.boom_angle.noise * self.sensors.rng.standard_normal()
         return float(b)
+
+    def measured_angles(self) -> np.ndarray:
+        """The boom angle sensor's reading as the crane-type simulators give theirs (rad)."""
+        return np.array([self.measured_angle()])
 
 
 def _with_initial(m: WheelLoader, beta: float) -> WheelLoader:

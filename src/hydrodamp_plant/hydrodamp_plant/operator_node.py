@@ -5,8 +5,6 @@ loop) on /hydrodamp/operator/joy, axes in the machine's section order.
 """
 from __future__ import annotations
 
-import time
-
 import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState, Joy
@@ -14,7 +12,7 @@ from sensor_msgs.msg import JointState, Joy
 from hydrodamp_common.config_files import config_dir, resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.operator_profile import load_profiles
-from hydrodamp_common.ros_runtime import declare_table, describe, spin_node
+from hydrodamp_common.ros_runtime import declare_table, describe, monotonic_or_sim_clock, spin_node
 
 PARAMETERS = (
     ("machine", "crane", describe("machine description (for the section order)")),
@@ -38,6 +36,7 @@ class OperatorNode(Node):
     def __init__(self) -> None:
         super().__init__(self.NODE_NAME)
         declare_table(self, PARAMETERS)
+        self.now = monotonic_or_sim_clock(self)   # ages in simulated time on a lockstep graph
         gp = self.get_parameter
         self.sections = load_machine(resolve_config(gp("machine").value)).section_names
         cycles = gp("cycles").value or str(config_dir() / "cycles.yaml")
@@ -61,8 +60,8 @@ class OperatorNode(Node):
             if self.pub.get_subscription_count() < self.min_subscribers or not self.ready:
                 self.pub.publish(Joy(axes=[0.0] * len(self.sections)))
                 return
-            self.t0 = time.monotonic() + self.start_delay
-        t = time.monotonic() - self.t0
+            self.t0 = self.now() + self.start_delay
+        t = self.now() - self.t0
         if t > self.profile.duration:
             if self.loop:
                 self.t0 += self.profile.duration

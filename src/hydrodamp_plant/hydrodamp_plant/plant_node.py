@@ -1,6 +1,6 @@
 """ROS 2 node around the simulator: publishes what the machine's sensors would, takes valve currents.
 
-Topic contract (namespace /hydrodamp, SI): see README "Topics". Parameters are declared with
+Topic contract (namespace /hydrodamp, SI): see docs/topics.md. Parameters are declared with
 descriptions and ranges; ``ros2 run hydrodamp_plant plant_node --ros-args -p machine:=crane``.
 """
 from __future__ import annotations
@@ -13,6 +13,8 @@ import time
 import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.exceptions import InvalidHandle
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
@@ -46,6 +48,12 @@ PARAMETERS = (
     ("seed", 0, describe("random seed of the sensor noise", 0, 2**31 - 1, 1, integer=True)),
     ("load_kg", -1.0, describe("load at the tip; -1 keeps the machine description's", -1.0, 1e5)),
     ("initial_deg", [math.nan], describe("initial published joint angles per section (deg); NaN keeps the description's")),
+    ("lockstep", False, describe("clock=sim only: advance a sample only once the controller's command for the "
+                                 "previous one has arrived (software-in-the-loop: the graph's timing cannot "
+                                 "change the result); never faster than time_scale")),
+    ("lockstep_estimator", False, describe("lockstep: wait for the estimator's output for the sample as well")),
+    ("lockstep_timeout_s", 2.0, describe("lockstep: wall time to wait for a command before stepping on with "
+                                         "the last one (counted and reported)", 0.01, 60.0)),
 )
 
 
@@ -76,6 +84,14 @@ class PlantNode(Node):
         self.sim_clock = gp("clock").value == "sim"
         self.passthrough = gp("operator_passthrough").value
         self.timeout = gp("command_timeout_s").value
+        self.lockstep = gp("lockstep").value
+        if self.lockstep and not self.sim_clock:
+            raise ConfigError("lockstep", True, "needs clock:=sim (the other nodes then run on /clock with use_sim_time)")
+        self.lockstep_estimator = self.lockstep and gp("lockstep_estimator").value
+        self.lockstep_timeout = gp("lockstep_timeout_s").value
+        self.arrived = threading.Condition()
+        self.commands_arrived = 0           # commands (or, with passthrough, Joys) received
+        self.estimate_stamp = -math.inf     # the newest estimator sample's stamp, s
 
         ns = "/hydrodamp"
         self.pub_raise = [self.create_publisher(FluidPressure, f"{ns}/{n}/pressure/raise", SENSOR_PUB_QOS) for n in self.names]
@@ -84,9 +100,10 @@ class PlantNode(Node):
         self.pub_tank = self.create_publisher(FluidPressure, f"{ns}/tank/pressure", SENSOR_PUB_QOS)
         self.pub_imu = [self.create_publisher(Imu, f"{ns}/{a.name}/imu", SENSOR_PUB_QOS) for a in machine.sensors.accelerometers]
         self.imu_axes = [a.message_axes for a in machine.sensors.accelerometers]
-        # a machine with a boom angle sensor (the wheel loader's beta_rel) publishes what it reads
-        self.pub_angles = (self.create_publisher(JointState, f"{ns}/joint_states", SENSOR_PUB_QOS)
-                           if getattr(machine.sensors, "boom_angle", None) is not None else None)
+        # a machine with angle sensors (the wheel loader's beta_rel, a crane-type description's
+        # sensors.angles) publishes what they read
+        has_angles = any(getattr(machine.sensors, a, None) is not None for a in ("boom_angle", "angles"))
+        self.pub_angles = self.create_publisher(JointState, f"{ns}/joint_states", SENSOR_PUB_QOS) if has_angles else None
         self.pub_truth = self.create_publisher(JointState, f"{ns}/sim/joint_states", SENSOR_PUB_QOS)
         self.pub_power = self.create_publisher(Float64MultiArray, f"{ns}/sim/supply_power", SENSOR_PUB_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
@@ -94,11 +111,14 @@ class PlantNode(Node):
         self.create_subscription(Float64MultiArray, f"{ns}/valve/command", self.on_command, SENSOR_QOS)
         if self.passthrough:
             self.create_subscription(Joy, f"{ns}/operator/joy", self.on_joy, SENSOR_QOS)
+        if self.lockstep_estimator:
+            self.create_subscription(JointState, f"{ns}/estimator/joint_states", self.on_estimate, SENSOR_QOS)
         self.create_service(Trigger, f"{ns}/sim/reset", self.on_reset)
 
         self.command = np.zeros(len(self.names))
         self.last_command_wall = -math.inf
-        self.counts = {"clamped": 0, "nan": 0, "wrong_length": 0, "timeouts": 0, "overruns": 0}
+        self.samples_published, self.last_stamp_ns = 0, 0
+        self.counts = {"clamped": 0, "nan": 0, "wrong_length": 0, "timeouts": 0, "overruns": 0, "lockstep_timeouts": 0}
         self.timed_out = True
         self._make_messages()
         self.tick_period = self.period / (gp("time_scale").value if self.sim_clock else 1.0)
@@ -123,7 +143,12 @@ class PlantNode(Node):
             self.counts["clamped"] += 1
             v = np.clip(v, -1.0, 1.0)
         self.command = v
-        self.last_command_wall = time.monotonic()
+        # the command's age counts in the plant's own time: simulated on a sim clock (a lockstep
+        # graph may take longer than the timeout in wall time between two samples)
+        self.last_command_wall = self.sim.time if self.sim_clock else time.monotonic()
+        with self.arrived:
+            self.commands_arrived += 1
+            self.arrived.notify_all()
 
     def on_command(self, msg: Float64MultiArray) -> None:
         if not self.passthrough:
@@ -132,6 +157,27 @@ class PlantNode(Node):
     def on_joy(self, msg: Joy) -> None:
         axes = list(msg.axes)[:len(self.names)]
         self._accept(axes + [0.0] * (len(self.names) - len(axes)))
+
+    def on_estimate(self, msg: JointState) -> None:
+        with self.arrived:
+            self.estimate_stamp = seconds_of(msg.header.stamp)
+            self.arrived.notify_all()
+
+    def _await_step(self, count: int, stamp_s: float) -> None:
+        """Lockstep: until the controller's command for the sample just published has arrived (a
+        command received after it), and with lockstep_estimator the estimator's output stamped with
+        it; after lockstep_timeout_s the sample steps on with the last command (counted)."""
+        # with the operator driving the valves (passthrough) no controller answers each sample: only
+        # the estimator is waited for, if asked
+        if self.passthrough and not self.lockstep_estimator:
+            return
+
+        def ready() -> bool:
+            commanded = self.passthrough or self.commands_arrived > count
+            return commanded and (not self.lockstep_estimator or self.estimate_stamp >= stamp_s - 1e-9)
+        with self.arrived:
+            if not self.arrived.wait_for(ready, timeout=self.lockstep_timeout):
+                self.counts["lockstep_timeouts"] += 1
 
     def on_reset(self, request, response):
         with self.tick_lock:
@@ -165,12 +211,18 @@ class PlantNode(Node):
             # The deadlines stay absolute, so the rate does not drift.
             if delay > 0.0:
                 time.sleep(delay)
-            if delay < -10 * self.tick_period:
+            if self.lockstep and delay < 0.0:
+                next_t = time.monotonic()       # behind the wall clock by design: never catch up faster
+            elif delay < -10 * self.tick_period:
                 self.counts["overruns"] += 1
                 next_t = time.monotonic()
             try:
+                with self.arrived:
+                    count = self.commands_arrived
                 with self.tick_lock:
                     self.tick()
+                if self.lockstep and not self.stopping.is_set():
+                    self._await_step(count, self.sim.time)
             except Exception as e:  # noqa: BLE001 - a publish racing shutdown is not a failure
                 time.sleep(0.05)   # SIGINT shuts the context down a moment after publishing starts failing
                 if rclpy.ok() and not self.stopping.is_set():
@@ -184,9 +236,15 @@ class PlantNode(Node):
         self.stopping.set()
         if self.loop.is_alive():
             self.loop.join(timeout=2.0)
+        # the last word: how many samples went out and the last one's stamp, so a recording can be
+        # checked for every message (bench/record_throughput.py, the recorder's test)
+        try:
+            self.publish_diagnostics()
+        except (InvalidHandle, _rclpy.RCLError):
+            pass    # the context is already shut down
 
     def tick(self) -> None:
-        now_wall = time.monotonic()
+        now_wall = self.sim.time if self.sim_clock else time.monotonic()
         stale = now_wall - self.last_command_wall > self.timeout
         if stale and not self.timed_out:
             self.counts["timeouts"] += 1
@@ -213,7 +271,7 @@ class PlantNode(Node):
             pub.publish(m)
         if self.pub_angles is not None:
             self.msg_angles.header.stamp = stamp
-            self.msg_angles.position = [self.sim.measured_angle()]
+            self.msg_angles.position = self.sim.measured_angles().tolist()
             self.pub_angles.publish(self.msg_angles)
         truth = self.sim.truth()
         js = self.msg_truth
@@ -225,6 +283,8 @@ class PlantNode(Node):
         self.msg_power.data = [seconds_of(stamp), float(truth.supply_power),
                                float(truth.supply_energy), float(truth.p_supply)]
         self.pub_power.publish(self.msg_power)
+        self.samples_published += 1
+        self.last_stamp_ns = stamp.sec * 1_000_000_000 + stamp.nanosec
 
     @staticmethod
     def _pressure(pub, m: FluidPressure, stamp, value: float) -> None:
@@ -273,7 +333,10 @@ class PlantNode(Node):
             problems.append(f"{self.counts['wrong_length']} commands of wrong length ignored")
         st.level = DiagnosticStatus.WARN if problems else DiagnosticStatus.OK
         st.message = "; ".join(problems) if problems else "running"
-        st.values = [KeyValue(key="sim_time_s", value=f"{self.sim.time:.3f}")]
+        st.values = [KeyValue(key="sim_time_s", value=f"{self.sim.time:.3f}"),
+                     # every sensor topic carries one message per sample, all stamped alike
+                     KeyValue(key="samples_published", value=str(self.samples_published)),
+                     KeyValue(key="last_sample_stamp_ns", value=str(self.last_stamp_ns))]
         st.values += [KeyValue(key=k, value=str(v)) for k, v in self.counts.items()]
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = stamp_of(self.sim.time) if self.sim_clock else self.get_clock().now().to_msg()

@@ -1,4 +1,4 @@
-"""Sensor model, seed Table 5: pressure transducers and accelerometers as the controller sees them.
+"""Sensor model, seed Table 5: pressure transducers, accelerometers and angle sensors as the nodes see them.
 
 The response lag of the pressure sensors is a state of the ODE (boom_model S_WR, S_WL, G_SP); here
 we add what happens after the sensing element: offset, white noise, quantisation and the range
@@ -53,6 +53,16 @@ class SensorModel:
                     f = np.round(f / a.resolution) * a.resolution
             out[i, :2] = np.clip(f, -a.range, a.range)
         return out
+
+    def angles(self, q: np.ndarray) -> np.ndarray:
+        """Joint angles (rad) as the angle sensors read them: white noise, quantisation."""
+        c = getattr(self.cfg, "angles", None)
+        q = np.array(q, float, copy=True)
+        if c is not None and self.enabled:
+            q = q + c.noise * self.rng.standard_normal(q.shape)
+            if c.resolution > 0:
+                q = np.round(q / c.resolution) * c.resolution
+        return q
 
     def read(self, p_wr, p_wl, p_supply, p_tank, acc):
         pw = self.pressure(np.concatenate([p_wr, p_wl, [p_supply, p_tank]]))

@@ -46,6 +46,8 @@ class Simulator:
             self.initial_angles = initial_angles
         self.state = bm.initial_state(self.machine, self.initial_angles)
         self.time = 0.0
+        self._energy = self.n * bm.NS + bm.G_ENERGY
+        self._power = 0.0
         self.command[:] = 0.0
         self.sensors.reset()
         self._outputs_fresh = False
@@ -54,8 +56,14 @@ class Simulator:
         """Advance by ``duration`` seconds with the given normalised currents (clamped to [-1, 1])."""
         self.command[:] = np.clip(np.asarray(command, float), -1.0, 1.0)
         steps = max(1, int(round(duration / self.dt)))
+        e0 = self.state[self._energy]
         bm.advance(self.state, self.command, self.params, self.section_params, duration / steps, steps)
+        self._power = (self.state[self._energy] - e0) / duration
         self.time += duration
+        self._outputs_fresh = False
+
+    def invalidate(self) -> None:
+        """After ``state``, ``time`` or ``command`` were set from outside: outputs are recomputed."""
         self._outputs_fresh = False
 
     def _outputs(self) -> None:
@@ -74,8 +82,11 @@ class Simulator:
                              o[k, bm.O_PCR], o[k, bm.O_PCL], o[k, bm.O_F], o[k, bm.O_TAU]) for k in range(self.n)]
         g = self.n * bm.NS
         pp = self.state[g + bm.G_PP]
+        # the supply's power over the last step: p_P Q_P on a constant-flow supply, p_P times what
+        # the sections took on a load-sensing one (the energy state integrates either)
+        power = pp * self.machine.supply.flow if self.machine.supply.kind == "constant_flow" else self._power
         return Truth(self.time, secs, pp, self.machine.supply.tank_pressure,
-                     pp * self.machine.supply.flow, self.state[g + bm.G_ENERGY], self._acc_out.copy())
+                     power, self.state[g + bm.G_ENERGY], self._acc_out.copy())
 
     def read_sensors(self) -> Reading:
         """Sensor readings from the lagged pressures (the lag is part of the ODE) and accelerometers."""
@@ -90,6 +101,10 @@ class Simulator:
         """Published joint angles (rad) straight from the state, cheaper than truth()."""
         idx = np.arange(self.n) * bm.NS
         return self.state[idx + bm.Q] + np.array([geo.angle_offset for geo in self.geometry])
+
+    def measured_angles(self) -> np.ndarray:
+        """The joint angles (rad) as the description's angle sensors (``sensors.angles``) read them."""
+        return self.sensors.angles(self.angles())
 
 
 

@@ -153,6 +153,47 @@ def test_sim_clock_mode_publishes_clock(processes, ros_node):
     assert processes.stop(plant) == 0
 
 
+def test_lockstep_advances_a_sample_only_once_the_command_for_it_arrived(processes, ros_node):
+    """clock=sim, lockstep: the plant publishes a sample and waits - however long - for the next
+    command; each command lets it step exactly one sample (2 ms of simulated time); with no command
+    it steps on only after lockstep_timeout_s (counted on /diagnostics)."""
+    from rosgraph_msgs.msg import Clock
+    plant = processes.node("hydrodamp_plant.plant_node", "plant_lockstep",
+                           {"clock": "sim", "lockstep": True, "lockstep_timeout_s": 1.0})
+    clocks = subscribe(ros_node, Clock, "/clock")
+    diag = subscribe(ros_node, DiagnosticArray, "/diagnostics")
+    cmd = ros_node.create_publisher(Float64MultiArray, "/hydrodamp/valve/command", 10)
+
+    def sim_s():
+        c = clocks.msgs[-1].clock
+        return c.sec + 1e-9 * c.nanosec
+    # before any command: one sample per lockstep timeout, no more
+    assert spin_until(ros_node, lambda: len(clocks.msgs) >= 2, 30.0), processes.log(plant)
+    assert spin_until(ros_node, lambda: cmd.get_subscription_count() > 0, 10.0)
+    t0 = time.monotonic()
+    spin_until(ros_node, lambda: False, 2.5)
+    stepped = len(clocks.msgs)
+    assert stepped <= 2 + math.ceil((time.monotonic() - t0) / 1.0) + 1      # not the 500 a free-running plant takes
+    # each command: one more sample
+    for i in range(20):
+        n, t_before = len(clocks.msgs), sim_s()
+        cmd.publish(Float64MultiArray(data=[0.0, 0.0]))
+        assert spin_until(ros_node, lambda: len(clocks.msgs) > n, 2.0)
+        assert sim_s() - t_before == pytest.approx(0.002, abs=1e-6)
+        spin_until(ros_node, lambda: False, 0.05)          # and none while no command comes
+        assert len(clocks.msgs) == n + 1
+    status = [kv for d in diag.msgs for st in d.status for kv in st.values if kv.key == "lockstep_timeouts"]
+    assert status and int(status[-1].value) >= 1
+    assert processes.stop(plant) == 0
+
+
+def test_lockstep_needs_the_sim_clock(processes):
+    plant = processes.node("hydrodamp_plant.plant_node", "plant_lockstep_wall", {"lockstep": True})
+    plant.wait(30)
+    assert plant.returncode == 2
+    assert "lockstep: True: needs clock:=sim" in processes.log(plant)
+
+
 def test_parameters_load_from_a_yaml_file(processes, ros_node, tmp_path):
     """Parameters come from --params-file like on a full ROS install: initial angles and load applied."""
     import yaml

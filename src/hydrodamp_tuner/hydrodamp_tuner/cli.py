@@ -1,6 +1,7 @@
 """``tuner``: tune a gain schedule offline or live, or re-evaluate a gain file on a plan's episodes.
 
-    tuner offline PLAN --out DIR [--write SCHEDULE] [--jobs N] [--points REGEX] [--max-iterations N]
+    tuner offline PLAN --out DIR [--write SCHEDULE] [--jobs N | --scheduler ADDRESS] [--points REGEX] [--max-iterations N]
+    tuner fleet PLAN --machines DESC [DESC ...] --out DIR [--jobs N | --scheduler ADDRESS]
     tuner evaluate PLAN SCHEDULE [--points REGEX]
     tuner stability SCHEDULE [--out DIR] [--lever X]
     tuner live PLAN --out DIR [--points REGEX] [--iterations N] [--vibration-limit X] ...
@@ -10,7 +11,11 @@ the plant and controller cores in-process, the points in parallel over ``--jobs`
 writes ``schedule.yaml`` (or ``--write``), ``<point>.csv`` (iteration history), ``<point>.png`` (seed
 Fig. 30) and ``<point>_response.png`` (Fig. 53) into DIR; Ctrl-C keeps the finished points (the
 schedule is rewritten after each). ``--bag BAG`` replaces every episode's lever input by the operator
-commands recorded in a bag. ``live`` tunes over ROS against running nodes (see
+commands recorded in a bag. ``--scheduler ADDRESS`` runs the points on a Dask cluster instead of local
+processes (every worker needs the suite installed and the config files at the same paths).
+``fleet`` tunes one plan for many machine descriptions (variants of a machine, calibrated copies)
+at once, every point of every machine on the same executor, and writes DIR/<description>/schedule.yaml
+and a table of the fleet. ``live`` tunes over ROS against running nodes (see
 :mod:`hydrodamp_tuner.live`). Exit code 0 when every point was tuned, 1 when one failed or was
 interrupted, 2 for bad input (a plan or schedule refused, an existing schedule without --force).
 """
@@ -28,6 +33,8 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+
 from hydrodamp_common.cli import HelpFormatter, add_debug, refuse_existing, run
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
@@ -41,12 +48,14 @@ from .offline import (
     QueueProgress,
     evaluate_schedule,
     run_episode,
+    stability_record,
     tune_plan,
 )
 from .plan import TuningPlan, load_plan, select_episodes
 from .results import (
     plot_history,
     plot_response,
+    results_from_schedule,
     schedule_from_results,
     table,
     write_history,
@@ -119,6 +128,10 @@ def _response_plot(plan: TuningPlan, r: PointResult, out: Path) -> None:
 
 def offline(args) -> int:
     plan = load_plan(args.plan)
+    if args.machine:
+        path = resolve_config(args.machine)
+        load_machine(path)                   # refused here, before a point runs
+        plan = replace(plan, machine=str(path))
     if args.max_iterations:
         plan = replace(plan, max_iterations=args.max_iterations, min_iterations=min(plan.min_iterations, args.max_iterations))
     if args.bag:
@@ -133,6 +146,15 @@ def offline(args) -> int:
               f"# the 'tuning' record lists every point's cost, open-loop cost, iterations and convergence.\n")
     bar = ProgressBar(len(eps), plan.max_iterations)
     finished: list[PointResult] = []
+    kept: list[PointResult] = []
+    if args.keep:
+        # the points not tuned now keep the results a schedule of this plan recorded for them
+        selected = {e.name for e in eps}
+        old = load_schedule(resolve_config(args.keep), machine.section_names, allow_flagged=True)
+        kept = [r for r in results_from_schedule(plan, old) if r.episode.name not in selected]
+        # a kept verdict is re-made: the schedule must not carry a stale stability check's
+        for r in kept:
+            r.stability = stability_record(plan, machine, r.episode, r.gains)
     # Python raises Ctrl-C's KeyboardInterrupt wherever the main thread is, and a destructor or a
     # weakref callback (a garbage collection after the plots) swallows it ("Exception ignored in"):
     # a fresh clone's tuner ran on to the end that way. The request is kept, and raised again at the
@@ -154,7 +176,7 @@ def offline(args) -> int:
     previous_handler = signal.signal(signal.SIGINT, on_sigint)
 
     def save() -> None:
-        write_schedule(sched_path, schedule_from_results(plan, machine.section_names, machine.name, finished), header)
+        write_schedule(sched_path, schedule_from_results(plan, machine.section_names, machine.name, kept + finished), header)
 
     def on_result(r: PointResult) -> None:
         finished.append(r)
@@ -170,7 +192,10 @@ def offline(args) -> int:
     interrupted = False
     t0 = time.monotonic()
     try:
-        if args.jobs > 1 and len(eps) > 1:
+        if args.scheduler:
+            with dask_executor(args.scheduler) as ex:
+                tune_plan(plan, ex, None, on_result, eps)
+        elif args.jobs > 1 and len(eps) > 1:
             with multiprocessing.Manager() as mgr:
                 q = mgr.Queue()
                 stop = threading.Event()
@@ -205,6 +230,83 @@ def offline(args) -> int:
     return 0 if ok else 1
 
 
+class dask_executor:
+    """A ``concurrent.futures`` executor on the Dask scheduler at ``address`` (closed with the block)."""
+
+    def __init__(self, address: str):
+        try:
+            from distributed import Client
+        except ImportError:
+            raise ConfigError("--scheduler", address, "needs dask[distributed] installed") from None
+        self.client = Client(address, timeout=30)
+
+    def __enter__(self):
+        self.executor = self.client.get_executor()
+        return self.executor
+
+    def __exit__(self, *exc) -> None:
+        self.executor.shutdown(wait=False)
+        self.client.close()
+
+
+def fleet(args) -> int:
+    """One plan tuned for every description of ``--machines``, all points on one executor."""
+    from concurrent.futures import as_completed
+
+    from .offline import tune_point
+    base = load_plan(args.plan)
+    if args.max_iterations:
+        base = replace(base, max_iterations=args.max_iterations, min_iterations=min(base.min_iterations, args.max_iterations))
+    out = Path(args.out)
+    plans, machines = {}, {}
+    for m in args.machines:
+        path = resolve_config(m)
+        machine = load_machine(path)          # refused here, before anything runs
+        plans[path.stem] = replace(base, machine=str(path))
+        machines[path.stem] = machine
+        refuse_existing(out / path.stem / "schedule.yaml", args.force, "out")
+    if len(plans) != len(args.machines):
+        raise ConfigError("--machines", args.machines, "two descriptions share a file name")
+    eps = {name: select_episodes(p, args.points) for name, p in plans.items()}
+    total = sum(len(e) for e in eps.values())
+    results: dict[str, list[PointResult]] = {name: [] for name in plans}
+    t0 = time.monotonic()
+    local = None if args.scheduler else ProcessPoolExecutor(max_workers=max(1, args.jobs),
+                                                            mp_context=multiprocessing.get_context("forkserver"))
+    ctx = dask_executor(args.scheduler) if args.scheduler else None
+    ex = ctx.__enter__() if ctx else local
+    try:
+        futures = {ex.submit(tune_point, plans[name], ep): name for name, es in eps.items() for ep in es}
+        for i, f in enumerate(as_completed(futures), 1):
+            name = futures[f]
+            r = f.result()
+            results[name].append(r)
+            print(f"[{i}/{total}] {name} {r.episode.name}: J {100 * (1 - r.cost / r.open_loop_cost):.0f} % below open loop"
+                  if not r.error else f"[{i}/{total}] {name} {r.episode.name}: {r.error}", file=sys.stderr, flush=True)
+            if len(results[name]) == len(eps[name]):
+                d = out / name
+                d.mkdir(parents=True, exist_ok=True)
+                order = {e.name: j for j, e in enumerate(eps[name])}
+                results[name].sort(key=lambda q: order[q.episode.name])
+                write_schedule(d / "schedule.yaml",
+                               schedule_from_results(plans[name], machines[name].section_names, machines[name].name, results[name]),
+                               f"# Gain schedule written by hydrodamp_tuner (fleet) from {Path(base.source).name} for {name}.\n")
+    finally:
+        if ctx:
+            ctx.__exit__(None, None, None)
+        else:
+            local.shutdown()
+    rows = ["| description | points | mean reduction % | worst point reduction % |", "|---|---|---|---|"]
+    for name, rs in results.items():
+        red = [100 * (1 - r.cost / r.open_loop_cost) for r in rs if not r.error]
+        rows.append(f"| {name} | {len(rs)} | {np.mean(red):.1f} | {min(red):.1f} |" if red else f"| {name} | {len(rs)} | - | - |")
+    text = "\n".join(rows)
+    (out / "fleet.md").write_text(text + "\n")
+    print(text)
+    print(f"{total} points of {len(plans)} descriptions in {time.monotonic() - t0:.0f} s: {out}", file=sys.stderr)
+    return 0 if all(not r.error for rs in results.values() for r in rs) else 1
+
+
 def evaluate(args) -> int:
     """Score a gain schedule on the plan's episodes (see ``offline.evaluate_schedule``)."""
     plan = load_plan(args.plan)
@@ -221,43 +323,44 @@ def evaluate(args) -> int:
 
 
 def stability(args) -> int:
-    """Seed 6.3 for every point of a tuned schedule: modes open against closed loop, root loci."""
-    from hydrodamp_common.config_files import read_yaml
-
-    from .stability import check_point, plot_root_locus, root_locus
-    path = resolve_config(args.schedule)
-    d = read_yaml(path)
-    tuning = d.get("tuning") if isinstance(d, dict) else None
-    if not tuning or not tuning.get("points"):
-        raise ConfigError("tuning", None, f"{path} has no tuner record to check (points, their loads and angles)")
+    """Seed 6.3 on what the controller will run: the schedule loaded as the controller loads it (a
+    table it would refuse is refused here), every section with gains checked at its grid points,
+    between them and beyond them, at the levers where the valve meters and at rest; a root locus
+    PNG of each flagged point (or of the least damped one)."""
+    from .stability import check_schedule, plot_root_locus, root_locus
     machine = load_machine(resolve_config(args.machine))
+    sched = load_schedule(resolve_config(args.schedule), machine.section_names, allow_flagged=True)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    section = tuning["section"]
-    k = machine.section_names.index(section)
-    rows = ["| point | lever | open loop f Hz / zeta | closed loop f Hz / zeta | max abs z | stable | flagged |",
-            "|---|---|---|---|---|---|---|"]
-    flagged = 0
-    for p in tuning["points"]:
-        if not p.get("tuned", True):
-            continue
-        ang = {n: math.radians(a) for n, a in zip(machine.section_names, args.angles_deg)}
-        ang[machine.section_names[k]] = math.radians(p["angle_deg"])
-        g = (p["gains"].get("P", 0.0), p["gains"].get("I", 0.0), p["gains"].get("D", 0.0))
-        lever = p.get("current", 1.0) if args.lever is None else args.lever
-        r = check_point(machine, section, p["load_kg"], ang, p["direction"], g, d.get("hp_cutoff_hz", 1.0),
-                        d.get("feedback", "pressure"), tuning.get("delay_samples", 0), lever,
-                        lp_cutoff_hz=d.get("lp_cutoff_hz"))
-        rec = r.record()
-        flagged += rec["flagged"]
-        rows.append(f"| {p['episode']} | {rec['lever']:+.2f} | {rec['open_loop']['f_hz']:.2f} / {rec['open_loop']['zeta']:.3f} | "
-                    f"{rec['closed_loop']['f_hz']:.2f} / {rec['closed_loop']['zeta']:.3f} | {rec['max_abs_z']:.5f} | "
-                    f"{'yes' if rec['stable'] else 'NO'} | {'FLAGGED' if rec['flagged'] else 'no'} |")
-        locus = root_locus(machine, section, p["load_kg"], ang, p["direction"], g, d.get("hp_cutoff_hz", 1.0),
-                           tuning.get("delay_samples", 0), lever, lp_cutoff_hz=d.get("lp_cutoff_hz"))
-        plot_root_locus(out / f"{p['episode']}_root_locus.png", locus, f"{p['episode']} at lever {lever:+.2f}")
+    others = {n: math.radians(a) for n, a in zip(machine.section_names, args.angles_deg)}
+    tuned = [s for s, dirs in sched.tables.items() if any(np.any(t.values != 0.0) for t in dirs.values())]
+    if not tuned:
+        raise ConfigError("schedule", args.schedule, "has no section with a non-zero gain: nothing to check")
+    delay = (sched.tuning or {}).get("delay_samples", 1)
+    rows = ["| section | table | load kg | angle deg | lever | gains | P* / D* | open loop f Hz / zeta | "
+            "closed loop f Hz / zeta | max abs z | flagged |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    flagged, checked = [], []
+    for section in tuned:
+        def progress(i, n, section=section):
+            if i % 10 == 0 or i == n:
+                print(f"{section}: {i}/{n} points checked", file=sys.stderr, flush=True)
+        pts = check_schedule(machine, sched, section, delay, others, progress)
+        for p in pts:
+            rows.append(f"| {section} " + p.row())
+            checked.append((section, p))
+            if p.result.flagged:
+                flagged.append((section, p))
+    worst = flagged or [min(checked, key=lambda sp: sp[1].result.closed_loop.dominant()[1])]
+    for section, p in worst[:6]:
+        ang = dict(others)
+        ang[section] = math.radians(p.angle_deg)
+        locus = root_locus(machine, section, p.load_kg, ang, p.table, p.gains, sched.hp_cutoff_hz, delay, p.lever,
+                           lp_cutoff_hz=sched.lp_cutoff_hz, feedback=sched.feedback)
+        name = f"{section}_{p.table}_{p.load_kg:g}kg_{p.angle_deg:.0f}deg_{p.lever:.2f}"
+        plot_root_locus(out / f"{name}_root_locus.png", locus, f"{section} {p.table} at lever {p.lever:.2f}")
     print("\n".join(rows))
-    print(f"flagged_points: {flagged}")
+    print(f"checked_points: {len(checked)}")
+    print(f"flagged_points: {len(flagged)}")
     return 1 if flagged else 0
 
 
@@ -277,13 +380,26 @@ def build_parser() -> argparse.ArgumentParser:
     o = command("offline", "tune in-process on the simulator cores")
     o.add_argument("plan", help="tuning plan: a name in config/ or a path")
     o.add_argument("--out", default="out/tuning", help="directory of the histories, plots and schedule.yaml")
-    o.add_argument("--write", default="", help="write the schedule here instead of OUT/schedule.yaml")
+    o.add_argument("--write", default="", help="write the schedule here (default: OUT/schedule.yaml)")
     o.add_argument("--force", action="store_true", help="replace an existing schedule (OUT/schedule.yaml or --write)")
     o.add_argument("--jobs", type=int, default=max(1, multiprocessing.cpu_count()), help="worker processes")
     o.add_argument("--points", default=None, help="regular expression of the point names to tune (default: all)")
     o.add_argument("--max-iterations", type=int, default=0, help="iterations per search (0: the plan's)")
-    o.add_argument("--bag", default="", help="replay the operator commands of this bag as every episode's input")
+    o.add_argument("--bag", default="", help="replay the operator commands of this bag as every episode's input (default: the plan's profiles)")
+    o.add_argument("--scheduler", default="", help="a Dask scheduler's address: run the points there (default: local processes)")
+    o.add_argument("--machine", default="", help="tune on this description instead of the plan's (a calibrated one) (default: the plan's)")
+    o.add_argument("--keep", default="", help="a schedule of this plan: the points --points leaves out keep its results (default: they are not tuned)")
     o.set_defaults(func=offline)
+    f = command("fleet", "tune one plan for many machine descriptions at once (local processes or a Dask cluster)")
+    f.add_argument("plan", help="tuning plan: a name in config/ or a path")
+    f.add_argument("--machines", nargs="+", required=True, help="machine descriptions: names in config/ or paths")
+    f.add_argument("--out", default="out/fleet", help="directory: <description>/schedule.yaml per machine and fleet.md")
+    f.add_argument("--force", action="store_true", help="replace existing schedules")
+    f.add_argument("--jobs", type=int, default=max(1, multiprocessing.cpu_count()), help="worker processes (without --scheduler)")
+    f.add_argument("--scheduler", default="", help="a Dask scheduler's address (default: local processes)")
+    f.add_argument("--points", default=None, help="regular expression of the point names to tune (default: all)")
+    f.add_argument("--max-iterations", type=int, default=0, help="iterations per search (0: the plan's)")
+    f.set_defaults(func=fleet)
     e = command("evaluate", "score a gain schedule on the plan's episodes")
     e.add_argument("plan", help="tuning plan: a name in config/ or a path")
     e.add_argument("schedule", help="gain schedule: a name in config/ or a path")
@@ -306,9 +422,22 @@ def build_parser() -> argparse.ArgumentParser:
     li.add_argument("--controller", default="/hydrodamp_controller", help="the controller node's name")
     li.add_argument("--reset", choices=("sim", "operator"), default="sim",
                     help="sim: call /hydrodamp/sim/reset before each episode; operator: wait for Enter")
-    li.add_argument("--vibration-limit", type=float, default=math.inf,
-                    help="abort an episode when |target| exceeds this (target's unit) and restore the last safe gains")
+    li.add_argument("--vibration-limit", type=float, default=None,
+                    help="abort an episode when its limit signal deviates by more than this from its first sample "
+                         "(the signal's unit) and restore the last safe gains (default: 2 x the open-loop episode's)")
     li.add_argument("--timeout-s", type=float, default=30.0, help="how long to wait for the nodes and services, s")
+    li.add_argument("--angle-topic", default="/hydrodamp/sim/joint_states",
+                    help="JointState topic of the tuned joint's angle (a machine: /hydrodamp/joint_states)")
+    li.add_argument("--hold-enable", action="store_true",
+                    help="simulator only: the tuner holds the tuning enable itself (on a machine the operator does)")
+    li.add_argument("--authority-ramp", type=int, default=5, help="episodes over which authority rises to the plan's")
+    li.add_argument("--authority-start", type=float, default=0.3, help="share of the plan's authority at the first episode")
+    li.add_argument("--from", dest="from_schedule", default="",
+                    help="start each point at this schedule's gains (the offline, calibrated one) (default: zero gains)")
+    li.add_argument("--dither", type=float, default=None,
+                    help="the plan's dither amplitude times this (default: 0.25 with --from, else 1)")
+    li.add_argument("--confirm", type=int, default=0,
+                    help="re-run the start and the result this often each; write the result only if better beyond the spread")
     li.set_defaults(func=live)
     return ap
 

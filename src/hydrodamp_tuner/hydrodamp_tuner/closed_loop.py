@@ -15,7 +15,7 @@ from hydrodamp_common.machine import Machine
 from hydrodamp_common.operator_profile import OperatorProfile
 from hydrodamp_controller.controller import DampingController
 from hydrodamp_controller.gain_schedule import GainSchedule
-from hydrodamp_controller.supervisor import SupervisorConfig
+from hydrodamp_controller.supervisor import Mode, SupervisorConfig
 from hydrodamp_plant.simulator import make_simulator
 
 
@@ -32,12 +32,13 @@ class LoopRun:
     supply_power: np.ndarray   # W
     accelerometer_names: tuple = ()
     strokes: np.ndarray | None = None  # (k, N) cylinder strokes, m (truth)
+    damping: np.ndarray | None = None  # (k, N) bool: the section's supervisor was damping (None: open loop)
 
 
 def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSchedule | None,
                     load: float = 0.0, dt: float = 0.002, noise: bool = True, seed: int = 1,
                     supervisor: SupervisorConfig | None = None, delay_samples: int = 0,
-                    deadband: float | None = None) -> LoopRun:
+                    deadband: float | None = None, balance_at_rest: bool = True) -> LoopRun:
     """``schedule`` None: open loop (the valve gets the lever). The load mass and the cylinder
     strokes are given to the controller as known (the estimator's job is tested on its own); the
     acceleration feedback gets the first accelerometer's second reading (across the boom on the crane,
@@ -49,11 +50,12 @@ def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSc
     ctl = None
     if schedule is not None:
         sup = supervisor or SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0)
-        ctl = DampingController(names, dt, schedule, sup, deadband=deadband)
+        ctl = DampingController.for_machine(m, dt, schedule, sup, deadband=deadband, balance_at_rest=balance_at_rest)
     n = int(round(profile.duration / dt))
     k = len(names)
     t, energy, power = np.empty(n), np.empty(n), np.empty(n)
     ang, cmd, cur, pwr, pwl, strokes = (np.empty((n, k)) for _ in range(6))
+    damping = np.zeros((n, k), bool) if ctl is not None else None
     acc = np.empty((n, len(m.sensors.accelerometers), 3))
     ages = np.zeros(k)
     pending = [np.zeros(k)] * delay_samples
@@ -78,5 +80,7 @@ def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSc
         strokes[i] = [s.stroke for s in tr.sections]
         cmd[i], cur[i], pwr[i], pwl[i] = c, u, rd.p_wr, rd.p_wl
         acc[i] = rd.accelerometers
+        if ctl is not None:
+            damping[i] = [st.mode is Mode.DAMPING for st in ctl.status]
     return LoopRun(t, ang, cmd, cur, pwr, pwl, energy, acc, power,
-                   tuple(a.name for a in m.sensors.accelerometers), strokes)
+                   tuple(a.name for a in m.sensors.accelerometers), strokes, damping)

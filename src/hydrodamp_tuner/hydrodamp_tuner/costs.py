@@ -6,6 +6,7 @@
 | ``integral_abs`` | int_{t1}^{t2} abs(y(k, t)) dt (y an acceleration: J_cab, J_bkt) | Eq. 9.3 |
 | ``fft_band`` | int_{f1}^{f2} mod_FFT(y) df, the one-sided amplitude spectrum over a band | Eq. 9.4 |
 | ``travel_loss`` | max(0, abs(dpsi(k) - dpsi(1)) / abs(dpsi(1)) - tol), dpsi = psi(t2) - psi(t1): the share of the motion lost or gained beyond a tolerance | (speed kept) |
+| ``final_offset`` | max(0, abs(y(k, t2) - y(1, t2)) - tol), tol in the target's unit: where the boom ends against where the open loop ends, beyond a tolerance (a damped stop must not leave the boom elsewhere) | (position kept) |
 | ``weighted`` | sum_i w_i J_i / J_i(1), each term normalised by its own iteration-1 value (a term that is 0 at iteration 1, like ``travel_loss``, is taken as it is) | 10.4 trade-off |
 
 ``integral_abs`` and ``fft_band`` take an optional zero-phase high-pass (``highpass_hz``): an
@@ -22,7 +23,10 @@ from scipy import signal
 
 from hydrodamp_controller.performance import Reference, j_psi, reference_fit
 
-COST_KINDS = ("j_psi", "integral_abs", "fft_band", "travel_loss", "weighted")
+# older plans name the tuned section's joint angle ``psi`` (the crane's outer boom); it is ``angle`` on every machine
+TARGET_ALIASES = {"psi": "angle"}
+
+COST_KINDS = ("j_psi", "integral_abs", "fft_band", "travel_loss", "final_offset", "weighted")
 
 
 def _window(t: np.ndarray, t1: float, t2: float) -> np.ndarray:
@@ -52,6 +56,14 @@ def travel(t: np.ndarray, y: np.ndarray, t1: float, t2: float) -> float:
     s = _window(t, t1, t2)
     ys = np.asarray(y)[s]
     return float(np.mean(ys[-10:]) - ys[0])
+
+
+def end_value(t: np.ndarray, y: np.ndarray, t2: float) -> float:
+    """y at t2: the mean of the 10 samples up to it (a sensor's noise averaged)."""
+    i = int(np.searchsorted(t, t2, side="right"))
+    if i < 10:
+        raise ValueError(f"final_offset: fewer than 10 samples up to t2 = {t2} s")
+    return float(np.mean(np.asarray(y)[i - 10:i]))
 
 
 def amplitude_spectrum(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -85,14 +97,15 @@ class CostSpec:
     ``psi`` (the tuned section's angle, deg), ``accelerometer`` (its across-boom reading, m/s^2) or
     ``p_raise`` (the raise workport pressure, bar)."""
     kind: str = "j_psi"
-    target: str = "psi"
+    target: str = "angle"
     t1: float | None = None          # s; None: the first lever step of the episode
     t2: float | None = None          # s; None: the end of the episode
     f1: float = 0.0                  # Hz (fft_band)
     f2: float = 8.0
     highpass_hz: float | None = None
     end_tol: float = 0.1             # j_psi: psi_D meets iteration 1 at t1, t2 within this (deg)
-    tolerance: float = 0.0           # travel_loss: this share of the motion may be lost for free
+    tolerance: float = 0.0           # travel_loss: this share of the motion may be lost for free;
+                                     # final_offset: this much (target unit) off the open loop's end is free
     terms: list[tuple[float, "CostSpec"]] = field(default_factory=list)   # weighted: (w_i, spec_i)
 
     def __post_init__(self) -> None:
@@ -100,9 +113,20 @@ class CostSpec:
             raise ValueError(f"cost kind {self.kind!r}: must be one of {', '.join(COST_KINDS)}")
         if self.kind == "weighted" and not self.terms:
             raise ValueError("a weighted cost needs terms: [[weight, {kind: ...}], ...]")
+        self.target = TARGET_ALIASES.get(self.target, self.target)
 
     def targets(self) -> set[str]:
         return set().union(*(t.targets() for _, t in self.terms)) if self.kind == "weighted" else {self.target}
+
+
+def target_signal(signals: dict[str, np.ndarray], target: str) -> np.ndarray:
+    """The target's array from ``signals``, found under its name or any of its aliases."""
+    if target in signals:
+        return signals[target]
+    for alias, name in TARGET_ALIASES.items():
+        if name == target and alias in signals:
+            return signals[alias]
+    raise KeyError(f"no signal for the cost target {target!r} (have {', '.join(sorted(signals))})")
 
 
 class Cost:
@@ -117,26 +141,38 @@ class Cost:
         self.reference: Reference | None = None
         self.terms: list[tuple[float, Cost, float]] = []
         self.travel1 = 0.0
+        self.final1 = 0.0
         if spec.kind == "travel_loss":
-            self.travel1 = travel(t, signals1[spec.target], self.t1, self.t2)
+            self.travel1 = travel(t, target_signal(signals1, spec.target), self.t1, self.t2)
             if self.travel1 == 0.0:
                 raise ValueError(f"travel_loss: {spec.target} does not move in [{self.t1}, {self.t2}] s at iteration 1")
+        elif spec.kind == "final_offset":
+            self.final1 = end_value(t, target_signal(signals1, spec.target), self.t2)
         elif spec.kind == "j_psi":
-            self.reference = reference_fit(t, signals1[spec.target], self.t1, self.t2, spec.end_tol)
+            self.reference = reference_fit(t, target_signal(signals1, spec.target), self.t1, self.t2, spec.end_tol)
         elif spec.kind == "weighted":
             for w, sub in spec.terms:
                 c = Cost(sub, t, signals1, t_step)
                 self.terms.append((w, c, c(t, signals1) or 1.0))
 
+    @property
+    def notes(self) -> list[str]:
+        """What iteration 1's references say of themselves (a j_psi fit that misses its ends)."""
+        if self.reference is not None and self.reference.note:
+            return [self.reference.note]
+        return [n for _, c, _ in self.terms for n in c.notes]
+
     def __call__(self, t: np.ndarray, signals: dict[str, np.ndarray]) -> float:
         s = self.spec
         if s.kind == "weighted":
             return float(sum(w * c(t, signals) / n for w, c, n in self.terms))
-        y = signals[s.target]
+        y = target_signal(signals, s.target)
         if s.kind == "j_psi":
             return j_psi(t, y, self.reference)
         if s.kind == "travel_loss":
             return max(0.0, abs(travel(t, y, self.t1, self.t2) - self.travel1) / abs(self.travel1) - s.tolerance)
+        if s.kind == "final_offset":
+            return max(0.0, abs(end_value(t, y, self.t2) - self.final1) - s.tolerance)
         if s.kind == "integral_abs":
             return integral_abs(t, y, self.t1, self.t2, s.highpass_hz)
         return fft_band(t, y, self.t1, self.t2, s.f1, s.f2, s.highpass_hz)

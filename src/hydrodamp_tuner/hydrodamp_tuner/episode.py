@@ -10,7 +10,7 @@ Target outputs (``TARGETS``), each an array over the episode's samples:
 
 | name | signal | unit |
 |---|---|---|
-| ``psi`` | the tuned section's joint angle (simulator truth or the machine's angle sensor) | deg |
+| ``angle`` | the tuned section's joint angle (simulator truth or the machine's angle sensor); ``psi`` is an alias kept for older plans (the crane's outer boom's angle is psi) | deg |
 | ``accelerometer`` | the first accelerometer's second reading (across the boom on the crane) | m/s^2 |
 | ``accelerometer.<name>`` | the named accelerometer's second reading (vertical on the wheel loader: ``accelerometer.cab``, ``accelerometer.bucket``, seed 9.3) | m/s^2 |
 | ``p_raise``, ``p_lower`` | the tuned section's workport pressures (the sensors) | bar |
@@ -25,10 +25,22 @@ import numpy as np
 
 from hydrodamp_common.operator_profile import OperatorProfile
 
-from .costs import CostSpec
+from .costs import TARGET_ALIASES, CostSpec
 
-TARGETS = ("psi", "accelerometer", "p_raise", "p_lower")
-DIRECTIONS = ("raise", "lower")
+TARGETS = ("angle", "accelerometer", "p_raise", "p_lower")
+# the schedule's moving tables, then its tables for the lever at rest after a raise / a lowering
+# (the stop: the episode's cost window starts where the lever returns to zero)
+DIRECTIONS = ("raise", "lower", "rest_after_raise", "rest_after_lower")
+MOVING = ("raise", "lower")
+
+
+def canonical_target(name: str) -> str:
+    """A target's name, an alias (``psi``) resolved."""
+    return TARGET_ALIASES.get(name, name)
+
+
+def is_target(name: str) -> bool:
+    return canonical_target(name) in TARGETS or name.startswith("accelerometer.")
 
 
 @dataclass(frozen=True)
@@ -44,11 +56,23 @@ class Episode:
 
     def __post_init__(self) -> None:
         if self.direction not in DIRECTIONS:
-            raise ValueError(f"episode {self.name}: direction {self.direction!r} must be raise or lower")
+            raise ValueError(f"episode {self.name}: direction {self.direction!r} must be one of {', '.join(DIRECTIONS)}")
         for t in self.cost.targets():
-            if t not in TARGETS and not t.startswith("accelerometer."):
+            if not is_target(t):
                 raise ValueError(f"episode {self.name}: cost target {t!r} must be one of {', '.join(TARGETS)}"
                                  " or accelerometer.<name>")
+
+    @property
+    def at_rest(self) -> bool:
+        """A stop episode: its point is the lever at rest after a motion."""
+        return self.direction not in MOVING
+
+    @property
+    def lever(self) -> float:
+        """The largest |lever| the tuned section's profile plays: where the valve meters during the
+        episode (0 for a ride with the lever held at zero, whatever ``current`` defaults to)."""
+        bp = self.profile.commands.get(self.section)
+        return 0.0 if bp is None or len(bp) == 0 else float(np.max(np.abs(np.asarray(bp)[:, 1])))
 
     @property
     def t_step(self) -> float:
@@ -58,6 +82,21 @@ class Episode:
             return 0.0
         moving = np.nonzero(bp[:, 1] != 0.0)[0]
         return float(bp[moving[0], 0]) if len(moving) else 0.0
+
+    @property
+    def t_release(self) -> float:
+        """The first time the tuned section's lever returns to zero after it moved (the stop)."""
+        bp = self.profile.commands.get(self.section)
+        if bp is None:
+            return 0.0
+        t0 = self.t_step
+        back = np.nonzero((bp[:, 0] > t0) & (bp[:, 1] == 0.0))[0]
+        return float(bp[back[0], 0]) if len(back) else self.profile.duration
+
+    @property
+    def t_window(self) -> float:
+        """Where the cost window starts by default: the lever step, or for a stop the release."""
+        return self.t_release if self.at_rest else self.t_step
 
 
 def with_start(profile: OperatorProfile, section: str, angle_deg: float, load: float) -> OperatorProfile:
@@ -79,7 +118,7 @@ def scale_lever(profile: OperatorProfile, section: str, current: float) -> Opera
 def signals(run, k: int) -> dict[str, np.ndarray]:
     """The target outputs of section k from an episode's run (``closed_loop.LoopRun``: SI in,
     TARGETS units out)."""
-    out = {"psi": np.degrees(run.angles[:, k]), "p_raise": run.p_wr[:, k] / 1e5, "p_lower": run.p_wl[:, k] / 1e5}
+    out = {"angle": np.degrees(run.angles[:, k]), "p_raise": run.p_wr[:, k] / 1e5, "p_lower": run.p_wl[:, k] / 1e5}
     acc = run.accelerometers
     if acc is not None and acc.ndim == 3 and acc.shape[1]:
         out["accelerometer"] = acc[:, 0, 1]
@@ -92,7 +131,7 @@ def profile_from_bag(bag: str | Path, sections: list[str], angle_names: list[str
                      joy_topic: str = "/hydrodamp/operator/joy") -> OperatorProfile:
     """The operator's lever commands of a recorded bag as a step-and-hold profile.
 
-    Every Joy message is a breakpoint (``axes[k]`` = lever of section k, README topic table); time
+    Every Joy message is a breakpoint (``axes[k]`` = lever of section k, docs/topics.md); time
     runs from the first message. The initial angles are the first ``/hydrodamp/sim/joint_states``
     (simulator) or ``/hydrodamp/joint_states`` (machine angle sensors) sample, the load the last
     ``/hydrodamp/estimator/load_mass`` if recorded. ``angle_names``: the sections' joint names

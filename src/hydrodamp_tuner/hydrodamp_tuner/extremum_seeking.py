@@ -9,8 +9,10 @@ One iteration k is one episode: the gains theta(k) are run, the episode's cost J
 
 The seed writes the filter's pole as z = -phi: a high-pass needs it inside the unit circle, |phi| < 1;
 phi < 0 puts it on the positive real axis (a smooth first-order high-pass), phi = 0 is a plain
-difference. The demodulation phase Phi_i defaults to the filter's phase at w_i, so that xi_i is in
-phase with the dither's effect on J and its mean is the gradient: E[xi_i] = alpha beta |H(w_i)| dJ/du_i / 2.
+difference. With J(k) ~ J0 + g_i alpha cos(w_i k) the high-passed cost is |H| g_i alpha
+cos(w_i k + arg H(w_i)); demodulating with cos(w_i k - Phi_i) leaves a mean of |H| g_i alpha
+cos(arg H + Phi_i) / 2, so the phase Phi_i defaults to -arg H(w_i): xi_i is then in phase with the
+dither's effect on J and its mean is the gradient, E[xi_i] = alpha beta |H(w_i)| dJ/du_i / 2.
 
 Every gain is searched in normalised units u in [-1, 1] over its bounds (so gains of different
 size, P* per MPa and D* per MPa/s, move alike) - linearly, or, for a gain with a ``scale``, through
@@ -84,7 +86,7 @@ class ESConfig:
     gamma: float = 2.0                  # integrator gain (cost normalised to ~1)
     phi: float = -0.3                   # high-pass of Fig. 29: pole at z = -phi
     omegas: tuple[float, ...] = DEFAULT_OMEGAS
-    phases: tuple[float, ...] | None = None   # Phi_i; None: the high-pass phase at w_i
+    phases: tuple[float, ...] | None = None   # Phi_i; None: -arg H(w_i), the high-pass's phase undone
     alpha_decay: float = 0.97           # dither shrinks by this per iteration ...
     alpha_min: float = 0.03             # ... down to this, so the end point is precise
     max_step: float = 0.15              # largest move of theta^ per iteration (normalised)
@@ -122,12 +124,13 @@ class ExtremumSeeker:
         self.bounds, self.cfg = list(bounds), cfg
         self.omegas = np.array(cfg.omegas[:n])
         self.phases = (np.array(cfg.phases[:n]) if cfg.phases is not None
-                       else np.array([self.highpass_phase(w) for w in self.omegas]))
+                       else -np.array([self.highpass_phase(w) for w in self.omegas]))
         u0 = np.array([b.normalise(b.start) for b in bounds])
         self.state = ESState(theta_hat=u0, alpha=cfg.alpha)
         self._limit()
 
     def highpass_phase(self, w: float) -> float:
+        """arg H(e^{jw}) of the high-pass (z - 1)/(z + phi), rad."""
         z = np.exp(1j * w)
         return float(np.angle((z - 1.0) / (z + self.cfg.phi)))
 

@@ -9,7 +9,7 @@ The best gains that keep the final angle within ``--final-tol-deg`` and the rais
 Per load it also prints how much of the pump's delivery over the lever time reached the cylinder
 in open loop, and, among the gains that cut J_psi by ``--target`` or more, the smallest loss of
 final angle: at the full lever the valve is saturated on a constant-flow supply, so a correction can
-only bleed flow to tank, and what it bleeds is travel lost (README, "Controller").
+only bleed flow to tank, and what it bleeds is travel lost (docs/controller.md).
 
     python -m hydrodamp_tuner.grid_search --loads-kg 0 1000 --out out/grid
 

@@ -87,18 +87,21 @@ def gains_tuple(names: list[str], values) -> tuple[float, float, float]:
     return tuple(g.get(n, 0.0) for n in GAIN_NAMES)
 
 
-def point_schedule(plan: TuningPlan, sections: list[str], section: str, gains):
-    """The schedule of one set of ``gains`` (plan order) on ``section``, in both directions' tables so
-    they act whatever the lever does, with the plan's feedback, high-pass and angle hold."""
+def point_schedule(plan: TuningPlan, sections: list[str], section: str, gains, at_rest: bool = False):
+    """The schedule of one set of ``gains`` (plan order) on ``section``, with the plan's feedback,
+    high-pass and angle hold: in both moving tables so they act whatever the lever does, or for a
+    stop point (``at_rest``) in both tables for the lever at rest only (the motion before it undamped)."""
     g = gains_tuple([b.name for b in plan.gains], gains)
-    return constant_schedule(sections, {section: {"raise": g, "lower": g}}, plan.feedback, plan.hp_cutoff_hz,
+    tables = {"rest_after_raise": g, "rest_after_lower": g} if at_rest else {"raise": g, "lower": g}
+    return constant_schedule(sections, {section: tables}, plan.feedback, plan.hp_cutoff_hz,
                              plan.angle_hold, plan.lp_cutoff_hz, plan.valve_overlap, plan.lowering_balance)
 
 
 def run_episode(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> LoopRun:
     """One episode with ``gains`` (plan order, see :func:`point_schedule`); None runs open loop (the
     valve gets the lever)."""
-    schedule = None if gains is None else point_schedule(plan, machine.section_names, episode.section, gains)
+    schedule = None if gains is None else point_schedule(plan, machine.section_names, episode.section, gains,
+                                                         episode.at_rest)
     return run_closed_loop(machine, episode.profile, schedule, episode.load, noise=plan.noise,
                            supervisor=plan.supervisor, delay_samples=plan.delay_samples)
 
@@ -112,7 +115,7 @@ class EpisodeScorer:
         zero = np.zeros(len(plan.gains))
         run = run_episode(plan, machine, episode, zero)
         t, sig = self._signals(run)
-        self.cost = Cost(episode.cost, t, sig, episode.t_step)
+        self.cost = Cost(episode.cost, t, sig, episode.t_window)
         self.open_loop_cost = self.cost(t, sig)
         self.open_loop_run = run
         if not self.open_loop_cost > 0.0:
@@ -211,9 +214,9 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
             gains, j, history, is_converged = fine
     flat = flat_note(history)
     is_converged = is_converged and not flat
-    note = "; ".join(n for n in (won, flat) if n)
+    note = "; ".join(n for n in (won, flat, *getattr(getattr(score, "cost", None), "notes", ())) if n)
     stab = stability_record(plan, machine, episode, gains)
-    if stab is not None and stab["flagged"] and plan.on_flagged == "safe":
+    if stab["flagged"] and plan.on_flagged == "safe":
         gains, j, stab, why = safe_candidate(plan, machine, episode, ran, j_ol)
         note = (note + "; " if note else "") + why
     return PointResult(episode, names, gains, j, j_ol, len(history), is_converged, history, note=note,
@@ -239,14 +242,13 @@ def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history
         "every good candidate was flagged by the stability check: zero gains written"
 
 
-def stability_record(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> dict | None:
-    """Seed 6.3's check of the written gains at the point's lever (``stability``); None if the
-    plan's feedback is not modelled there."""
-    if plan.feedback != "pressure":
-        return None
+def stability_record(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> dict:
+    """Seed 6.3's check of the written gains (``stability``): a moving point at the lever its episode
+    plays (a ride with the lever at zero: the valve at rest, judged linearly), a stop point at rest,
+    any feedback the plan uses."""
     r = check_point(machine, episode.section, episode.load, episode.profile.initial_angles, episode.direction,
                     gains_tuple([b.name for b in plan.gains], gains), plan.hp_cutoff_hz, plan.feedback,
-                    plan.delay_samples, lever=episode.current, lp_cutoff_hz=plan.lp_cutoff_hz)
+                    plan.delay_samples, lever=0.0 if episode.at_rest else episode.lever, lp_cutoff_hz=plan.lp_cutoff_hz)
     return r.record()
 
 

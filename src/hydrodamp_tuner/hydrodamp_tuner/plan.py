@@ -29,7 +29,7 @@ from hydrodamp_controller.gain_schedule import (
 from hydrodamp_controller.supervisor import SupervisorConfig
 
 from .costs import COST_KINDS, CostSpec
-from .episode import DIRECTIONS, TARGETS, Episode, scale_lever, with_start
+from .episode import DIRECTIONS, MOVING, TARGETS, Episode, is_target, scale_lever, with_start
 from .extremum_seeking import ESConfig, GainBounds
 
 PLAN_AXES = ("load_kg", "current", "angle_deg")   # in the gain schedule's axis order
@@ -79,9 +79,10 @@ def _cost(d, where: str, source: str) -> CostSpec:
     kind = d.get("kind", "j_psi")
     if kind not in COST_KINDS:
         raise ConfigError(f"{where}.kind", kind, f"must be one of {', '.join(COST_KINDS)}", source)
-    target = d.get("target", "psi")
-    if kind != "weighted" and target not in TARGETS and not str(target).startswith("accelerometer."):
-        raise ConfigError(f"{where}.target", target, f"must be one of {', '.join(TARGETS)} or accelerometer.<name>", source)
+    target = d.get("target", "angle")
+    if kind != "weighted" and not is_target(str(target)):
+        raise ConfigError(f"{where}.target", target, f"must be one of {', '.join(TARGETS)} (psi: an alias of angle) "
+                          "or accelerometer.<name>", source)
     terms = []
     if kind == "weighted":
         raw = d.get("terms")
@@ -96,7 +97,10 @@ def _cost(d, where: str, source: str) -> CostSpec:
         if v is not None and (not isinstance(v, (int, float)) or v < 0):
             raise ConfigError(f"{where}.{k}", v, "must be a non-negative number", source)
     tol = d.get("tolerance", 0.0)
-    if not isinstance(tol, (int, float)) or not 0.0 <= tol < 1.0:
+    if kind == "final_offset":
+        if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not 0.0 <= tol < 1e3:
+            raise ConfigError(f"{where}.tolerance", tol, "must be a non-negative number in the target's unit", source)
+    elif not isinstance(tol, (int, float)) or not 0.0 <= tol < 1.0:
         raise ConfigError(f"{where}.tolerance", tol, "must be a fraction in [0, 1)", source)
     return CostSpec(kind, target, opt["t1_s"], opt["t2_s"], float(d.get("f1_hz", 0.0)), float(d.get("f2_hz", 8.0)),
                     opt["highpass_hz"], float(d.get("end_tol_deg", 0.1)), float(tol), terms)
@@ -199,7 +203,7 @@ def load_plan(path: str | Path) -> TuningPlan:
             raise ConfigError(w, e, "must be a mapping", src)
         direction = e.get("direction")
         if direction not in DIRECTIONS:
-            raise ConfigError(f"{w}.direction", direction, "must be raise or lower", src)
+            raise ConfigError(f"{w}.direction", direction, f"must be one of {', '.join(DIRECTIONS)}", src)
         prof = e.get("profile")
         if isinstance(prof, str):
             if prof not in profiles:
@@ -223,11 +227,14 @@ def load_plan(path: str | Path) -> TuningPlan:
         if (direction, ang) in templates:
             raise ConfigError(w, name, f"a second episode for {direction} at angle {ang}", src)
         templates[(direction, ang)] = (name, profile, ep_cost)
-    directions = d.get("directions", list(DIRECTIONS))
+    directions = d.get("directions", list(MOVING))
     if (not isinstance(directions, list) or not directions or any(x not in DIRECTIONS for x in directions)
             or len(set(directions)) != len(directions)):
-        raise ConfigError("directions", directions, "must list raise and/or lower (raise only: its gains for both tables)", src)
-    if directions == ["lower"]:
+        raise ConfigError("directions", directions, f"must list tables of {', '.join(DIRECTIONS)} "
+                          "(raise only: its gains for both moving tables)", src)
+    if not any(x in MOVING for x in directions):
+        raise ConfigError("directions", directions, "must tune raise or lower too (the tables a moving lever uses)", src)
+    if [x for x in directions if x in MOVING] == ["lower"]:
         raise ConfigError("directions", directions, "a single tuned direction must be raise (the controller's table at a zero lever)", src)
     try:
         angle_hold = parse_angle_hold(d.get("angle_hold"), machine.section_names)
@@ -241,7 +248,9 @@ def load_plan(path: str | Path) -> TuningPlan:
             if (direction, ang) not in templates:
                 raise ConfigError("episodes", sorted(eps_d), f"no episode for {direction} at angle_deg {ang}", src)
             name, profile, ep_cost = templates[(direction, ang)]
-            for cur in currents:
+            # a stop point is the lever at rest: the rest tables have no current axis, the episode
+            # plays its lever as written
+            for cur in (currents if direction in MOVING else [None]):
                 # the current axis scales the episode's lever (written for the full lever)
                 prof = profile if cur is None else scale_lever(profile, section, cur)
                 for load in axes["load_kg"]:

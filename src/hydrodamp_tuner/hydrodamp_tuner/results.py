@@ -18,6 +18,7 @@ from hydrodamp_controller.gain_schedule import (
     AXIS_SCALE,
     DIRECTIONS,
     GAIN_NAMES,
+    REST_TABLES,
     GainSchedule,
     GainTable,
 )
@@ -43,25 +44,49 @@ def point_record(r: PointResult) -> dict:
     return rec
 
 
+def results_from_schedule(plan: TuningPlan, schedule: GainSchedule) -> list[PointResult]:
+    """The tuned points a schedule's ``tuning`` record holds, as results of ``plan``'s episodes (its
+    points by name; one the plan no longer has is left out): what ``tuner offline --keep`` keeps."""
+    by_name = {e.name: e for e in plan.episodes}
+    out = []
+    for rec in (schedule.tuning or {}).get("points") or []:
+        ep = by_name.get(rec.get("episode"))
+        if ep is None or not rec.get("tuned"):
+            continue
+        names = [b.name for b in plan.gains]
+        gains = np.array([float(rec["gains"].get(n, 0.0)) for n in names])
+        out.append(PointResult(ep, names, gains, float(rec["cost"]), float(rec["open_loop_cost"]),
+                               int(rec.get("iterations", 0)), bool(rec.get("converged", False)),
+                               note=rec.get("note", ""), stability=rec.get("stability")))
+    return out
+
+
 def schedule_from_results(plan: TuningPlan, sections: list[str], machine_name: str,
                           results: list[PointResult]) -> GainSchedule:
-    """The gain schedule of the plan's grid; a point without a result keeps zero gains (``tuned: false``)."""
+    """The gain schedule of the plan's grid; a point without a result keeps zero gains (``tuned: false``).
+
+    The moving tables (raise, lower) span every axis of the plan; the tables for the lever at rest
+    (rest_after_raise, rest_after_lower), written when the plan tunes them, span all but ``current``."""
     axes = [a for a in ("load_kg", "current", "angle_deg") if a in plan.axes]
-    grids = [np.array(plan.axes[a]) * AXIS_SCALE[a] for a in axes]
-    shape = tuple(len(plan.axes[a]) for a in axes)
+    moving = [d for d in plan.directions if d in DIRECTIONS]
+    rest = [d for d in plan.directions if d in REST_TABLES]
 
     def key(direction: str, load: float, current: float, angle: float) -> tuple:
-        return (direction, load, current if "current" in axes else None, angle if "angle_deg" in axes else None)
+        cur = current if "current" in axes and direction in DIRECTIONS else None
+        return (direction, load, cur, angle if "angle_deg" in axes else None)
 
     episodes = {key(e.direction, e.load, e.current, e.angle_deg): e for e in plan.episodes}
     done = {r.episode.name: r for r in results}
-    values = {d: np.zeros(shape + (3,)) for d in DIRECTIONS}
     records = []
-    for d in DIRECTIONS:
+    values = {}
+    for d in (*DIRECTIONS, *rest):
+        t_axes = axes if d in DIRECTIONS else [a for a in axes if a != "current"]
+        shape = tuple(len(plan.axes[a]) for a in t_axes)
+        values[d] = (t_axes, np.zeros(shape + (3,)))
         # a plan that tunes raise only writes those gains to the lower table too
-        src_dir = d if d in plan.directions else plan.directions[0]
+        src_dir = d if d in plan.directions else moving[0]
         for idx in itertools.product(*(range(n) for n in shape)):
-            coord = {a: plan.axes[a][i] for a, i in zip(axes, idx)}
+            coord = {a: plan.axes[a][i] for a, i in zip(t_axes, idx)}
             ep = episodes[key(src_dir, coord["load_kg"], coord.get("current"), coord.get("angle_deg"))]
             r = done.get(ep.name)
             if r is None or r.error:
@@ -71,16 +96,23 @@ def schedule_from_results(plan: TuningPlan, sections: list[str], machine_name: s
                                 "angle_deg": round(ep.angle_deg, 3), "tuned": False,
                                 **({"error": r.error} if r is not None else {})})
                 continue
-            values[d][idx] = gains_tuple(r.gain_names, r.gains)
+            values[d][1][idx] = gains_tuple(r.gain_names, r.gains)
             if d == src_dir:
                 records.append({**point_record(r), "tuned": True})
+
+    def table(d: str) -> GainTable:
+        t_axes, vals = values[d]
+        return GainTable(tuple(t_axes), [np.array(plan.axes[a]) * AXIS_SCALE[a] for a in t_axes], vals)
     # the tuned section over the plan's grid; the others without axes, zero gains
-    tables = {s: {d: (GainTable(tuple(axes), grids, values[d]) if s == plan.section else GainTable((), [], np.zeros(3)))
-                  for d in DIRECTIONS} for s in sections}
+    tables = {s: ({d: table(d) for d in values} if s == plan.section
+                  else {d: GainTable((), [], np.zeros(3)) for d in DIRECTIONS}) for s in sections}
     tuning = {"plan": _short(plan.source), "section": plan.section,
               "cost": {"kind": plan.episodes[0].cost.kind, "targets": sorted(plan.episodes[0].cost.targets())},
               "tuned_gains": [b.name for b in plan.gains], "delay_samples": plan.delay_samples,
-              "authority": plan.supervisor.authority, "points": records}
+              "authority": plan.supervisor.authority,
+              # what a live change of the gains may take (the controller refuses values outside)
+              "gain_bounds": {b.name: [b.lower, b.upper] for b in plan.gains},
+              "points": records}
     return GainSchedule(plan.feedback, plan.hp_cutoff_hz, tables, machine_name, tuning=tuning,
                         angle_hold=plan.angle_hold, lp_cutoff_hz=plan.lp_cutoff_hz, valve_overlap=plan.valve_overlap,
                         lowering_balance=plan.lowering_balance)
@@ -143,9 +175,9 @@ def plot_response(path: Path, r: PointResult, t: np.ndarray, open_loop: dict, tu
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    keys = [target] + [k for k in ("psi", "p_raise") if k != target]
+    keys = [target] + [k for k in ("angle", "p_raise") if k != target]
     fig, axes = plt.subplots(len(keys), 1, figsize=(9, 2.6 * len(keys)), sharex=True)
-    units = {"psi": "deg", "accelerometer": "m/s^2", "p_raise": "bar", "p_lower": "bar"}
+    units = {"angle": "deg", "accelerometer": "m/s^2", "p_raise": "bar", "p_lower": "bar"}
     for ax, key in zip(axes, keys):
         ax.plot(t, open_loop[key], color="0.5", label="open loop (undamped)")
         ax.plot(t, tuned[key], label="tuned " + ", ".join(f"{n}*={g:.3g}" for n, g in zip(r.gain_names, r.gains)))

@@ -25,6 +25,19 @@ A point is **flagged** when the closed loop has a pole outside the unit circle b
 sit at z = 1 up to round-off; and never less than the open loop's own largest |z|: the open-loop
 motion itself linearises to a mode at 1 + 3e-4 at some points), or when its least damped oscillatory mode in [0.3, 30] Hz is less
 damped than the open loop's by more than ``DAMPING_TOL``.
+
+**Rest tables** (the lever at zero after a stop) are judged in the nonlinear simulation instead
+(:func:`check_rest`): with the lever at rest the correction jumps the valve's overlap one way or the
+other and passes the controller's quiet-at-rest threshold, a relay, not a linear gain. The
+small-signal model about the spool held at an edge is still computed and recorded (``linear``), and
+on the crane it shows what the workport sensors can see at rest: with the counterbalance valves
+closed the boom's mode does not move with any gain (the workports read about tank pressure), while
+the few cm^3 trapped between valve and counterbalance valve form a 10-25 Hz mode that any derivative
+gain destabilises in the linear model - a mode the relay never lets ring (the simulated correction
+falls back to exactly 0.0 within a second). A rest point is flagged when, after the stop, the
+command does not return to exactly 0.0 over the last ``REST_TAIL_S`` of ``REST_HOLD_S`` at rest (a
+limit cycle, chatter at the metering edge), or the tip vibration over that tail exceeds the open
+loop's by ``REST_TAIL_TOL``.
 """
 from __future__ import annotations
 
@@ -33,14 +46,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrodamp_common.machine import Machine
 from hydrodamp_controller.compensator import H10Compensator
-from hydrodamp_plant import boom_model as bm
-from hydrodamp_plant.simulator import Simulator
+from hydrodamp_controller.valve_command import metering_maps
+from hydrodamp_plant.simulator import make_simulator
 
 INTEGRATOR_TOL = 1e-4          # |z| - 1 allowed (slow position mode, integrator)
 DAMPING_TOL = 0.005            # closed loop may be this much less damped than open loop
 BAND_HZ = (0.3, 30.0)          # modes considered oscillatory and relevant
+REST_MOTION_S = 1.0            # the full-lever motion before a rest point's stop
+REST_HOLD_S = 4.0              # at rest after it: long enough for a limit cycle to establish
+REST_TAIL_S = 1.5              # the command must be exactly 0.0 over this last part
+REST_TAIL_TOL = 1.5            # tail vibration may not exceed the open loop's by more than this factor
 
 
 @dataclass
@@ -104,47 +120,121 @@ class StabilityResult:
                 "closed_loop": {"f_hz": round(f_cl, 3), "zeta": round(z_cl, 4)}}
 
 
-def operating_point(machine: Machine, section: str, load: float, angles: dict[str, float], lever: float,
-                    settle_s: float = 0.4, dt: float = 0.002) -> tuple[np.ndarray, np.ndarray, Simulator]:
-    """State and valve currents of a steady open-loop motion at ``lever`` on ``section``."""
-    sim = Simulator(machine.with_load(load), seed=None, noise=False, initial_angles=angles)
+@dataclass
+class RestResult:
+    """A rest point judged in the nonlinear simulation (module docstring); ``linear`` is recorded."""
+    linear: StabilityResult
+    quiet: bool                 # the command exactly 0.0 over the tail
+    tail_ratio: float           # tip vibration over the tail, closed against open loop
+    lever: float = 0.0
+
+    @property
+    def open_loop(self) -> Modes:
+        return self.linear.open_loop
+
+    @property
+    def closed_loop(self) -> Modes:
+        return self.linear.closed_loop
+
+    @property
+    def stable(self) -> bool:
+        return self.quiet and self.tail_ratio <= REST_TAIL_TOL
+
+    @property
+    def flagged(self) -> bool:
+        return not self.stable
+
+    def record(self) -> dict:
+        rec = self.linear.record()
+        rec.update({"check": "nonlinear at rest", "stable": self.stable, "flagged": self.flagged,
+                    "quiet_tail": self.quiet, "tail_vibration_ratio": round(self.tail_ratio, 4),
+                    "linear_flagged": self.linear.flagged})
+        return rec
+
+
+FEEDBACK_SCALE = {"pressure": 1e-6, "raise_pressure": 1e-6, "rod": 1.0, "acceleration": 1.0}
+
+
+def feedback_of(sim, k: int, feedback: str) -> float:
+    """The noise-free feedback signal y of section k in the controller's units (controller.FEEDBACK_SCALE):
+    what the controller would read from the simulator's present state."""
+    if feedback == "rod":
+        return float(sim.truth().sections[k].stroke)
+    rd = sim.read_sensors()
+    if feedback == "pressure":
+        return float(rd.p_wr[k] - rd.p_wl[k]) * 1e-6
+    if feedback == "raise_pressure":
+        return float(rd.p_wr[k]) * 1e-6
+    return float(rd.accelerometers[0, 1]) if len(rd.accelerometers) else math.nan
+
+
+def operating_point(machine, section: str, load: float, angles: dict[str, float], lever: float,
+                    settle_s: float = 0.4, dt: float = 0.002, edge: float = 0.0):
+    """A simulator (no sensor noise) at a steady open-loop motion at ``lever`` on ``section``, or, with
+    ``edge`` (a signed current at the edge of the valve's overlap) and a zero lever, at rest with the
+    spool held at that edge: the state a correction at rest starts from. Returns (simulator, the
+    valve currents of the point)."""
+    sim = make_simulator(machine.with_load(load), seed=None, noise=False, initial_angles=angles)
     u = np.zeros(len(machine.section_names))
-    u[machine.section_names.index(section)] = lever
+    u[machine.section_names.index(section)] = lever if lever != 0.0 else edge
     for _ in range(int(round(settle_s / dt))):
         sim.step(u, dt)
-    return sim.state.copy(), u, sim
+    return sim, u
 
 
-def plant_linearisation(sim: Simulator, x0: np.ndarray, u0: np.ndarray, k: int, dt: float = 0.002):
-    """A, B, C of the one-sample map about (x0, u0) for section k; the energy state is removed."""
-    steps = max(1, int(round(dt / sim.dt)))
-    g, sp = sim.params, sim.section_params
+def plant_linearisation(sim, u0: np.ndarray, k: int, feedback: str, shaper, lever: float, dt: float = 0.002,
+                        one_sided: float = 0.0):
+    """A, B, C of the one-sample map of the plant seen by the correction, about the simulator's state:
+    z = [x, u_prev] (the current held over the last sample sets the accelerometer's reading),
+    z' = F(z, dm) with the current u_k = shaper(lever, dm) (valve_command: the correction is a demand
+    for metered opening); y = C z the noise-free feedback (:func:`feedback_of`). Central differences;
+    ``one_sided`` (+1 / -1) takes dm only on that side (where the map has a kink at dm = 0: the lever
+    at the saturated top, or at rest against one edge). The supply-energy integrator acts on
+    nothing and is left out by the caller's tolerance."""
+    x0 = sim.state.copy()
+    t0 = sim.time
+    c_prev = u0.copy()
 
-    def f(x, u):
-        y = x.copy()
-        bm.advance(y, u, g, sp, dt / steps, steps)
-        return y
+    def put(x, u_prev):
+        sim.state[:] = x
+        sim.time = t0
+        sim.command[:] = u_prev
+        sim.invalidate()
+
+    def step(x, u_prev, dm):
+        put(x, u_prev)
+        u = u_prev.copy()
+        u[k] = shaper(lever, dm)
+        sim.step(u, dt)
+        return np.concatenate([sim.state, [u[k]]])
+
+    def out(x, u_prev):
+        put(x, u_prev)
+        return feedback_of(sim, k, feedback)
 
     n = len(x0)
-    keep = [i for i in range(n) if i != sim.n * bm.NS + bm.G_ENERGY]
-    A = np.zeros((n, n))
-    for i in range(n):
-        h = 1e-6 * max(1.0, abs(x0[i]))
-        if 0.0 < abs(x0[i]) < 1e-3:       # small states (openings, strokes rates): relative step
+    z0 = np.concatenate([x0, [c_prev[k]]])
+    m = n + 1
+    A = np.zeros((m, m))
+    Cy = np.zeros(m)
+    for i in range(m):
+        h = 1e-6 * max(1.0, abs(z0[i]))
+        if 0.0 < abs(z0[i]) < 1e-3:       # small states (openings, stroke rates): a relative step
             h = 1e-6
-        xp, xm = x0.copy(), x0.copy()
-        xp[i] += h
-        xm[i] -= h
-        A[:, i] = (f(xp, u0) - f(xm, u0)) / (2 * h)
-    du = 1e-5
-    up, um = u0.copy(), u0.copy()
-    up[k] += du
-    um[k] -= du
-    B = (f(x0, up) - f(x0, um)) / (2 * du)
-    C = np.zeros(n)
-    C[k * bm.NS + bm.S_WR] = 1e-6          # p_WR - p_WL in MPa: the pressure feedback's unit
-    C[k * bm.NS + bm.S_WL] = -1e-6
-    return A[np.ix_(keep, keep)], B[keep], C[keep]
+        zp, zm = z0.copy(), z0.copy()
+        zp[i] += h
+        zm[i] -= h
+        up, um = c_prev.copy(), c_prev.copy()
+        up[k], um[k] = zp[n], zm[n]
+        A[:, i] = (step(zp[:n], up, 0.0) - step(zm[:n], um, 0.0)) / (2 * h)
+        Cy[i] = (out(zp[:n], up) - out(zm[:n], um)) / (2 * h)
+    d = 1e-4
+    if one_sided:
+        B = one_sided * (step(x0, c_prev, one_sided * d) - step(x0, c_prev, 0.0)) / d
+    else:
+        B = (step(x0, c_prev, d) - step(x0, c_prev, -d)) / (2 * d)
+    put(x0, c_prev)
+    return A, B, Cy
 
 
 def compensator_state_space(dt: float, hp_cutoff_hz: float, gains, delay_samples: int = 0,
@@ -211,37 +301,208 @@ def closed_loop_matrix(A, B, C, comp) -> np.ndarray:
     return np.vstack([top, bottom])
 
 
-def linearise(machine: Machine, section: str, load: float, angles: dict[str, float], direction: str,
-              lever: float, dt: float = 0.002):
-    """A, B, C of the plant about a steady motion at ``lever`` in ``direction`` (steps 1 and 2)."""
-    signed = lever if direction == "raise" else -lever
-    x0, u0, sim = operating_point(machine, section, load, angles, signed, dt=dt)
-    return signed, plant_linearisation(sim, x0, u0, machine.section_names.index(section), dt)
+def linearise(machine, section: str, load: float, angles: dict[str, float], direction: str, lever: float,
+              feedback: str = "pressure", dt: float = 0.002):
+    """A, B, C of the plant about the point (steps 1 and 2), through the section's metering map.
+
+    ``direction`` raise / lower with ``lever`` > 0: a steady motion at that lever; a lever at or
+    beyond the edges' saturation is linearised at the saturation with the correction taken on the
+    closing side only (beyond it the lever opens nothing more, and what a correction does there is
+    close). ``lever`` 0 (a rest table: rest_after_raise / rest_after_lower): the boom at rest. The
+    correction jumps the overlap there, one way or the other each half-cycle, so each side is linear
+    on its own: the plant is linearised with the spool held at the raise edge for raising demands and
+    at the lowering edge for lowering ones, and the two models averaged (the describing function of a
+    correction that swings equally both ways, which the metering map's flow balance makes it do)."""
+    k = machine.section_names.index(section)
+    shaper = metering_maps(machine)[k]
+    sign = 1.0 if direction in ("raise", "rest_after_raise") else -1.0
+    if lever == 0.0:
+        sides = []
+        for side in (1.0, -1.0):
+            edge = side * shaper.overlap(side)
+            sim, u0 = operating_point(machine, section, load, angles, 0.0, dt=dt, edge=edge)
+            p_raise = float(sim.read_sensors().p_wr[k])
+
+            def shape(lv, dm, side=side, edge=edge, p_raise=p_raise):
+                # the spool held at the edge moves on from there for a demand on its side
+                return shaper.command(0.0, dm, p_raise) if dm * side > 0.0 else edge
+            sides.append(plant_linearisation(sim, u0, k, feedback, shape, 0.0, dt, one_sided=side))
+        A, B, C = (0.5 * (a + b) for a, b in zip(*sides))
+        return 0.0, (A, B, C)
+    saturation = shaper.raise_edge.end if sign > 0 else shaper.lower_edge.end
+    top = abs(lever) >= saturation - 1e-9
+    signed = sign * (min(abs(lever), saturation - 1e-3))
+    sim, u0 = operating_point(machine, section, load, angles, signed, dt=dt)
+    p_raise = float(sim.read_sensors().p_wr[k])
+    return signed, plant_linearisation(sim, u0, k, feedback, lambda lv, dm: shaper.command(lv, dm, p_raise), signed, dt,
+                                       one_sided=-sign if top else 0.0)
 
 
-def check_point(machine: Machine, section: str, load: float, angles: dict[str, float], direction: str,
+def check_point(machine, section: str, load: float, angles: dict[str, float], direction: str,
                 gains, hp_cutoff_hz: float, feedback: str = "pressure", delay_samples: int = 0,
                 lever: float = 0.7, dt: float = 0.002, lp_cutoff_hz: float | None = None) -> StabilityResult:
-    """Open- and closed-loop modes of one point (pressure feedback)."""
-    if feedback != "pressure":
-        raise ValueError(f"the stability check models pressure feedback only, not {feedback!r}")
-    signed, (A, B, C) = linearise(machine, section, load, angles, direction, lever, dt)
+    """Open- and closed-loop modes of one point, any feedback, any machine (``lever`` 0 with a rest
+    table's ``direction``: judged by :func:`check_rest` on a schedule of these gains in both rest
+    tables; with a moving one, by the linear model at rest)."""
+    signed, (A, B, C) = linearise(machine, section, load, angles, direction, lever, feedback, dt)
     comp = compensator_state_space(dt, hp_cutoff_hz, gains, delay_samples, lp_cutoff_hz)
     zero = compensator_state_space(dt, hp_cutoff_hz, (0.0, 0.0, 0.0), delay_samples, lp_cutoff_hz)
     ol = Modes.of(closed_loop_matrix(A, B, C, zero), dt)
     cl = Modes.of(closed_loop_matrix(A, B, C, comp), dt)
-    return StabilityResult(signed, ol, cl)
+    linear = StabilityResult(signed, ol, cl)
+    from hydrodamp_controller.gain_schedule import REST_TABLES, constant_schedule
+    if lever != 0.0 or direction not in REST_TABLES:
+        # a moving table met with the lever at zero (the loader's ride, which has no rest tables)
+        # runs continuously about the metering edges: the linear model at rest is its check
+        return linear
+    g = tuple(float(v) for v in gains)
+    schedule = constant_schedule(machine.section_names, {section: {"rest_after_raise": g, "rest_after_lower": g}},
+                                 feedback, hp_cutoff_hz, lp_cutoff_hz=lp_cutoff_hz)
+    return check_rest(machine, section, load, angles, direction, schedule, linear, delay_samples, dt)
 
 
-def root_locus(machine: Machine, section: str, load: float, angles: dict[str, float], direction: str,
+def check_rest(machine, section: str, load: float, angles: dict[str, float], direction: str, schedule,
+               linear: StabilityResult, delay_samples: int = 0, dt: float = 0.002) -> RestResult:
+    """A full-lever motion of ``REST_MOTION_S`` in the rest table's direction, the lever released,
+    ``REST_HOLD_S`` at rest with sensor noise: the schedule as the controller runs it against open loop."""
+    from hydrodamp_common.operator_profile import OperatorProfile
+
+    from .closed_loop import run_closed_loop
+    sign = 1.0 if direction.endswith("raise") else -1.0
+    t_stop = 0.3 + REST_MOTION_S
+    prof = OperatorProfile("rest_check", t_stop + REST_HOLD_S,
+                           {section: np.array([[0.0, 0.0], [0.3, sign], [t_stop, 0.0]])},
+                           load=load, initial_angles=angles)
+    k = machine.section_names.index(section)
+    tails = []
+    for sched in (None, schedule):
+        run = run_closed_loop(machine, prof, sched, load, dt, noise=True, delay_samples=delay_samples)
+        tail = run.time > prof.duration - REST_TAIL_S
+        if sched is not None:
+            quiet = bool(np.all(run.currents[tail, k] == 0.0))
+        tails.append(rest_vibration(run, tail))
+    return RestResult(linear, quiet, tails[1] / max(tails[0], 1e-12))
+
+
+def rest_vibration(run, tail: np.ndarray) -> float:
+    """Mean |tip acceleration| (the first accelerometer across the boom, high-passed 0.5 Hz) over ``tail``."""
+    from scipy import signal
+    a = run.accelerometers[:, 0, 1] if run.accelerometers.shape[1] else run.angles[:, 0]
+    sos = signal.butter(2, 0.5, "highpass", fs=1.0 / float(np.median(np.diff(run.time))), output="sos")
+    return float(np.mean(np.abs(signal.sosfiltfilt(sos, a)[tail])))
+
+
+def root_locus(machine, section: str, load: float, angles: dict[str, float], direction: str,
                gains, hp_cutoff_hz: float, delay_samples: int = 0, lever: float = 0.7, dt: float = 0.002,
-               scales=np.linspace(0.0, 2.0, 21), lp_cutoff_hz: float | None = None) -> list[tuple[float, Modes]]:
+               scales=np.linspace(0.0, 2.0, 21), lp_cutoff_hz: float | None = None,
+               feedback: str = "pressure") -> list[tuple[float, Modes]]:
     """Closed-loop modes as the point's gains are scaled from 0 (open loop) to twice the tuned."""
-    _, (A, B, C) = linearise(machine, section, load, angles, direction, lever, dt)
+    _, (A, B, C) = linearise(machine, section, load, angles, direction, lever, feedback, dt)
     g = np.asarray(gains, float)
     return [(float(s), Modes.of(closed_loop_matrix(A, B, C, compensator_state_space(dt, hp_cutoff_hz, s * g, delay_samples,
                                                                                      lp_cutoff_hz)), dt))
             for s in scales]
+
+
+@dataclass
+class CheckedPoint:
+    table: str                 # raise | lower | rest_after_raise | rest_after_lower
+    load_kg: float
+    angle_deg: float           # the section's angle the motion starts from
+    lever: float               # |C_n| (0 for a rest table)
+    gains: tuple[float, float, float]
+    in_table: bool             # False: the controller clamps this point to the table's edge
+    result: StabilityResult
+
+    def row(self) -> str:
+        rec = self.result.record()
+        where = "in the table" if self.in_table else "clamped"
+        return (f"| {self.table} | {self.load_kg:g} | {self.angle_deg:.1f} | {self.lever:.2f} | {where} | "
+                f"{self.gains[0]:.4g} / {self.gains[2]:.4g} | {rec['open_loop']['f_hz']:.2f} / {rec['open_loop']['zeta']:.3f} | "
+                f"{rec['closed_loop']['f_hz']:.2f} / {rec['closed_loop']['zeta']:.3f} | {rec['max_abs_z']:.5f} | "
+                f"{'FLAGGED' if rec['flagged'] else 'no'} |")
+
+
+def _between(grid) -> list[float]:
+    """The grid, the midpoints between its values."""
+    g = sorted(float(v) for v in grid)
+    return sorted(set(g) | {0.5 * (a + b) for a, b in zip(g[:-1], g[1:])})
+
+
+def schedule_points(machine, schedule, section: str) -> list[tuple[str, float, float, float]]:
+    """(table, load kg, angle deg, |lever|) the controller will run for ``section``: every grid point,
+    the midpoints between them (interpolated gains), and beyond the grid (clamped gains) at the
+    machine's rated load and 10 deg past each end of the angle axis; moving tables at levers in the
+    valve's shaped region and at its saturation (and at rest, in a schedule without rest tables),
+    rest tables at rest."""
+    from hydrodamp_controller.gain_schedule import AXIS_SCALE, REST_TABLES
+    k = machine.section_names.index(section)
+    tables = schedule.tables[section]
+    shaper = metering_maps(machine)[k]
+    first = tables["raise"]
+    axes = {a: (g / AXIS_SCALE[a]).tolist() for a, g in zip(first.axes, first.grids)}
+    loads = _between(axes["load_kg"]) if "load_kg" in axes else [machine.load.mass]
+    loads = sorted(set(loads) | {0.0, float(machine.load.max_mass)})
+    s = machine.sections[k]
+    lo_deg = math.degrees(section_range(machine, k)[0]) + 1.0
+    hi_deg = math.degrees(section_range(machine, k)[1]) - 1.0
+    if "angle_deg" in axes:
+        g = axes["angle_deg"]
+        angles = sorted(set(_between(g)) | {max(lo_deg, g[0] - 10.0), min(hi_deg, g[-1] + 10.0)})
+    else:
+        angles = [math.degrees(s.joint.initial)]
+    e = shaper.raise_edge
+    levers = [e.start + f * (e.end - e.start) for f in (0.25, 0.5, 0.75)] + [1.0]
+    if not any(name in REST_TABLES for name in tables):
+        # without rest tables the controller runs the moving ones with the lever at zero too
+        levers = [0.0] + levers
+    out = []
+    for name in tables:
+        for load in loads:
+            for ang in angles:
+                for lev in ([0.0] if name in REST_TABLES else levers):
+                    out.append((name, load, ang, lev))
+    return out
+
+
+def section_range(machine, k: int) -> tuple[float, float]:
+    """The section's published-angle range (rad): its joint's end stops."""
+    sec = machine.sections[k]
+    if hasattr(machine, "stand_pivot"):
+        from hydrodamp_common.machine import section_geometry
+        g = section_geometry(sec)
+        return g.q_min + g.angle_offset, g.q_max + g.angle_offset
+    from hydrodamp_common.wheel_loader import beta_range
+    return beta_range(sec.cylinder)
+
+
+def check_schedule(machine, schedule, section: str, delay_samples: int = 1,
+                   other_angles: dict[str, float] | None = None, progress=None) -> list[CheckedPoint]:
+    """Seed 6.3 on what the controller will really run (:func:`schedule_points`), with the gains
+    looked up in the schedule's tables as the controller looks them up. ``other_angles``: the other
+    sections' angles (rad; default their descriptions' initial angles)."""
+    from hydrodamp_controller.gain_schedule import AXES, AXIS_SCALE
+    k = machine.section_names.index(section)
+    angles0 = {s.name: s.joint.initial for s in machine.sections}
+    angles0.update(other_angles or {})
+    out = []
+    points = schedule_points(machine, schedule, section)
+    for i, (name, load, ang, lev) in enumerate(points):
+        point = np.zeros(len(AXES))
+        point[AXES.index("load_kg")] = load
+        point[AXES.index("current")] = lev
+        point[AXES.index("angle_deg")] = ang * AXIS_SCALE["angle_deg"]
+        gains, inside = schedule.tables[section][name].lookup(point)
+        g = tuple(float(v) for v in gains)
+        angles = dict(angles0)
+        angles[machine.section_names[k]] = math.radians(ang)
+        direction = name if name.startswith("rest_") else name
+        r = check_point(machine, section, load, angles, direction, g, schedule.hp_cutoff_hz, schedule.feedback,
+                        delay_samples, lev, lp_cutoff_hz=schedule.lp_cutoff_hz)
+        out.append(CheckedPoint(name, load, ang, lev, g, inside, r))
+        if progress:
+            progress(i + 1, len(points))
+    return out
 
 
 def plot_root_locus(path, locus: list[tuple[float, Modes]], title: str) -> None:

@@ -69,7 +69,7 @@ def test_configuration_4_damps_the_lowering_of_the_energy_efficient_crane():
     three = run_configuration(CONFIGURATIONS[2], CYCLE, "outer_boom", 1000.0)
     four = run_configuration(CONFIGURATIONS[3], CYCLE, "outer_boom", 1000.0)
     assert four.lowering_vibration < three.lowering_vibration
-    # the raise still goes as far (the lowering loses some travel: README, "crane configurations")
+    # the raise still goes as far (the lowering loses some travel: docs/case_studies.md, "configurations")
     raise_i = [i for i, p in enumerate(cycle_phases(CYCLE, "outer_boom")) if p.kind == "raise"][0]
     assert four.phase_travel[raise_i] == pytest.approx(three.phase_travel[raise_i], rel=0.1)
 

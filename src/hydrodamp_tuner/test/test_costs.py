@@ -69,3 +69,24 @@ def test_travel_loss_is_the_fraction_of_the_motion_lost():
     assert tolerant(T, {"psi": 100 + 14.5 * np.clip(T - 1.0, 0.0, None)}) == 0.0      # 3 % slower: free
     with pytest.raises(ValueError, match="does not move"):
         Cost(CostSpec("travel_loss", "psi"), T, {"psi": np.full_like(T, 100.0)})
+
+
+def test_psi_is_an_alias_of_the_angle_target():
+    spec = CostSpec("travel_loss", "psi", t1=1.0, t2=3.0)
+    assert spec.target == "angle" and spec.targets() == {"angle"}
+    psi1 = 100 + 15.0 * np.clip(T - 1.0, 0.0, None)
+    # the signals may come under either name: older callers pass psi, the episodes give angle
+    assert Cost(spec, T, {"angle": psi1})(T, {"angle": psi1}) == 0.0
+    assert Cost(spec, T, {"psi": psi1})(T, {"psi": psi1}) == 0.0
+
+
+def test_a_reference_fit_that_misses_its_ends_says_so():
+    from hydrodamp_controller.performance import reference_fit
+    t = np.linspace(0.0, 1.0, 500)
+    # a step in the middle: no polynomial of order 3 or less meets both ends within 0.001
+    y = np.where(t < 0.5, 0.0, 1.0) + 0.3 * np.sin(40 * t)
+    ref = reference_fit(t, y, 0.0, 1.0, end_tol=1e-3, max_order=3)
+    assert not ref.meets_ends and ref.order == 3
+    assert "no polynomial up to order 3 meets the open loop" in ref.note
+    smooth = reference_fit(t, 2.0 * t, 0.0, 1.0)
+    assert smooth.meets_ends and smooth.order == 1 and smooth.note == ""

@@ -99,3 +99,32 @@ def test_a_narrow_optimum_near_zero_is_found_with_a_scale_and_missed_without():
     assert cost(lin.estimate()) > 0.8                  # the wide dither jumps over the dip
     assert cost(fine.estimate()) < 0.45                # the fine search sits in it
     assert abs(fine.estimate()[0] + 0.006) < 0.002
+
+
+@pytest.mark.parametrize("n", [3, 4])
+@pytest.mark.parametrize("phi", [-0.6, -0.3, 0.0, 0.3])
+def test_the_mean_update_of_every_gain_is_its_gradient(n, phi):
+    """On a static quadratic map and a fixed estimate, the demodulated cost of each gain averages to
+    alpha beta |H(w_i)| dJ/du_i / 2 (Fig. 29: J = J0 + g alpha cos(w k) high-passed is |H| g alpha
+    cos(w k + arg H); demodulated in phase, its mean is that). The estimate is held by a tiny gamma
+    and the dither by alpha_decay = 1, so the average is of the update the seeker would make there."""
+    grad = np.array([0.8, -0.5, 0.3, -0.6])[:n]
+    curv = np.array([0.4, 0.7, 0.2, 0.5])[:n]
+    bounds = [GainBounds(f"g{i}", -1.0, 1.0) for i in range(n)]
+    gamma, alpha = 1e-9, 0.05
+    cfg = ESConfig(alpha=alpha, alpha_min=alpha, alpha_decay=1.0, gamma=gamma, phi=phi, max_step=math.inf)
+    es = ExtremumSeeker(bounds, cfg)
+    steps = []
+    for _ in range(6000):
+        u = es.normalised()
+        before = es.state.theta_hat.copy()
+        es.update(1.0 + grad @ u + 0.5 * curv @ u ** 2)
+        steps.append(es.state.theta_hat - before)
+    mean_xi = -np.mean(steps[200:], axis=0) / gamma           # the filter's start transient left out
+    z = np.exp(1j * es.omegas)
+    h = np.abs((z - 1.0) / (z + phi))
+    expected = alpha * cfg.beta * h * grad / 2.0
+    # 6000 iterations: the beating of near-commensurate dither pairs (0.37 + 0.53 against 0.89 pi)
+    # leaves a few per cent of the mean; a wrong demodulation phase is off by 13-80 % or flips the sign
+    assert np.all(np.sign(mean_xi) == np.sign(expected)), (mean_xi, expected)
+    assert np.allclose(mean_xi, expected, rtol=0.05), (mean_xi / expected)

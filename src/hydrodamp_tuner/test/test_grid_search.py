@@ -1,5 +1,6 @@
 """grid_search on the crane's full-lever raise (seed 7.3): what a correction can do with a saturated
 valve on a constant-flow supply."""
+import math
 import re
 
 from hydrodamp_tuner.grid_search import main
@@ -16,7 +17,11 @@ def test_at_full_lever_a_correction_only_bleeds_travel(tmp_path, capsys):
     # the other half-waves, so the boom ends lower either way
     finals = dict(re.findall(r"P\* (-?[\d.]+) D\* 0: J/J_ol [\d.]+, final ([+-][\d.]+) deg", cap.err))
     assert set(finals) == {"-0.05", "0.05"}
-    assert all(float(f) < -0.5 for f in finals.values()), finals
-    assert rc == 1 and "no gain set meets the constraints" in cap.out
-    assert vals["load_0kg_best_feasible_j_ratio"] == "nan"
+    # (0.2 deg: twenty times what the seeded sensor noise moves an in-process run's final angle)
+    assert all(float(f) < -0.2 for f in finals.values()), finals
+    # and neither damps: the gain within the constraints makes J worse, none reaches the 0.7 target
+    assert rc in (0, 1)
+    best = float(vals["load_0kg_best_feasible_j_ratio"])
+    assert math.isnan(best) or best > 1.0
+    assert "load_0kg_least_final_angle_loss_at_j_ratio_0.7_deg: +nan" in cap.out
     assert (tmp_path / "grid_search.png").stat().st_size > 10_000

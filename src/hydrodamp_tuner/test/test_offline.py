@@ -38,7 +38,7 @@ class _StaticScorer:
 def _tune_static(monkeypatch, cost):
     import hydrodamp_tuner.offline as offline
     monkeypatch.setattr(offline, "EpisodeScorer", lambda plan, machine, episode: _StaticScorer(cost))
-    monkeypatch.setattr(offline, "stability_record", lambda *a: None)
+    monkeypatch.setattr(offline, "stability_record", lambda *a: {"flagged": False})
     plan = load_plan(config_dir() / "tuning_crane.yaml")
     return offline.tune_point(plan, plan.episodes[0])
 

@@ -11,7 +11,7 @@ from hydrodamp_common.errors import ConfigError
 from hydrodamp_controller.gain_schedule import load_schedule, parse_schedule
 from hydrodamp_tuner.offline import PointResult
 from hydrodamp_tuner.plan import load_plan
-from hydrodamp_tuner.results import schedule_from_results, write_history, write_schedule
+from hydrodamp_tuner.results import results_from_schedule, schedule_from_results, write_history, write_schedule
 
 PLAN = config_dir() / "tuning_crane.yaml"
 
@@ -76,14 +76,20 @@ def test_the_loader_modes_are_three_plans_and_three_shipped_schedules():
 def test_shipped_plan_covers_every_grid_point():
     plan = load_plan(PLAN)
     keys = {(e.direction, e.load, e.angle_deg, e.current) for e in plan.episodes}
-    assert len(keys) == len(plan.episodes) == (2 * len(plan.axes["load_kg"]) * len(plan.axes["angle_deg"])
-                                               * len(plan.axes["current"]))
+    grid = len(plan.axes["load_kg"]) * len(plan.axes["angle_deg"])
+    # both motions over the lever axis too; both stops (rest tables) have no lever axis
+    assert len(keys) == len(plan.episodes) == 2 * grid * len(plan.axes["current"]) + 2 * grid
+    assert {e.direction for e in plan.episodes} == {"raise", "lower", "rest_after_raise", "rest_after_lower"}
     for e in plan.episodes:
         assert math.degrees(e.profile.initial_angles[e.section]) == pytest.approx(e.angle_deg)
         assert e.profile.load == e.load
         assert e.t_step == 0.3
-        lever = e.profile.commands[e.section][-1, 1]
-        assert lever == pytest.approx(e.current if e.direction == "raise" else -e.current)   # scaled to the point
+        levers = e.profile.commands[e.section][:, 1]
+        sign = 1.0 if e.direction.endswith("raise") else -1.0
+        if e.at_rest:           # a motion at full lever, then the lever released: the stop
+            assert levers[-2:] == pytest.approx([sign, 0.0]) and e.t_release == pytest.approx(1.3)
+        else:                   # scaled to the point
+            assert levers[-1] == pytest.approx(sign * e.current)
     assert [b.name for b in plan.gains] == ["P", "D"] and all(b.start == 0.0 for b in plan.gains)
     assert [b.scale for b in plan.gains] == [0.01, 0.0005]        # the second, fine search
 
@@ -143,7 +149,12 @@ def test_results_round_trip_through_the_controllers_loader(tmp_path):
         assert inside
         assert gains == pytest.approx([r.gains[0], 0.0, r.gains[1]])
     gains, _ = loaded.tables["main_boom"]["raise"].lookup(np.array([500.0, 0, 0, 1, 1.5]))
-    assert np.all(gains == 0.0)
+    assert gains == (0.0, 0.0, 0.0)
+    # what `tuner offline --keep` reads back: every tuned point, its gains as written
+    kept = {r.episode.name: r for r in results_from_schedule(plan, loaded)}
+    assert set(kept) == {r.episode.name for r in results}
+    for r in results:
+        assert kept[r.episode.name].gains == pytest.approx(r.gains) and kept[r.episode.name].cost == pytest.approx(r.cost)
     recs = loaded.tuning["points"]
     assert len(recs) == len(plan.episodes)
     missing = [r for r in recs if not r["tuned"]]

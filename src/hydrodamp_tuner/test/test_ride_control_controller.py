@@ -24,6 +24,7 @@ from hydrodamp_controller.gain_schedule import (
     parse_schedule,
 )
 from hydrodamp_controller.supervisor import Mode, SupervisorConfig
+from hydrodamp_controller.valve_command import MeteringMap
 from hydrodamp_tuner.closed_loop import run_closed_loop
 from hydrodamp_tuner.plan import load_plan
 
@@ -83,19 +84,23 @@ def test_angle_hold_in_the_schedule_reads_back_and_bad_values_are_refused():
 
 
 def test_on_the_loader_the_hold_keeps_the_carry_angle_the_damping_alone_would_lose():
+    """With the flows at rest left unbalanced, a zero-mean correction moves more oil down (A -> T
+    across p_WR) than up (P -> A across the margin) and the boom wanders; with the flows balanced
+    (valve_command's default) the damping alone stays close, and the angle hold keeps it."""
     m = load_machine(config_dir() / "wheel_loader.yaml")
     profile = OperatorProfile("drive", 12.0, {"boom": np.array([[0.0, 0.0]])}, 2250.0, {})
     sup = SupervisorConfig(authority=0.5, slew_rate=50.0, recovery_hold_s=0.0, recovery_ramp_s=0.0)
     end = {}
-    for hold in (None, {"boom": AngleHoldConfig(5.7, 5.7, 0.15)}):
+    for hold, balanced in ((None, False), ({"boom": AngleHoldConfig(5.7, 5.7, 0.15)}, True), (None, True)):
         sched = constant_schedule(["boom"], {"boom": {"raise": (-0.03, 0, -0.002), "lower": (-0.03, 0, -0.002)}},
                                   "raise_pressure", 0.5, hold)
-        run = run_closed_loop(m, profile, sched, load=2250.0, delay_samples=1, supervisor=sup)
+        run = run_closed_loop(m, profile, sched, load=2250.0, delay_samples=1, supervisor=sup, balance_at_rest=balanced)
         assert np.abs(run.currents[:, 0]).max() > 0.05   # the valve does work against the road
-        end[hold is None] = math.degrees(run.angles[-1, 0])
+        end[(hold is not None, balanced)] = math.degrees(run.angles[-1, 0])
         assert run.accelerometer_names == ("cab", "bucket")
-    assert abs(end[False] - 70.0) < 0.5                  # held (Fig. 80)
-    assert abs(end[True] - 70.0) > 1.5                   # the zero-mean correction alone lets the boom wander
+    assert abs(end[(True, True)] - 70.0) < 0.5           # held (Fig. 80)
+    assert abs(end[(False, False)] - 70.0) > 1.5         # the unbalanced zero-mean correction lets the boom wander
+    assert abs(end[(False, True)] - 70.0) < 0.5          # balanced at rest it does not
 
 
 def _overlap_controller(overlap: float, balance: LoweringBalance | None = None) -> DampingController:
@@ -106,19 +111,23 @@ def _overlap_controller(overlap: float, balance: LoweringBalance | None = None) 
 
 
 def test_a_correction_at_rest_jumps_the_valve_overlap_and_a_metering_lever_gets_it_as_it_is():
+    """The correction is a demand for metered opening (valve_command): with the lever at rest the
+    current jumps the overlap, i = overlap + (1 - overlap) Delta m on a linear edge; with a metering
+    lever the demand adds to the lever's own opening, i = C + (1 - overlap) Delta m; none passes the
+    lever as it is."""
+    shaper = MeteringMap.linear(0.05)
+    demands = np.linspace(-0.2, 0.2, 41)
+    at_rest = np.array([shaper.command(0.0, d) for d in demands])
+    assert at_rest == pytest.approx(np.sign(demands) * (0.05 + 0.95 * np.abs(demands)), abs=1e-12)
+    metering = np.array([shaper.command(0.5, d) for d in demands])
+    assert metering == pytest.approx(0.5 + 0.95 * demands, abs=1e-12)
+    assert shaper.command(0.5, 0.0) == 0.5 and shaper.command(0.02, 0.0) == 0.02    # inside the overlap: as it is
+    # through the controller: a ringing at rest gets corrections, each one beyond the overlap
     t = np.arange(1500) * DT
     p = 60e5 + 3e5 * np.sin(2 * np.pi * 2.0 * t)        # a 2 Hz ride oscillation of 3 bar
-    for lever in (0.0, 0.5):
-        plain, jumped = _overlap_controller(0.0), _overlap_controller(0.05)
-        a = np.array([plain.step([lever], [pk], [math.nan], [0.0])[0] for pk in p]) - lever
-        b = np.array([jumped.step([lever], [pk], [math.nan], [0.0])[0] for pk in p]) - lever
-        assert np.abs(a).max() > 0.003                   # the correction itself: inside the overlap
-        if lever == 0.0:
-            moving = a != 0.0
-            assert b[moving] == pytest.approx(a[moving] + 0.05 * np.sign(a[moving]), abs=1e-12)
-            assert np.all(b[~moving] == 0.0)             # a zero correction stays zero
-        else:
-            assert b == pytest.approx(a, abs=1e-12)      # the lever meters: no jump
+    jumped = _overlap_controller(0.05)
+    b = np.array([jumped.step([0.0], [pk], [math.nan], [0.0])[0] for pk in p])
+    assert np.count_nonzero(b) > 100 and np.all(np.abs(b[b != 0.0]) > 0.05)
     quiet = _overlap_controller(0.05)
     rng = np.random.default_rng(2)
     out = [quiet.step([0.0], [60e5 + 0.3e5 * rng.standard_normal()], [math.nan], [0.0])[0] for _ in range(1500)]

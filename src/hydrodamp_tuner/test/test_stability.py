@@ -1,5 +1,7 @@
-"""Seed 6.3's check: poles of the linearised crane with and without the controller."""
+"""Seed 6.3's check: poles of the linearised machine with and without the controller - any machine,
+any feedback, at the levers where the valve meters, at its saturation and at rest."""
 import math
+import re
 
 import numpy as np
 import pytest
@@ -8,9 +10,11 @@ import yaml
 from hydrodamp_common.config_files import config_dir, resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.operator_profile import OperatorProfile
 from hydrodamp_controller.compensator import H10Compensator
-from hydrodamp_controller.gain_schedule import load_schedule
-from hydrodamp_tuner.stability import check_point, compensator_state_space
+from hydrodamp_controller.gain_schedule import constant_schedule, load_schedule
+from hydrodamp_tuner.closed_loop import run_closed_loop
+from hydrodamp_tuner.stability import check_point, check_schedule, compensator_state_space, schedule_points
 
 MACHINE = load_machine(resolve_config("crane"))
 ANGLES = {"main_boom": math.radians(45), "outer_boom": math.radians(100)}
@@ -32,10 +36,25 @@ def test_compensator_state_space_reproduces_the_recursion(lp):
         assert comp.step(yk) == pytest.approx(u_ss, rel=1e-9, abs=1e-12)
 
 
-def test_zero_gains_are_the_open_loop():
-    r = check_point(MACHINE, "outer_boom", 0.0, ANGLES, "raise", (0.0, 0.0, 0.0), 1.0, delay_samples=1)
-    assert np.allclose(np.sort(np.abs(r.closed_loop.z)), np.sort(np.abs(r.open_loop.z)))
-    assert not r.flagged
+def test_a_damping_gain_damps_the_linearised_boom_and_its_mode_is_the_simulated_ring():
+    """On the excavator's boom at rest after a stop (a rest table): a negative P* makes the boom's
+    mode better damped than open loop; that mode is the one the simulator rings at after a stop (its
+    frequency within 15 %)."""
+    m = load_machine(resolve_config("excavator"))
+    angles = {"boom": math.radians(35)}
+    r0 = check_point(m, "boom", 250.0, angles, "rest_after_raise", (0.0, 0.0, 0.0), 1.0, delay_samples=1, lever=0.0)
+    r1 = check_point(m, "boom", 250.0, angles, "rest_after_raise", (-0.05, 0.0, -0.002), 1.0, delay_samples=1, lever=0.0)
+    f0, z0 = r0.open_loop.dominant()
+    _, z1 = r1.closed_loop.dominant()
+    assert z1 > z0 + 0.05 and not r1.flagged
+    prof = OperatorProfile("stop", 4.0, {"boom": np.array([[0.0, 0.0], [0.2, 1.0], [0.9, 0.0]])}, 250.0,
+                           {"boom": math.radians(30)})
+    run = run_closed_loop(m, prof, None, 250.0, noise=False)
+    a = run.accelerometers[run.time > 1.2, 0, 1]
+    spec = np.abs(np.fft.rfft((a - a.mean()) * np.hanning(len(a))))
+    f = np.fft.rfftfreq(len(a), 0.002)
+    band = (f > 0.5) & (f < 30.0)
+    assert f[band][np.argmax(spec[band])] == pytest.approx(f0, rel=0.15)
 
 
 def test_a_destabilising_gain_is_caught():
@@ -45,26 +64,95 @@ def test_a_destabilising_gain_is_caught():
     assert r.closed_loop.max_abs > 1.05
 
 
-@pytest.mark.parametrize("schedule, machine", [("gain_schedule_crane", "crane"),
-                                               ("gain_schedule_crane_energy_efficient", "crane_energy_efficient")])
-def test_the_shipped_schedule_passes_and_a_flagged_one_is_refused(tmp_path, schedule, machine):
-    path = config_dir() / f"{schedule}.yaml"
-    m = load_machine(resolve_config(machine))
-    load_schedule(path, MACHINE.section_names)          # refuses a flagged point: this one has none
+def test_the_saturated_lever_is_no_longer_blind():
+    """At the full lever the check linearises at the saturation on the closing side: a gain changes
+    the closed loop there (before valve command shaping every gain was invisible at full lever)."""
+    r0 = check_point(MACHINE, "outer_boom", 0.0, ANGLES, "raise", (0.0, 0.0, 0.0), 1.0, delay_samples=1, lever=1.0)
+    r1 = check_point(MACHINE, "outer_boom", 0.0, ANGLES, "raise", (-0.1, 0.0, 0.0), 1.0, delay_samples=1, lever=1.0)
+    assert not np.allclose(np.sort(np.abs(r1.closed_loop.z)), np.sort(np.abs(r0.closed_loop.z)), atol=1e-4)
+
+
+@pytest.mark.parametrize("direction", ["rest_after_raise", "rest_after_lower"])
+def test_a_rest_table_is_checked_at_rest(direction):
+    m = load_machine(resolve_config("excavator"))
+    angles = {"boom": math.radians(35)}
+    ok = check_point(m, "boom", 250.0, angles, direction, (-0.02, 0.0, -0.002), 1.0, delay_samples=1, lever=0.0)
+    bad = check_point(m, "boom", 250.0, angles, direction, (0.3, 0.0, 0.0), 1.0, delay_samples=1, lever=0.0)
+    assert ok.lever == 0.0 and not ok.flagged
+    assert bad.flagged
+
+
+@pytest.mark.parametrize("feedback, gain", [("raise_pressure", 0.3), ("acceleration", 2.0)])
+def test_the_wheel_loader_and_other_feedback_kinds_are_checked(feedback, gain):
+    m = load_machine(resolve_config("wheel_loader"))
+    angles = {"boom": math.radians(70)}
+    zero = check_point(m, "boom", 2250.0, angles, "rest_after_raise", (0.0, 0.0, 0.0), 0.5, feedback, 1, lever=0.0)
+    assert np.isfinite(zero.closed_loop.max_abs) and not zero.flagged
+    wrong = check_point(m, "boom", 2250.0, angles, "rest_after_raise", (gain, 0.0, 0.0), 0.5, feedback, 1, lever=0.0)
+    assert wrong.flagged, wrong.record()
+
+
+def test_the_loaders_ride_is_checked_where_it_runs_with_the_lever_at_zero():
+    """The loader drives with the lever at zero and no rest tables: its points are checked at rest
+    (not at a full lever it never plays, where the valve meters and another mode dominates), by the
+    linear model, and the schedule check covers lever 0 for the moving tables."""
+    from hydrodamp_tuner.offline import stability_record
+    from hydrodamp_tuner.plan import load_plan
+    m = load_machine(resolve_config("wheel_loader"))
+    plan = load_plan(resolve_config("tuning_wheel_loader_transport"))
+    ep = next(e for e in plan.episodes if e.load == 2250.0)
+    assert ep.lever == 0.0 and not ep.at_rest and ep.current == 1.0
+    stab = stability_record(plan, m, ep, np.array([-0.35, 0.0]))
+    assert stab["lever"] == 0.0 and "check" not in stab and not stab["flagged"]   # linear, not the stop check
+    # P* far beyond the transport optimum drives the pitch mode unstable there (|z| > 1)
+    far = stability_record(plan, m, ep, np.array([-1.5, 0.0]))
+    assert far["flagged"] and not far["stable"]
+    sched = load_schedule(config_dir() / "gain_schedule_wheel_loader_transport.yaml", m.section_names)
+    assert 0.0 in {p[3] for p in schedule_points(m, sched, "boom") if p[0] == "raise"}
+
+
+def test_the_points_checked_cover_interpolated_and_clamped_operating_points():
+    sched = load_schedule(config_dir() / "gain_schedule_crane.yaml", MACHINE.section_names, allow_flagged=True)
+    pts = schedule_points(MACHINE, sched, "outer_boom")
+    loads = sorted({p[1] for p in pts})
+    angles = sorted({p[2] for p in pts})
+    assert 250.0 in loads and 750.0 in loads                 # between the grid's 0 / 500 / 1000 kg
+    assert 115.0 in angles and min(angles) < 100.0 and max(angles) > 130.0   # between and beyond 100 / 130 deg
+    levers = sorted({p[3] for p in pts if p[0] == "raise"})
+    assert levers[0] > 0.42 and levers[-1] == 1.0            # inside the metering edges, and full
+    assert {p[3] for p in pts if p[0].startswith("rest_")} <= {0.0}
+
+
+def test_check_schedule_finds_the_table_that_destabilises_and_only_that_one():
+    """Positive feedback in the raise table (every lever, load and angle it covers) is flagged;
+    the lower table's zero gains are the open loop and pass."""
+    m = load_machine(resolve_config("excavator"))
+    sched = constant_schedule(m.section_names, {"boom": {"raise": (0.25, 0.0, 0.0), "lower": (0.0, 0.0, 0.0)}})
+    flagged = [p for p in check_schedule(m, sched, "boom") if p.result.flagged]
+    assert flagged and all(p.table == "raise" for p in flagged)
+
+
+def test_a_flagged_point_in_a_schedule_is_refused(tmp_path):
+    path = config_dir() / "gain_schedule_crane.yaml"
     d = yaml.safe_load(path.read_text())
-    points = d["tuning"]["points"]
-    checked = [p for p in points if "stability" in p]
-    assert len(checked) == len(points) and not any(p["flagged"] for p in checked)
-    tuning = d["tuning"]
-    for p in points:                                    # the record is true: check the written gains again
-        ang = {"main_boom": math.radians(45), "outer_boom": math.radians(p["angle_deg"])}
-        g = (p["gains"]["P"], p["gains"].get("I", 0.0), p["gains"]["D"])
-        r = check_point(m, "outer_boom", p["load_kg"], ang, p["direction"], g, d["hp_cutoff_hz"],
-                        delay_samples=tuning["delay_samples"], lever=p["current"])
-        assert not r.flagged, (p["episode"], r.record())
     d["tuning"]["points"][0]["flagged"] = True
     bad = tmp_path / "flagged.yaml"
     bad.write_text(yaml.safe_dump(d))
     with pytest.raises(ConfigError, match=r"tuning.points\[0\].*stability check.*allow_flagged_gains"):
         load_schedule(bad, MACHINE.section_names)
     load_schedule(bad, MACHINE.section_names, allow_flagged=True)
+
+
+def test_the_stability_command_loads_a_schedule_as_the_controller_does(tmp_path):
+    """A table of the wrong shape is refused with the shape it has and the one it needs (it used to
+    pass: the command read the tuning record, not the tables); a good schedule is checked."""
+    import subprocess
+    import sys
+    d = yaml.safe_load((config_dir() / "gain_schedule_excavator.yaml").read_text())
+    d["sections"]["boom"]["raise"]["P"] = [[0.0, 0.0]]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(d))
+    r = subprocess.run([sys.executable, "-m", "hydrodamp_tuner.cli", "stability", str(bad), "--machine", "excavator",
+                        "--out", str(tmp_path / "st")], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2 and "sections.boom.raise.P" in r.stderr and "shape" in r.stderr, r.stderr
+    assert re.search(r"shape \[1, 2\] where the axes want \[3, 2\]", r.stderr), r.stderr

@@ -1,11 +1,14 @@
 """The live backend against the plant and controller nodes in their own processes.
 
 A few iterations of one raise point: the tuner resets the simulator, sets the gains through the
-controller's parameter service, plays the lever on /hydrodamp/operator/joy and scores the tip
-accelerometer. The test checks the cost fell below the open loop's and that the controller node
-really holds (and uses, per its diagnostics) the gains the tuner reports.
+controller's parameter service (the controller in commissioning mode), plays its lever on
+/hydrodamp/tuner/joy and scores the tip accelerometer. The tests check fine-tuning from the offline
+schedule with confirmation runs, that the controller holds (and uses only while the enable is held)
+the gains the tuner reports, that episodes wait for the enable and a release drops one, and the
+vibration limit.
 """
 import csv
+import re
 import sys
 
 import pytest
@@ -38,39 +41,62 @@ def live_plan(tmp_path):
 
 
 def zero_schedule(tmp_path):
+    """Zero gains everywhere, with the bounds the live gains must keep (the tuning plan's)."""
     s = tmp_path / "zero.yaml"
     sec = {"axes": {}, "raise": {"P": 0.0}, "lower": {"P": 0.0}}
+    bounds = {n: [b["lower"], b["upper"]] for n, b in yaml.safe_load((CONFIG / "tuning_crane.yaml").read_text())["gains"].items()}
     s.write_text(yaml.safe_dump({"feedback": "pressure", "hp_cutoff_hz": 1.0,
-                                 "sections": {"main_boom": sec, "outer_boom": sec}}))
+                                 "sections": {"main_boom": sec, "outer_boom": sec},
+                                 "tuning": {"gain_bounds": bounds}}))
     return s
 
 
-def test_live_tuning_lowers_the_cost_and_sets_the_gains(processes, tmp_path, ros_node):
-    from diagnostic_msgs.msg import DiagnosticArray
-    from rcl_interfaces.srv import GetParameters
-
+def start_graph(processes, tmp_path):
     processes.node("hydrodamp_plant.plant_node", "plant", {"initial_deg": "[45.0,100.0]", "load_kg": 0.0})
-    ctl = processes.node("hydrodamp_controller.controller_node", "controller",
-                         {"schedule": str(zero_schedule(tmp_path)), "recovery_hold_s": 0.1, "recovery_ramp_s": 0.1})
+    return processes.node("hydrodamp_controller.controller_node", "controller",
+                          {"schedule": str(zero_schedule(tmp_path)), "recovery_hold_s": 0.1, "recovery_ramp_s": 0.1,
+                           "commissioning": True})
+
+
+def run_tuner(processes, tmp_path, *extra, timeout=240):
     out = tmp_path / "live"
     tuner = processes.start([sys.executable, "-m", "hydrodamp_tuner.cli", "live", str(live_plan(tmp_path)),
-                             "--out", str(out), "--points", PLAN_POINT, "--iterations", "4"], "tuner")
+                             "--out", str(out), "--points", f"^{PLAN_POINT}$", *extra], "tuner")
     try:
-        rc = tuner.wait(200)
+        rc = tuner.wait(timeout)
     except Exception:
         rc = None
-    log = processes.log(tuner)
-    assert rc == 0, log + processes.log(ctl)
+    return rc, processes.log(tuner), out
 
+
+def test_live_fine_tuning_from_the_offline_schedule_confirms_and_sets_the_gains(processes, tmp_path, ros_node):
+    """From the shipped (in-process) schedule, a small dither, the result confirmed by re-runs; the
+    controller holds the gains, and they act only while the enable is held."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rcl_interfaces.srv import GetParameters
+    from std_msgs.msg import Bool
+
+    ctl = start_graph(processes, tmp_path)
+    rc, log, out = run_tuner(processes, tmp_path, "--iterations", "4", "--hold-enable", "--confirm", "2",
+                             "--authority-ramp", "3", "--from", str(CONFIG / "gain_schedule_crane.yaml"))
+    assert rc == 0, log + processes.log(ctl)
     rows = list(csv.DictReader((out / f"{PLAN_POINT}.csv").open()))
     assert len(rows) == 5                                         # iteration 0 (open loop) + 4
+    assert "confirmed over 2 runs each" in log and "vibration limit" in log, log
+    assert f"{PLAN_POINT}: 9 episodes" in log                     # 1 open loop + 4 + 2 x 2 confirmations
     costs = [float(r["cost_normalised"]) for r in rows[1:]]
-    assert min(costs) < 0.8, log                                 # the tip vibrates less than open loop
+    # started at tuned gains: once the authority has ramped up (third episode) the gains damp - one
+    # real-time episode alone is noisy (one of them scored 1.01 between 0.38 and confirmations of
+    # 0.44 +/- 0.05), so the confirmations' means say it; the first ran at 30 % of it and damped less
+    assert min(costs[2:]) < 0.8 and costs[0] > min(costs[2:]), log
+    m = re.search(r"confirmed over 2 runs each: J/J_ol ([\d.]+) \+/- [\d.]+ against the start's ([\d.]+)", log)
+    assert m and float(m.group(1)) < 0.8 and float(m.group(2)) < 0.8, log
     sched = yaml.safe_load((out / "schedule.yaml").read_text())
     rec = next(p for p in sched["tuning"]["points"] if p["episode"] == PLAN_POINT)
-    assert rec["tuned"] and rec["cost"] < rec["open_loop_cost"]
+    assert rec["tuned"] and rec["cost"] < 0.8 * rec["open_loop_cost"]
+    assert rec["gains"]["P"] != 0.0
 
-    # the controller node holds the gains the tuner reports, and its diagnostics show them in use
+    # the controller node holds the gains the tuner wrote ...
     cli = ros_node.create_client(GetParameters, "/hydrodamp_controller/get_parameters")
     assert cli.wait_for_service(timeout_sec=10)
     names = [f"gains.outer_boom.{d}.{g}" for d in ("raise", "lower") for g in ("P", "D")]
@@ -80,16 +106,67 @@ def test_live_tuning_lowers_the_cost_and_sets_the_gains(processes, tmp_path, ros
     for d in ("raise", "lower"):
         assert got[f"gains.outer_boom.{d}.P"] == pytest.approx(rec["gains"]["P"], rel=1e-9)
         assert got[f"gains.outer_boom.{d}.D"] == pytest.approx(rec["gains"]["D"], rel=1e-9)
-    assert rec["gains"]["P"] != 0.0
+    # ... which act only while the enable is held: released (the tuner has ended) the schedule's zero
+    # gains are in force and the operator's lever passes through; held again, the tuned P* acts
     diags = []
     ros_node.create_subscription(DiagnosticArray, "/diagnostics", diags.append, 10)
 
-    def reported():
-        for a in diags:
+    def status():
+        for a in reversed(diags):
             for s in a.status:
                 if s.name == "hydrodamp_controller: outer_boom":
-                    vals = {kv.key: kv.value for kv in s.values}
-                    if abs(float(vals["P"]) - rec["gains"]["P"]) < 1e-6 * abs(rec["gains"]["P"]):
-                        return True
-        return False
-    assert spin_until(ros_node, reported, 20), "the controller's diagnostics do not show the tuned P*"
+                    return {kv.key: kv.value for kv in s.values}
+        return None
+    assert spin_until(ros_node, lambda: status() is not None, 10)
+    assert status()["tuning_enabled"] == "false" and float(status()["P"]) == 0.0, status()
+    enable = ros_node.create_publisher(Bool, "/hydrodamp/tuning/enable", 10)
+    timer = ros_node.create_timer(0.05, lambda: enable.publish(Bool(data=True)))
+
+    def in_use():
+        st = status()
+        return st is not None and st["tuning_enabled"] == "true" and \
+            abs(float(st["P"]) - rec["gains"]["P"]) < 1e-5 * abs(rec["gains"]["P"])   # printed to 6 digits
+    ok = spin_until(ros_node, in_use, 20)
+    timer.cancel()
+    assert ok, f"the controller's diagnostics do not show the tuned P* while enabled: {status()}"
+    assert status()["lever_source"] == "tuner"
+
+
+def test_an_episode_waits_for_the_enable_and_a_release_drops_it(processes, tmp_path, ros_node):
+    """Without --hold-enable the operator starts each episode by holding the enable; released in the
+    middle, the episode is dropped and run again once it is held again."""
+    import time
+
+    from std_msgs.msg import Bool
+    ctl = start_graph(processes, tmp_path)
+    out = tmp_path / "live"
+    tuner = processes.start([sys.executable, "-m", "hydrodamp_tuner.cli", "live", str(live_plan(tmp_path)),
+                             "--out", str(out), "--points", f"^{PLAN_POINT}$", "--iterations", "1"], "tuner")
+    enable = ros_node.create_publisher(Bool, "/hydrodamp/tuning/enable", 10)
+    log_text = lambda: processes.log(tuner)       # noqa: E731
+    assert spin_until(ros_node, lambda: "hold the tuning enable" in log_text(), 60), log_text()
+    time.sleep(1.0)
+    assert "open loop J" not in log_text()                      # nothing ran without the enable
+    # held for a second (the open-loop episode starts), released in its middle, then held until the end
+    t0 = time.monotonic()
+    while tuner.poll() is None and time.monotonic() - t0 < 120:
+        t = time.monotonic() - t0
+        if t < 1.0 or t > 3.0:
+            enable.publish(Bool(data=True))
+        spin_until(ros_node, lambda: False, 0.05)
+    assert tuner.poll() == 0, log_text() + processes.log(ctl)
+    assert "released during the episode: dropped, it runs again" in log_text()
+    assert f"{PLAN_POINT}: 2 episodes" in log_text()
+
+
+def test_the_open_loop_episode_beyond_the_vibration_limit_ends_the_tuning(processes, tmp_path):
+    start_graph(processes, tmp_path)
+    rc, log, _ = run_tuner(processes, tmp_path, "--iterations", "1", "--hold-enable", "--vibration-limit", "0.01")
+    assert rc == 1 and "the open-loop episode already exceeds the vibration limit" in log, log
+
+
+def test_hold_enable_is_refused_on_a_machine(tmp_path):
+    import subprocess
+    r = subprocess.run([sys.executable, "-m", "hydrodamp_tuner.cli", "live", str(live_plan(tmp_path)),
+                        "--hold-enable", "--reset", "operator"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "--hold-enable" in r.stderr and "operator holds the enable" in r.stderr, r.stderr

@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""Live fine-tuning on the plant node from the offline schedule of a wrong description.
+
+The "real" machine is the plant node running config/excavator.yaml; the offline schedule was tuned
+in-process on a description off by 25 % in eight parameters (bench/calibration.py's perturbation),
+as a commissioning engineer's first, uncalibrated description would be. One stop point
+(``--point``) is then fine-tuned live: plant and controller (commissioning mode, the offline
+schedule) as separate processes in real time, ``tuner live --from`` that schedule with a small
+dither, the enable held by the tuner (``--hold-enable``), ``--confirm`` re-runs, at most
+``--episodes`` episodes in all. Baselines in the same run, in-process on the true description: the
+offline schedule's gains at the point, and the in-process optimum (the point tuned offline on the
+true description). Each set of gains is scored in-process on the true description (J / J_ol).
+
+Prints ``episodes``, ``j_offline_wrong``, ``j_live``, ``j_optimum``, ``offline_gap_pct`` and last
+``live_gap_pct``: 100 (J_live - J_opt) / J_opt.
+
+    python bench/live_fine_tuning.py [--point stop_after_lower_45_500kg] [--episodes 30] [--confirm 3]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from dataclasses import replace
+from pathlib import Path
+
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+os.environ.setdefault("ROS_DOMAIN_ID", "94")
+
+import numpy as np
+import yaml
+
+from calibration import PERTURBATION  # bench/ is the script's directory
+from node_procs import node, stop
+
+from hydrodamp_common.config_files import config_dir, read_yaml_extends
+from hydrodamp_controller.gain_schedule import load_schedule
+from hydrodamp_tuner import calibration as C
+from hydrodamp_tuner.offline import EpisodeScorer, run_episode, tune_point
+from hydrodamp_tuner.plan import load_plan, select_episodes
+from hydrodamp_tuner.results import schedule_from_results, write_schedule
+
+
+def score(plan, machine, ep, gains) -> float:
+    """J / J_ol of ``gains`` (plan order) on the episode, in-process."""
+    s = EpisodeScorer(plan, machine, ep)
+    return s.score(run_episode(plan, machine, ep, np.asarray(gains, float))) / s.open_loop_cost
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--point", default="stop_after_lower_45_500kg", help="the excavator plan's point")
+    ap.add_argument("--episodes", type=int, default=30, help="live episodes in all (open loop, search, confirmations)")
+    ap.add_argument("--confirm", type=int, default=3, help="re-runs of the start and of the result, each")
+    args = ap.parse_args()
+    from hydrodamp_common.description import load_machine
+    tmp = Path(tempfile.mkdtemp(prefix="hydrodamp_live_"))
+    base = config_dir() / "excavator.yaml"
+    wrong = read_yaml_extends(base)
+    for path, f in PERTURBATION.items():
+        C.set_value(wrong, path, C.get_value(wrong, path) * f)
+    wrong_path = tmp / "excavator_wrong.yaml"
+    wrong_path.write_text(yaml.safe_dump(wrong, sort_keys=False))
+    plan = load_plan(config_dir() / "tuning_excavator.yaml")
+    (ep,) = select_episodes(plan, f"^{args.point}$")
+    true_machine = load_machine(base)
+
+    # the offline schedule of the wrong description (the point alone), and the true optimum
+    wrong_plan = replace(plan, machine=str(wrong_path))
+    r_wrong = tune_point(wrong_plan, select_episodes(wrong_plan, f"^{args.point}$")[0])
+    sched = schedule_from_results(wrong_plan, true_machine.section_names, true_machine.name, [r_wrong])
+    sched_path = tmp / "schedule_wrong.yaml"
+    write_schedule(sched_path, sched, "# offline, on the wrong description\n")
+    r_opt = tune_point(plan, ep)
+    j_wrong = score(plan, true_machine, ep, r_wrong.gains)
+    j_opt = score(plan, true_machine, ep, r_opt.gains)
+    print(f"  offline on the wrong description: {dict(zip(r_wrong.gain_names, r_wrong.gains))}; "
+          f"optimum on the true one: {dict(zip(r_opt.gain_names, r_opt.gains))}", file=sys.stderr, flush=True)
+
+    iterations = args.episodes - 1 - 2 * args.confirm
+    angle = ep.angle_deg
+    plant = node("hydrodamp_plant.plant_node", "machine:=excavator", f"load_kg:={ep.load}", f"initial_deg:=[{angle}]")
+    ctl = node("hydrodamp_controller.controller_node", "machine:=excavator", f"schedule:={sched_path}",
+               "commissioning:=true", "allow_flagged_gains:=true", "recovery_hold_s:=0.1", "recovery_ramp_s:=0.1")
+    out = tmp / "live"
+    try:
+        r = subprocess.run([sys.executable, "-m", "hydrodamp_tuner.cli", "live", str(config_dir() / "tuning_excavator.yaml"),
+                            "--points", f"^{args.point}$", "--out", str(out), "--from", str(sched_path), "--hold-enable",
+                            "--iterations", str(iterations), "--confirm", str(args.confirm),
+                            "--angle-topic", "/hydrodamp/joint_states"],
+                           capture_output=True, text=True, timeout=3600)
+    finally:
+        stop(plant, ctl)
+    print(r.stderr[-3000:], file=sys.stderr)
+    if r.returncode != 0:
+        raise SystemExit(f"tuner live failed ({r.returncode})")
+    m = re.search(rf"{args.point}: (\d+) episodes", r.stderr)
+    live = load_schedule(out / "schedule.yaml", true_machine.section_names, allow_flagged=True)
+    rec = next(p for p in live.tuning["points"] if p["episode"] == args.point)
+    g_live = [rec["gains"][b.name] for b in plan.gains]
+    j_live = score(plan, true_machine, ep, g_live)
+    print(f"episodes: {m.group(1) if m else '?'}")
+    print(f"j_offline_wrong: {j_wrong:.4f}")
+    print(f"j_live: {j_live:.4f}")
+    print(f"j_optimum: {j_opt:.4f}")
+    print(f"offline_gap_pct: {100.0 * (j_wrong - j_opt) / j_opt:.1f}")
+    print(f"live_gap_pct: {100.0 * (j_live - j_opt) / j_opt:.1f}")
+
+
+if __name__ == "__main__":
+    main()

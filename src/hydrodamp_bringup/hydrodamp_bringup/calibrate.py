@@ -1,0 +1,252 @@
+"""``hydrodamp calibrate``: fit a machine description to recorded open-loop motions.
+
+Each bag (the recorder's, of the machine moved open loop: lever steps and stops, any load) is
+replayed through the simulator - its valve currents from ``/hydrodamp/valve/command`` (the lever on
+``/hydrodamp/operator/joy`` if the bag has no valve command), from rest at the first angle reading -
+and the description's uncertain parameters are fitted by least squares on the workport and supply
+pressures and the angle sensors (hydrodamp_tuner.calibration: which parameters, how, and what
+"identified" means).
+
+Writes into ``--out``:
+
+- ``<description>_calibrated.yaml``: ``extends:`` the original with only the identified keys;
+- ``calibration.md``: each parameter with its original and fitted value and 1-sigma, the ones the
+  data cannot identify and why, each recording's load, the residual RMS per signal before and after
+  (in units of the sensor's noise: 1.0 is as good as the sensor);
+- ``<bag>.png``: measured against simulated before and after, per bag.
+
+Ctrl-C stops the search and writes the best parameters met so far.
+
+    hydrodamp calibrate BAG [BAG ...] --machine excavator --out out/calibration
+"""
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from hydrodamp_common import cli
+from hydrodamp_common.config_files import read_yaml_extends, resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import BagError, CalibrationError, ConfigError
+from hydrodamp_tuner.calibration import (
+    Fit,
+    Recording,
+    apply,
+    calibrate,
+    calibrated_description,
+    default_parameters,
+    select,
+    simulate,
+)
+
+COMMAND = "/hydrodamp/valve/command"
+JOY = "/hydrodamp/operator/joy"
+ANGLES = "/hydrodamp/joint_states"
+SUPPLY = "/hydrodamp/supply/pressure"
+REST_SAMPLES = 25          # the first samples that give the initial angles (at rest)
+
+
+def read_recording(bag: str | Path, machine, load_kg: float | None = None) -> Recording:
+    """A bag's sensors on the first section's raise-pressure grid, and the valve currents held over
+    each sample (the last command logged before the sample's step began).
+
+    Raises:
+        ConfigError: no such bag, or one without the pressures or any valve current."""
+    from rosbags.highlevel import AnyReader
+    from rosbags.rosbag2 import ReaderError
+    bag = Path(bag)
+    if not bag.exists():
+        raise ConfigError("bag", str(bag), "no such bag directory")
+    names = machine.section_names
+    angle_names = [s.joint.angle_name for s in machine.sections]
+    p_topics = {}
+    for k, n in enumerate(names):
+        p_topics[f"/hydrodamp/{n}/pressure/raise"] = ("raise", k)
+        p_topics[f"/hydrodamp/{n}/pressure/lower"] = ("lower", k)
+    rows = {"raise": [[] for _ in names], "lower": [[] for _ in names], "supply": [], "angles": [], "cmd": [], "joy": []}
+    try:
+        with AnyReader([bag]) as r:
+            have = {c.topic for c in r.connections}
+            missing = [t for t in p_topics if t not in have]
+            if missing:
+                raise ConfigError("bag", str(bag), f"has no {missing[0]} (the workport pressures of {machine.name})")
+            want = set(p_topics) | {COMMAND, JOY, ANGLES, SUPPLY}
+            for c, t_log, raw in r.messages(connections=[c for c in r.connections if c.topic in want]):
+                m = r.deserialize(raw, c.msgtype)
+                if c.topic == COMMAND:
+                    rows["cmd"].append((t_log * 1e-9, list(m.data)))
+                    continue
+                t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+                if c.topic in p_topics:
+                    side, k = p_topics[c.topic]
+                    rows[side][k].append((t, m.fluid_pressure))
+                elif c.topic == SUPPLY:
+                    rows["supply"].append((t, m.fluid_pressure))
+                elif c.topic == JOY:
+                    rows["joy"].append((t, list(m.axes)))
+                elif c.topic == ANGLES:
+                    pos = dict(zip(m.name, m.position))
+                    if all(a in pos for a in angle_names):
+                        rows["angles"].append((t, [pos[a] for a in angle_names]))
+    except ReaderError as e:
+        raise BagError(f"{bag}: cannot be read: {e}") from None
+    grid = np.array([t for t, _ in sorted(rows["raise"][0])])
+    if len(grid) < 50:
+        raise ConfigError("bag", str(bag), f"holds {len(grid)} pressure samples: too short to calibrate from")
+    t0 = grid[0]
+    dt = float(np.median(np.diff(grid)))
+
+    def on_grid(samples):
+        s = sorted(samples)
+        return np.interp(grid, [a for a, _ in s], [b for _, b in s])
+    p_wr = np.column_stack([on_grid(rows["raise"][k]) for k in range(len(names))])
+    p_wl = np.column_stack([on_grid(rows["lower"][k]) for k in range(len(names))])
+    p_s = on_grid(rows["supply"]) if rows["supply"] else None
+    src = rows["cmd"] or rows["joy"]
+    if not src:
+        raise ConfigError("bag", str(bag), f"has neither {COMMAND} nor {JOY}: no valve current to replay")
+    src = sorted(src, key=lambda row: row[0])
+    ct = np.array([t for t, _ in src])
+    cv = np.array([(list(v) + [0.0] * len(names))[:len(names)] for _, v in src], float)
+    # the current applied over the step that ends at a sample: the last one logged before it began
+    j = np.searchsorted(ct, grid - dt + 1e-6, side="right") - 1
+    commands = np.where((j >= 0)[:, None], cv[np.maximum(j, 0)], 0.0)
+    angles = None
+    if rows["angles"]:
+        a = sorted(rows["angles"])
+        at = [x for x, _ in a]
+        av = np.array([v for _, v in a])
+        angles = np.column_stack([np.interp(grid, at, av[:, k]) for k in range(len(names))])
+        init = {n: float(np.mean(av[:REST_SAMPLES, k])) for k, n in enumerate(names)}
+    else:
+        init = {s.name: s.joint.initial for s in machine.sections}
+    return Recording(bag.name, grid - t0 + dt, commands, p_wr, p_wl, p_s, angles, init, load_kg)
+
+
+def _plot(path: Path, rec: Recording, before, after, names: list[str]) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    rows = [("p_WR bar", lambda s, k: s.p_wr[:, k] / 1e5, True), ("p_WL bar", lambda s, k: s.p_wl[:, k] / 1e5, True)]
+    if rec.angles is not None:
+        rows.append(("angle deg", lambda s, k: np.degrees(s.angles[:, k]), True))
+    n = len(names)
+    fig, axes = plt.subplots(len(rows) + 1, n, figsize=(6.5 * n, 2.3 * (len(rows) + 1)), sharex=True, squeeze=False)
+    for k, name in enumerate(names):
+        for i, (label, get, _) in enumerate(rows):
+            ax = axes[i, k]
+            ax.plot(rec.t, get(rec, k), color="0.5", lw=0.8, label="measured")
+            ax.plot(rec.t, get(before, k), "C3", lw=0.9, label="description")
+            ax.plot(rec.t, get(after, k), "C0", lw=0.9, label="calibrated")
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+            if i == 0:
+                ax.set_title(f"{rec.name}: {name}")
+        ax = axes[-1, k]
+        ax.plot(rec.t, rec.commands[:, k], "k", lw=0.9)
+        ax.set_ylabel("valve current")
+        ax.set_xlabel("t s")
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def report_text(fit: Fit, machine_name: str, source: str, recordings: list[Recording], seconds: float) -> str:
+    lines = [f"# Calibration of {machine_name}", "",
+             f"From {source}, {len(recordings)} recording(s): " + ", ".join(f"{r.name} ({r.t[-1]:.1f} s)" for r in recordings)
+             + f"; {fit.evaluations} simulations in {seconds:.0f} s" + (" (interrupted: the best met so far)" if fit.interrupted else "") + ".",
+             "", "| parameter | description | fitted | 1-sigma | identified |", "|---|---|---|---|---|"]
+    for p in fit.parameters:
+        n = p.name
+        ok = "yes" if fit.identifiable.get(n) else f"no: {fit.why_not.get(n, '')}"
+        lines.append(f"| {n} | {fit.values0[n]:.6g} | {fit.values[n]:.6g} | {fit.sigma[n]:.3g} | {ok} |")
+    lines += ["", "Residual RMS per signal, in units of the sensor's noise (1.0: as good as the sensor):", "",
+              "| signal | description | calibrated |", "|---|---|---|"]
+    for k in fit.residual_before:
+        lines.append(f"| {k} | {fit.residual_before[k]:.3g} | {fit.residual_after.get(k, math.nan):.3g} |")
+    not_id = [p.name for p in fit.parameters if not fit.identifiable.get(p.name)]
+    lines += ["", "Not identified from these recordings (kept at the description's value): "
+              + (", ".join(not_id) if not_id else "none") + ".", ""]
+    return "\n".join(lines)
+
+
+def executor_for(jobs: int, scheduler: str):
+    """A Dask cluster's executor (``--scheduler``), else processes on this PC (``--jobs`` > 1), else None."""
+    if scheduler:
+        from distributed import Client
+        client = Client(scheduler)
+        return client.get_executor(), client
+    if jobs > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        return ProcessPoolExecutor(jobs), None
+    return None, None
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = cli.parser("hydrodamp calibrate", __doc__)
+    ap.add_argument("bags", nargs="+", help="bag directories of open-loop motions")
+    ap.add_argument("--machine", required=True, help="the description to calibrate: a name in config/ or a path")
+    ap.add_argument("--out", default="out/calibration", help="directory of the calibrated description and the report")
+    ap.add_argument("--params", nargs="*", default=None, metavar="NAME",
+                    help="fit only the parameters whose name contains one of these (default: all of the declared set)")
+    ap.add_argument("--loads-kg", default="", help="each bag's known load, comma-separated (default: fitted per bag)")
+    ap.add_argument("--max-evaluations", type=int, default=40, help="solver iterations (each one Jacobian)")
+    ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1), help="processes for the Jacobian")
+    ap.add_argument("--scheduler", default="", help="a Dask scheduler's address to run the simulations on (default: this PC)")
+    ap.add_argument("--force", action="store_true", help="replace existing outputs")
+    a = ap.parse_args(argv)
+
+    def body() -> int:
+        path = resolve_config(a.machine)
+        machine = load_machine(path)
+        if getattr(machine, "kind", "") == "wheel_loader":
+            raise CalibrationError("hydrodamp calibrate fits crane-type descriptions (crane, excavator)")
+        data = read_yaml_extends(path)
+        loads = [float(v) for v in a.loads_kg.split(",")] if a.loads_kg else [None] * len(a.bags)
+        if len(loads) != len(a.bags):
+            raise ConfigError("--loads-kg", a.loads_kg, f"needs one load per bag ({len(a.bags)})")
+        out = Path(a.out)
+        desc_out = out / f"{path.stem}_calibrated.yaml"
+        cli.refuse_existing(desc_out, a.force)
+        recs = [read_recording(b, machine, ld) for b, ld in zip(a.bags, loads)]
+        params = select(default_parameters(data, recs), a.params)
+        print(f"calibrating {len(params)} parameters of {machine.name} on {len(recs)} recording(s)", file=sys.stderr)
+        t0 = time.monotonic()
+
+        def progress(n, cost, x):
+            print(f"\r  simulation {n}: best cost {cost:.4g}", end="", file=sys.stderr, flush=True)
+        ex, client = executor_for(a.jobs, a.scheduler)
+        try:
+            fit = calibrate(data, recs, params, ex, progress, a.max_evaluations)
+        finally:
+            if ex is not None:
+                ex.shutdown()
+            if client is not None:
+                client.close()
+        print(file=sys.stderr)
+        out.mkdir(parents=True, exist_ok=True)
+        rel = os.path.relpath(path, out.resolve())
+        header = (f"# {machine.name} calibrated by `hydrodamp calibrate` from {', '.join(r.name for r in recs)}:\n"
+                  f"# only the identified parameters (see calibration.md beside this file)\n")
+        desc_out.write_text(calibrated_description(rel, fit, header))
+        for rec in recs:
+            before = simulate(apply(data, params, fit.values0, np.zeros(len(params)), rec), rec)
+            after = simulate(apply(data, params, fit.values0, fit.x, rec), rec)
+            _plot(out / f"{rec.name}.png", rec, before, after, machine.section_names)
+        text = report_text(fit, machine.name, str(path), recs, time.monotonic() - t0)
+        (out / "calibration.md").write_text(text)
+        print(text)
+        print(f"wrote {desc_out}, {out / 'calibration.md'} and {len(recs)} PNG(s)")
+        return 130 if fit.interrupted else 0
+    return cli.run("hydrodamp calibrate", body, a.debug)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,88 @@
+"""``hydrodamp calibrate`` end to end on a bag of a machine whose numbers it is not told: the
+excavator with a softer oil and 300 kg in the bucket, recorded in-process with sensor noise."""
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from conftest import CONFIG, REPO
+
+from hydrodamp_bringup.simulated_bag import record
+from hydrodamp_common.config_files import read_yaml_extends
+from hydrodamp_common.description import load_machine, machine_from_data
+from hydrodamp_common.operator_profile import load_profiles
+from hydrodamp_tuner import calibration as C
+
+CALIBRATE = [sys.executable, "-m", "hydrodamp_bringup.calibrate"]
+TRUE_BULK = 0.7e9 * 0.8
+
+
+def true_machine():
+    data = read_yaml_extends(CONFIG / "excavator.yaml")
+    C.set_value(data, "fluid.bulk_modulus_p0_pa", TRUE_BULK)
+    C.set_value(data, "load.mass_kg", 300.0)
+    return machine_from_data(data)
+
+
+@pytest.fixture(scope="module")
+def lowering_bag(tmp_path_factory):
+    """A full-lever lowering and its stop."""
+    bag = tmp_path_factory.mktemp("bags") / "lowering"
+    record(true_machine(), load_profiles(CONFIG / "cycles.yaml")["excavator_stop_after_lower"], bag, seed=5)
+    return bag
+
+
+def calibrate(bag, out, *params):
+    return subprocess.run(CALIBRATE + [str(bag), "--machine", "excavator", "--out", str(out), "--params", *params,
+                                       "--jobs", "2"], capture_output=True, text=True, timeout=600, cwd=REPO)
+
+
+def test_the_fitted_description_extends_the_original_with_the_fitted_keys(lowering_bag, tmp_path):
+    out = tmp_path / "cal"
+    r = calibrate(lowering_bag, out, "bulk_modulus", "load.mass")
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "simulation" in r.stderr                       # progress shown
+    desc = yaml.safe_load((out / "excavator_calibrated.yaml").read_text())
+    assert desc["extends"].endswith("config/excavator.yaml") and set(desc) == {"extends", "fluid"}
+    assert desc["fluid"] == {"bulk_modulus_p0_pa": pytest.approx(TRUE_BULK, rel=0.03)}
+    fitted = load_machine(out / "excavator_calibrated.yaml")   # the written file loads as a description
+    assert fitted.fluid.bulk_modulus_p0 == pytest.approx(TRUE_BULK, rel=0.03)
+    report = (out / "calibration.md").read_text()
+    load_row = next(x for x in report.splitlines() if x.startswith("| load.mass_kg@lowering"))
+    assert abs(float(load_row.split("|")[3]) - 300.0) < 15.0, report
+    assert float(next(x for x in report.splitlines() if x.startswith("| p_raise")).split("|")[3]) < 1.5
+    assert (out / "lowering.png").stat().st_size > 10_000
+
+
+def test_what_a_recording_cannot_show_is_named_and_not_written(tmp_path):
+    """The boom held still: the load shows in the statics, the spool's bandwidth nowhere."""
+    from hydrodamp_common.operator_profile import OperatorProfile
+    import numpy as np
+    bag = tmp_path / "at_rest"
+    record(true_machine(), OperatorProfile("at_rest", 2.0, {"boom": np.array([[0.0, 0.0]])}, initial_angles={"boom": 0.6}),
+           bag, seed=6)
+    out = tmp_path / "cal"
+    r = calibrate(bag, out, "spool_frequency", "load.mass")
+    assert r.returncode == 0, r.stderr[-2000:]
+    report = (out / "calibration.md").read_text()
+    line = next(x for x in report.splitlines() if "spool_frequency_hz" in x and x.startswith("|"))
+    assert "| no:" in line, report
+    assert "spool_frequency_hz" in report.split("Not identified")[1]
+    desc = yaml.safe_load((out / "excavator_calibrated.yaml").read_text())
+    assert set(desc) == {"extends"}                       # nothing of the machine was identified
+
+
+def test_bad_input_is_refused_with_the_reason(lowering_bag, tmp_path):
+    r = subprocess.run(CALIBRATE + [str(tmp_path / "nope"), "--machine", "excavator", "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert r.returncode == 2 and "no such bag directory" in r.stderr, r.stderr
+    r = subprocess.run(CALIBRATE + [str(lowering_bag), "--machine", "crane", "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert r.returncode == 2 and "/hydrodamp/main_boom/pressure/raise" in r.stderr, r.stderr
+    r = subprocess.run(CALIBRATE + [str(lowering_bag), "--machine", "excavator", "--params", "no_such_key",
+                                    "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert r.returncode == 2 and "--params" in r.stderr and "matches none" in r.stderr, r.stderr
+    r = subprocess.run(CALIBRATE + [str(lowering_bag), "--machine", "wheel_loader", "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert r.returncode != 0 and "crane-type" in r.stderr, r.stderr

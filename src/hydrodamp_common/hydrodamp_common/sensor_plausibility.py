@@ -1,0 +1,141 @@
+"""Plausibility of the workport and supply pressure readings: what a stale-timeout cannot see.
+
+A transducer that freezes (a stuck ADC, a CAN gateway that repeats its last frame) keeps arriving on
+time, so the staleness check passes it; a controller then damps on a constant and an estimator
+integrates a wrong pressure (seen: a frozen raise sensor took the load estimate 54 % high and the
+boom 3 deg lower than open loop). Two checks, each O(1) per sample (the controller's step budget is
+tens of microseconds):
+
+- **frozen**: a reading that stays within its quantisation step (``resolution``, the description's
+  Table 5 value, or a floor of 0.01 bar for an ideal sensor) for ``window_s`` while the section's
+  valve meters (|i_n| beyond the metering edges' overlap all that time) or while the other workport
+  of the same section moves by more than ``moving_pa``. A live sensor's noise moves it past its
+  quantisation within a few samples; an ideal, noise-free reading of a boom at rest with the valve
+  closed is constant and is not flagged.
+- **supply contradicts a workport**: with the valve open beyond its saturation into a workport W
+  (spool fully open, ``window_s`` long), oil flows from the pump to W through the fully open edge,
+  so p_P >= p_W - tol (no pump pushes oil into a higher pressure; a load-check valve holds it, and
+  then the closed centre builds p_P up to the relief) and p_P <= p_W + dp_open + tol, where dp_open
+  is the drop of the pump's whole flow across the fully open edge, rho/2 (Q_P / (c_d A_max))^2.
+
+Both give a reason string (None when plausible); the caller falls back as for a stale sensor.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+MIN_RESOLUTION_PA = 1e3     # 0.01 bar: what "unchanged" means for a sensor without quantisation
+
+
+@dataclass(kw_only=True)
+class PlausibilityConfig:
+    window_s: float = 0.25          # how long a reading may stay frozen under motion
+    resolution_pa: float = 0.0      # the sensor's quantisation step; 0 = none (MIN_RESOLUTION_PA used)
+    moving_pa: float = 5e5          # the other workport 'moves': it changed by more than this meanwhile
+    overlap: float = 0.4            # |i_n| beyond this: the valve meters (the edges' overlap)
+    saturation: float = 0.9         # |i_n| beyond this: the valve is fully open
+    open_drop_pa: float = 10e5      # dp_open: the pump's flow across the fully open edge
+    supply_tolerance_pa: float = 20e5
+    range_pa: tuple[float, float] = (-math.inf, math.inf)   # a reading at a range limit is clipped, not frozen
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.window_s <= 10.0:
+            raise ValueError(f"window_s: {self.window_s!r}: must lie in (0, 10] s")
+        if not 0.0 <= self.overlap < self.saturation <= 1.0:
+            raise ValueError(f"overlap {self.overlap!r}, saturation {self.saturation!r}: need 0 <= overlap < saturation <= 1")
+
+    @property
+    def step_pa(self) -> float:
+        return max(self.resolution_pa, MIN_RESOLUTION_PA)
+
+
+class FrozenReading:
+    """One pressure signal: how long it has stayed within its quantisation step."""
+
+    def __init__(self, step_pa: float):
+        self.step = step_pa
+        self.anchor = math.nan      # the value it last moved to
+        self.unchanged_s = 0.0
+
+    def update(self, value: float, dt: float) -> bool:
+        """Returns True when the reading moved past its step (a new anchor)."""
+        if not abs(value - self.anchor) <= self.step:       # also true for the first (NaN) anchor
+            self.anchor = value
+            self.unchanged_s = 0.0
+            return True
+        self.unchanged_s += dt
+        return False
+
+
+class SectionPlausibility:
+    """The frozen check of one section's two workport readings, and the supply check on them."""
+
+    def __init__(self, cfg: PlausibilityConfig, labels: tuple[str, str] = ("raise pressure", "lower pressure")):
+        self.cfg = cfg
+        self.labels = labels
+        self.readings = (FrozenReading(cfg.step_pa), FrozenReading(cfg.step_pa))
+        self.other_at_anchor = [math.nan, math.nan]   # the other workport when this one last moved
+        self.metering_s = 0.0
+        self.open_s = [0.0, 0.0]                      # fully open into raise / lower this long
+
+    def step(self, p_raise: float, p_lower: float, current: float, dt: float,
+             p_supply: float | None = None) -> str | None:
+        """One sample (Pa, normalised valve current as sent); the reason it is implausible, or None."""
+        cfg = self.cfg
+        a = abs(current)
+        self.metering_s = self.metering_s + dt if a > cfg.overlap else 0.0
+        into = 0 if current > 0.0 else 1
+        self.open_s[into] = self.open_s[into] + dt if a >= cfg.saturation else 0.0
+        self.open_s[1 - into] = 0.0
+        values = (p_raise, p_lower)
+        for k in (0, 1):
+            if self.readings[k].update(values[k], dt):
+                self.other_at_anchor[k] = values[1 - k]
+        for k in (0, 1):
+            r = self.readings[k]
+            if r.unchanged_s < cfg.window_s or not cfg.range_pa[0] + cfg.step_pa < r.anchor < cfg.range_pa[1] - cfg.step_pa:
+                continue
+            if self.metering_s >= cfg.window_s:
+                return (f"{self.labels[k]}: frozen at {r.anchor / 1e5:.2f} bar for {r.unchanged_s:.2f} s "
+                        f"while the valve meters (|i_n| {a:.2f})")
+            moved = abs(values[1 - k] - self.other_at_anchor[k])
+            if moved > cfg.moving_pa:
+                return (f"{self.labels[k]}: frozen at {r.anchor / 1e5:.2f} bar for {r.unchanged_s:.2f} s "
+                        f"while the {self.labels[1 - k]} moved {moved / 1e5:.1f} bar")
+        if p_supply is not None and self.open_s[into] >= cfg.window_s:
+            p_w = values[into]
+            if p_supply < p_w - cfg.supply_tolerance_pa:
+                return (f"supply pressure {p_supply / 1e5:.1f} bar below the {self.labels[into]} it feeds "
+                        f"({p_w / 1e5:.1f} bar) with the valve fully open")
+            if p_supply > p_w + cfg.open_drop_pa + cfg.supply_tolerance_pa:
+                return (f"supply pressure {p_supply / 1e5:.1f} bar above the {self.labels[into]} it feeds "
+                        f"({p_w / 1e5:.1f} bar) by more than the fully open edge drops "
+                        f"({cfg.open_drop_pa / 1e5:.1f} bar)")
+        return None
+
+    def reset(self) -> None:
+        for r in self.readings:
+            r.anchor, r.unchanged_s = math.nan, 0.0
+        self.metering_s = 0.0
+        self.open_s = [0.0, 0.0]
+
+
+def config_for(machine, section_index: int, **overrides) -> PlausibilityConfig:
+    """The checks' settings from a machine description: the pressure sensors' quantisation, the
+    section's metering overlap and saturation (the later of its supply and tank edges), and dp_open
+    from the supply flow and the fully open supply edge (c_d, rho of the fluid)."""
+    s = machine.sections[section_index]
+    v = s.valve
+    edges = [v.supply_to_workport, v.workport_to_tank]
+    overlap = max(e.start for e in edges)
+    saturation = max(e.end for e in edges)
+    f = machine.fluid
+    flow = getattr(getattr(machine, "supply", None), "flow", None)
+    a_max = v.supply_to_workport.max_area
+    drop = 0.5 * f.density * (flow / (f.discharge_coefficient * a_max)) ** 2 if flow and a_max > 0 else 10e5
+    pr = machine.sensors.pressure
+    kw = dict(resolution_pa=pr.resolution, overlap=overlap, saturation=saturation, open_drop_pa=drop,
+              range_pa=(pr.range_min, pr.range_max))
+    kw.update(overrides)
+    return PlausibilityConfig(**kw)

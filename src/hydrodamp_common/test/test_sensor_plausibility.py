@@ -1,0 +1,86 @@
+"""sensor_plausibility: a frozen reading and a supply that contradicts its workport are found, a live
+noisy one and an ideal one of a boom at rest are not."""
+import numpy as np
+import pytest
+
+from hydrodamp_common.config_files import config_dir
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.sensor_plausibility import PlausibilityConfig, SectionPlausibility, config_for
+
+DT = 0.002
+CFG = PlausibilityConfig(resolution_pa=0.12e5, overlap=0.42, saturation=0.87, open_drop_pa=8e5, range_pa=(0.0, 500e5))
+
+
+def run(check, p_raise, p_lower, current, p_supply=None):
+    """The first reason over the samples, with the sample index it came at (None, -1 if none)."""
+    for i, (pr, pl, c) in enumerate(zip(p_raise, p_lower, current)):
+        why = check.step(pr, pl, c, DT, None if p_supply is None else p_supply[i])
+        if why:
+            return why, i
+    return None, -1
+
+
+def noisy(level, n, seed=0, sigma=0.3e5, step=0.12e5):
+    rng = np.random.default_rng(seed)
+    return np.round((level + sigma * rng.standard_normal(n)) / step) * step
+
+
+def test_a_live_sensor_is_plausible_while_the_valve_meters():
+    n = 2000
+    why, _ = run(SectionPlausibility(CFG), noisy(120e5, n), noisy(3e5, n, 1), np.full(n, 0.8))
+    assert why is None
+
+
+def test_a_frozen_raise_reading_is_found_within_the_window_while_the_valve_meters():
+    n = 1000
+    why, i = run(SectionPlausibility(CFG), np.full(n, 100.04e5), noisy(3e5, n, 1), np.full(n, 0.8))
+    assert why is not None and "raise pressure: frozen at 100.04 bar" in why and "valve meters" in why
+    # 0.25 s of unchanged readings and of metering, not before (the window), not much later
+    assert 0.24 <= i * DT <= 0.27
+
+
+def test_a_frozen_reading_is_found_at_rest_when_the_other_workport_moves():
+    n = 1000
+    t = np.arange(n) * DT
+    lower = 20e5 + 10e5 * np.sin(2 * np.pi * 3.0 * t)          # the other port rings by +/-10 bar
+    why, _ = run(SectionPlausibility(CFG), lower, np.full(n, 55.0e5), np.zeros(n))
+    assert why is not None and "lower pressure: frozen at 55.00 bar" in why and "raise pressure moved" in why
+
+
+def test_an_ideal_sensor_of_a_boom_at_rest_is_not_frozen():
+    # no noise, no quantisation, valve closed, nothing moving: constant readings are the truth
+    n = 3000
+    why, _ = run(SectionPlausibility(CFG), np.full(n, 80e5), np.full(n, 2e5), np.zeros(n))
+    assert why is None
+
+
+def test_a_reading_at_its_range_limit_is_clipped_not_frozen():
+    n = 1000
+    why, _ = run(SectionPlausibility(CFG), noisy(120e5, n), np.zeros(n), np.full(n, 0.8))   # cavitating: reads 0
+    assert why is None
+
+
+def test_the_supply_must_lie_between_its_workport_and_the_open_edges_drop_above_it():
+    n = 500
+    full = np.full(n, 1.0)
+    pr, pl = noisy(150e5, n), noisy(3e5, n, 1)
+    assert run(SectionPlausibility(CFG), pr, pl, full, noisy(155e5, n, 2))[0] is None
+    why, _ = run(SectionPlausibility(CFG), pr, pl, full, noisy(100e5, n, 2))
+    assert why is not None and "supply pressure 100" in why and "below the raise pressure it feeds" in why
+    why, _ = run(SectionPlausibility(CFG), pr, pl, full, noisy(250e5, n, 2))
+    assert why is not None and "above the raise pressure it feeds" in why and "8.0 bar" in why
+    # lowering feeds the lower workport: the supply is compared with that one
+    why, _ = run(SectionPlausibility(CFG), pr, noisy(60e5, n, 3), -full, noisy(62e5, n, 2))
+    assert why is None
+
+
+def test_the_settings_come_from_the_description():
+    crane = load_machine(config_dir() / "crane.yaml")
+    c = config_for(crane, 1)
+    assert c.resolution_pa == pytest.approx(0.12e5) and c.overlap == 0.42 and c.saturation == 0.87
+    # the pump's 45 l/min across the fully open 28 mm^2 edge: rho / 2 (Q / (c_d A))^2
+    q, a = 45 / 60000, 28e-6
+    assert c.open_drop_pa == pytest.approx(0.5 * 870 * (q / (0.7 * a)) ** 2)
+    with pytest.raises(ValueError, match="window_s"):
+        PlausibilityConfig(window_s=0.0)
+

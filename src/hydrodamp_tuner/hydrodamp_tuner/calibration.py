@@ -1,0 +1,451 @@
+"""Calibration of a machine description from recorded open-loop motions (output-error identification).
+
+Each recording's valve currents are replayed through the simulator from the recorded initial state
+(at rest at the angle sensors' first reading), and the description's uncertain parameters theta are
+fitted so that the simulated sensors match the recorded ones:
+
+    min_theta  sum_recordings sum_k  r_k(theta)^2,   r = (y_sim(theta) - y_meas) / sigma
+
+over the workport pressures p_WR, p_WL of every section, the supply pressure p_P and, where the
+machine has them, the joint angle sensors; sigma is each sensor's noise from the description
+(pressures in Pa, angles in rad), so a residual RMS of 1 means "as good as the sensor". The solver
+is :func:`scipy.optimize.least_squares` (trust-region reflective, bounded); the Jacobian is taken by
+forward differences, one simulation per parameter, run on the executor the tuner uses (processes
+on one PC, a Dask cluster for a fleet).
+
+Parameters are declared by their YAML key path (sections addressed by name, as ``extends:`` merges
+them), either as a **scale** theta = theta_0 e^x (volumes, areas, bulk modulus, spool bandwidth,
+friction: |x| <= ``bound``) or as an **offset** theta = theta_0 + x step (the sensors' offset, the
+load mass of one recording). The 1-sigma of each comes from the Jacobian at the solution,
+cov = s^2 (J^T J)^-1 with s^2 the residual variance; a parameter whose 1-sigma exceeds
+``IDENTIFIABLE_SIGMA`` of its value (an offset: of its step), or that the solution leaves at its
+bound, is reported as one the data cannot identify and is not written.
+
+The result is a description that ``extends:`` the original with only the fitted keys.
+"""
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable
+from concurrent.futures import Executor
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from hydrodamp_common.description import machine_from_data
+from hydrodamp_common.errors import CalibrationError, ConfigError
+
+IDENTIFIABLE_SIGMA = 0.05      # relative 1-sigma above which a parameter counts as not identified
+REST_S = 0.2                   # the recording's start at rest, where the load's statics are read
+LOAD_GRID = 21                 # candidate loads of the statics' first guess
+DIFF_STEP = 0.01               # forward-difference step in x (1 % of a scaled parameter)
+MIN_SIGMA_PA = 5e3             # 0.05 bar: the residual weight of an ideal (noise-free) pressure sensor
+MIN_SIGMA_RAD = 1e-4
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One fitted description value: ``path`` in YAML keys (``sections.<name>.valve.spool_frequency_hz``)."""
+    path: str
+    kind: str = "scale"            # scale: theta_0 e^x | offset: theta_0 + x step
+    bound: float = 0.5             # |x| <= bound
+    step: float = 1.0              # offset: the value of x = 1 (YAML unit)
+    recording: str | None = None   # a value of one recording only (its load), not of the machine
+    lower: float | None = None     # the value's own limits (YAML unit), the schema's range
+    upper: float | None = None
+
+    @property
+    def name(self) -> str:
+        return self.path if self.recording is None else f"{self.path}@{self.recording}"
+
+
+@dataclass
+class Recording:
+    """One open-loop recording on the sensors' sample grid ``t`` (s, uniform)."""
+    name: str
+    t: np.ndarray                      # (k,) sample times from the first sample
+    commands: np.ndarray               # (k, N) valve current applied over the step that ends at t
+    p_wr: np.ndarray                   # (k, N) Pa
+    p_wl: np.ndarray                   # (k, N) Pa
+    p_supply: np.ndarray | None        # (k,) Pa
+    angles: np.ndarray | None          # (k, N) rad, joint angle sensors
+    initial_angles: dict[str, float]   # rad, published angles at rest at t[0]
+    load_kg: float | None = None       # the load the recording was made with, if known
+
+    @property
+    def dt(self) -> float:
+        return float(np.median(np.diff(self.t)))
+
+    def head(self, seconds: float) -> "Recording":
+        """The first ``seconds`` of the recording."""
+        k = max(2, int(np.searchsorted(self.t, self.t[0] + seconds)))
+        cut = lambda a: None if a is None else a[:k]     # noqa: E731
+        return Recording(self.name, self.t[:k], self.commands[:k], self.p_wr[:k], self.p_wl[:k], cut(self.p_supply),
+                         cut(self.angles), self.initial_angles, self.load_kg)
+
+
+@dataclass
+class Signals:
+    """What the simulator's noise-free sensors give on a recording's grid."""
+    p_wr: np.ndarray
+    p_wl: np.ndarray
+    p_supply: np.ndarray
+    angles: np.ndarray
+
+
+@dataclass
+class Fit:
+    parameters: list[Parameter]
+    x: np.ndarray                      # the solution (x units)
+    values0: dict[str, float]          # name -> value of the original description (YAML unit)
+    values: dict[str, float]           # name -> fitted value
+    sigma: dict[str, float]            # name -> 1-sigma (YAML unit)
+    identifiable: dict[str, bool]
+    residual_before: dict[str, float]  # signal -> RMS of r (1 = the sensor's noise)
+    residual_after: dict[str, float]
+    evaluations: int
+    interrupted: bool = False
+    why_not: dict[str, str] = field(default_factory=dict)   # name -> why it is not identified
+
+
+# -- the description as data ----------------------------------------------------------------------
+def _node(data: dict, path: str, create: bool = False):
+    """The mapping holding ``path``'s last key, and that key; sections addressed by name."""
+    keys = path.split(".")
+    node = data
+    i = 0
+    while i < len(keys) - 1:
+        k = keys[i]
+        if k == "sections" and create and "sections" not in node:
+            node["sections"] = []
+        if k == "sections" and isinstance(node.get("sections"), list):
+            name = keys[i + 1]
+            found = [s for s in node["sections"] if isinstance(s, dict) and s.get("name") == name]
+            if not found:
+                if not create:
+                    raise ConfigError(path, None, f"no section named {name!r}")
+                found = [{"name": name}]
+                node["sections"].append(found[0])
+            node = found[0]
+            i += 2
+            continue
+        if k not in node:
+            if not create:
+                raise ConfigError(path, None, f"no key {k!r} in the description")
+            node[k] = {}
+        node = node[k]
+        i += 1
+    return node, keys[-1]
+
+
+def get_value(data: dict, path: str) -> float:
+    node, k = _node(data, path)
+    if k not in node:
+        raise ConfigError(path, None, "not in the description")
+    v = node[k]
+    if isinstance(v, str):          # YAML 1.1 reads 0.7e9 (no sign in the exponent) as a string
+        try:
+            v = float(v)
+        except ValueError:
+            pass
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ConfigError(path, v, "must be a number to be calibrated")
+    return float(v)
+
+
+def set_value(data: dict, path: str, value: float) -> None:
+    node, k = _node(data, path, create=True)
+    node[k] = float(value)
+
+
+def value_of(p: Parameter, v0: float, x: float) -> float:
+    v = v0 * math.exp(x) if p.kind == "scale" else v0 + x * p.step
+    lo = -math.inf if p.lower is None else p.lower
+    hi = math.inf if p.upper is None else p.upper
+    return min(max(v, lo), hi)
+
+
+def default_parameters(data: dict, recordings: list[Recording]) -> list[Parameter]:
+    """The uncertain values of a crane-type description a data sheet leaves open: per section the
+    two line (dead) volumes, the two metering edges' areas and overlaps, the main spool's bandwidth and
+    the cylinder's viscous friction; the oil's effective bulk modulus, the pressure sensors' offset;
+    and the load of each recording whose load is not known."""
+    if data.get("kind", "boom") != "boom":
+        raise CalibrationError(f"calibration fits crane-type descriptions (crane, excavator); this one is kind {data['kind']!r}")
+    out = [Parameter("fluid.bulk_modulus_p0_pa", bound=0.7)]
+    for s in data["sections"]:
+        base = f"sections.{s['name']}"
+        for line in ("line_raise", "line_lower"):
+            out.append(Parameter(f"{base}.{line}.volume_l", bound=0.7))
+        for edge in ("supply_to_workport", "workport_to_tank"):
+            e = s["valve"][edge]
+            out.append(Parameter(f"{base}.valve.{edge}.max_area_mm2", bound=0.7))
+            # the overlap may not reach the edge's saturation
+            out.append(Parameter(f"{base}.valve.{edge}.start", bound=0.4, lower=0.0, upper=float(e["end"]) - 0.05))
+        out.append(Parameter(f"{base}.valve.spool_frequency_hz", bound=0.7))
+        out.append(Parameter(f"{base}.cylinder.viscous_friction_n_s_m", bound=1.0))
+    out.append(Parameter("sensors.pressure.offset_bar", kind="offset", bound=5.0, step=1.0, lower=-50, upper=50))
+    max_load = float(data["load"]["max_mass_kg"])
+    for r in recordings:
+        if r.load_kg is None:
+            # x = 1 is a tenth of the rated load; the search starts at the description's load
+            out.append(Parameter("load.mass_kg", kind="offset", bound=10.0, step=max(0.1 * max_load, 1.0),
+                                 recording=r.name, lower=0.0, upper=max_load))
+    return out
+
+
+def select(params: list[Parameter], names: list[str] | None) -> list[Parameter]:
+    """The parameters whose name contains one of ``names`` (all if None)."""
+    if not names:
+        return params
+    out = [p for p in params if any(n in p.name for n in names)]
+    if not out:
+        raise ConfigError("--params", names, f"matches none of {', '.join(p.name for p in params)}")
+    return out
+
+
+def apply(data: dict, params: list[Parameter], values0: dict[str, float], x: np.ndarray,
+          recording: Recording | None = None) -> dict:
+    """A copy of ``data`` with the machine's parameters (and ``recording``'s own) at x."""
+    d = copy.deepcopy(data)
+    for p, xi in zip(params, x):
+        if p.recording is not None and (recording is None or p.recording != recording.name):
+            continue
+        set_value(d, p.path, value_of(p, values0[p.name], float(xi)))
+    if recording is not None and recording.load_kg is not None:
+        set_value(d, "load.mass_kg", recording.load_kg)
+    return d
+
+
+# -- simulation of a recording --------------------------------------------------------------------
+def simulate(data: dict, rec: Recording) -> Signals:
+    """Replay the recording's valve currents on the description ``data`` from rest at its initial
+    angles; the noise-free sensors (pressure lag, no noise, offset applied, quantisation none)."""
+    from hydrodamp_plant.simulator import make_simulator
+    machine = machine_from_data(data, "calibration")
+    sim = make_simulator(machine, seed=None, noise=False, initial_angles=rec.initial_angles)
+    k, n = rec.commands.shape
+    off = machine.sensors.pressure.offset
+    out = Signals(np.empty((k, n)), np.empty((k, n)), np.empty(k), np.empty((k, n)))
+    dt = rec.dt
+    for i in range(k):
+        sim.step(rec.commands[i], dt)
+        rd = sim.read_sensors()
+        out.p_wr[i], out.p_wl[i], out.p_supply[i] = rd.p_wr + off, rd.p_wl + off, rd.p_supply + off
+        out.angles[i] = sim.angles()
+    return out
+
+
+def sigmas(data: dict) -> tuple[float, float]:
+    """The residual weights (pressure Pa, angle rad): each sensor's noise, with its quantisation."""
+    s = data["sensors"]
+    pr = s["pressure"]
+    sp = math.hypot(pr.get("noise_bar", 0.0), pr.get("resolution_bar", 0.0) / math.sqrt(12.0)) * 1e5
+    an = s.get("angles") or {}
+    sa = math.radians(math.hypot(an.get("noise_deg", 0.0), an.get("resolution_deg", 0.0) / math.sqrt(12.0)))
+    return max(sp, MIN_SIGMA_PA), max(sa, MIN_SIGMA_RAD)
+
+
+def residual_parts(data: dict, rec: Recording, sig: Signals) -> dict[str, np.ndarray]:
+    """r per signal (sensor-noise units)."""
+    sp, sa = sigmas(data)
+    parts = {"p_raise": ((sig.p_wr - rec.p_wr) / sp).ravel(), "p_lower": ((sig.p_wl - rec.p_wl) / sp).ravel()}
+    if rec.p_supply is not None:
+        parts["p_supply"] = (sig.p_supply - rec.p_supply) / sp
+    if rec.angles is not None:
+        parts["angle"] = ((sig.angles - rec.angles) / sa).ravel()
+    return parts
+
+
+def residuals(data: dict, params: list[Parameter], values0: dict[str, float], recordings: list[Recording],
+              x: np.ndarray) -> np.ndarray:
+    """The stacked residual vector of every recording at x (a description the schema refuses, or a
+    simulation that fails, gives a large residual: the solver steps back)."""
+    out = []
+    for rec in recordings:
+        d = apply(data, params, values0, x, rec)
+        try:
+            parts = residual_parts(d, rec, simulate(d, rec))
+        except (ConfigError, FloatingPointError, ValueError):
+            parts = {"failed": np.full(_size(rec), 1e3)}
+        r = np.concatenate(list(parts.values()))
+        out.append(np.where(np.isfinite(r), r, 1e3))
+    return np.concatenate(out)
+
+
+def _size(rec: Recording) -> int:
+    k, n = rec.p_wr.shape
+    return 2 * k * n + (k if rec.p_supply is not None else 0) + (k * n if rec.angles is not None else 0)
+
+
+def rms_by_signal(data: dict, params, values0, recordings, x) -> dict[str, float]:
+    acc: dict[str, list[np.ndarray]] = {}
+    for rec in recordings:
+        d = apply(data, params, values0, x, rec)
+        for k, v in residual_parts(d, rec, simulate(d, rec)).items():
+            acc.setdefault(k, []).append(v)
+    return {k: float(np.sqrt(np.mean(np.concatenate(v) ** 2))) for k, v in acc.items()}
+
+
+def _residuals_task(args) -> np.ndarray:
+    return residuals(*args)
+
+
+# -- the fit --------------------------------------------------------------------------------------
+def first_guess(data: dict, params: list[Parameter], values0: dict[str, float], recordings: list[Recording]) -> np.ndarray:
+    """x to start from: zero (the description), except each recording's load, taken from its statics.
+
+    A wrong load shifts every motion's timing, and the cost is flat far from the right load and
+    steep near it (Gauss-Newton crawls there): the load that best holds the boom still over the
+    recording's first ``REST_S`` at rest is found on a grid of ``LOAD_GRID`` candidates instead."""
+    x = np.zeros(len(params))
+    for i, p in enumerate(params):
+        if p.recording is None or p.path != "load.mass_kg":
+            continue
+        rec = next(r for r in recordings if r.name == p.recording)
+        head = rec.head(REST_S)
+        best = (math.inf, 0.0)
+        for xi in np.linspace(-p.bound, p.bound, LOAD_GRID):
+            trial = x.copy()
+            trial[i] = xi
+            r = residuals(data, params, values0, [head], trial)
+            best = min(best, (float(r @ r), float(xi)))
+        x[i] = best[1]
+    return x
+
+
+
+Progress = Callable[[int, float, np.ndarray], None]     # (evaluations, cost, x)
+
+
+def calibrate(data: dict, recordings: list[Recording], params: list[Parameter] | None = None,
+              executor: Executor | None = None, progress: Progress | None = None, max_nfev: int = 40) -> Fit:
+    """Fit ``params`` (default :func:`default_parameters`) of the description mapping ``data``
+    (``extends:`` resolved) to ``recordings``. Ctrl-C ends the search with the best x met so far
+    (``Fit.interrupted``)."""
+    if not recordings:
+        raise CalibrationError("no recordings to calibrate from")
+    params = params if params is not None else default_parameters(data, recordings)
+    names = [r.name for r in recordings]
+    if len(set(names)) != len(names):
+        raise CalibrationError(f"recordings need distinct names: {names}")
+    values0 = {}
+    for p in params:
+        if p.recording is not None:
+            values0[p.name] = get_value(data, p.path) if p.path != "load.mass_kg" else float(data["load"]["mass_kg"])
+        else:
+            values0[p.name] = get_value(data, p.path)
+    for rec in recordings:
+        if rec.commands.shape[1] != len(data["sections"]):
+            raise CalibrationError(f"{rec.name}: {rec.commands.shape[1]} valve currents, the description has "
+                                   f"{len(data['sections'])} sections")
+    n = len(params)
+    lo = np.array([-p.bound for p in params])
+    hi = np.array([p.bound for p in params])
+    best = {"cost": math.inf, "x": np.zeros(n), "evals": 0}
+
+    def track(x, r):
+        best["evals"] += 1
+        c = 0.5 * float(r @ r)
+        if c < best["cost"]:
+            best["cost"], best["x"] = c, np.array(x)
+        if progress:
+            progress(best["evals"], best["cost"], best["x"])
+
+    last: dict = {}
+
+    def fun(x):
+        r = residuals(data, params, values0, recordings, x)
+        track(x, r)
+        last["x"], last["r"] = np.array(x), r
+        return r
+
+    def jac_at(x):
+        f0 = last["r"] if "x" in last and np.array_equal(last["x"], x) else fun(x)
+        return jac(x, f0)
+
+    def jac(x, f0):
+        xs = []
+        for i in range(n):
+            xi = np.array(x)
+            h = DIFF_STEP if x[i] + DIFF_STEP <= hi[i] else -DIFF_STEP     # stay inside the bounds
+            xi[i] += h
+            xs.append((xi, h))
+        tasks = [(data, params, values0, recordings, xi) for xi, _ in xs]
+        results = list(executor.map(_residuals_task, tasks)) if executor is not None else [_residuals_task(t) for t in tasks]
+        J = np.empty((len(f0), n))
+        for i, ((xi, h), r) in enumerate(zip(xs, results)):
+            track(xi, r)
+            J[:, i] = (r - f0) / h
+        return J
+
+    x0 = first_guess(data, params, values0, recordings)
+    before = rms_by_signal(data, params, values0, recordings, np.zeros(n))
+    interrupted = False
+    try:
+        sol = least_squares(fun, x0, jac=jac_at, bounds=(lo, hi), method="trf",
+                            x_scale="jac", max_nfev=max_nfev, ftol=1e-6, xtol=1e-6)
+        x = sol.x if 0.5 * float(sol.fun @ sol.fun) <= best["cost"] else best["x"]
+    except KeyboardInterrupt:
+        interrupted, x = True, best["x"]
+    J = None
+    if not interrupted:
+        f = residuals(data, params, values0, recordings, x)
+        J = jac(x, f)
+    sigma, ident, why = {}, {}, {}
+    values = {p.name: value_of(p, values0[p.name], float(xi)) for p, xi in zip(params, x)}
+    if J is not None:
+        sx = parameter_sigmas(J, f)
+        for p, xi, si in zip(params, x, sx):
+            v = values[p.name]
+            sigma[p.name] = float(v * si) if p.kind == "scale" else float(p.step * si)
+            rel = si            # x units: relative for a scale, steps for an offset
+            at_bound = abs(abs(xi) - p.bound) < 1e-6
+            if math.isinf(rel):
+                why[p.name] = "the recordings do not change with it (or only together with another)"
+            elif at_bound:
+                why[p.name] = f"left at its search bound ({'+' if xi > 0 else '-'}{p.bound:g} in x)"
+            elif rel > IDENTIFIABLE_SIGMA:
+                why[p.name] = (f"1-sigma {100 * rel:.0f} % of its value" if p.kind == "scale"
+                               else f"1-sigma {sigma[p.name]:.3g} (more than {IDENTIFIABLE_SIGMA:g} of its step)")
+            ident[p.name] = p.name not in why
+    else:
+        for p in params:
+            sigma[p.name], ident[p.name] = math.nan, False
+            why[p.name] = "interrupted before the Jacobian at the solution"
+    after = rms_by_signal(data, params, values0, recordings, x)
+    return Fit(params, np.asarray(x), values0, values, sigma, ident, before, after, best["evals"], interrupted, why)
+
+
+def parameter_sigmas(J: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """1-sigma of each x from the Jacobian at the solution: cov = s^2 (J^T J)^-1, s^2 = |f|^2 / (m - n).
+
+    By the singular values of J: a direction the residuals do not change along (a parameter the
+    recordings never excite, or two that only act together) has no finite variance, and every
+    parameter with a share in it gets an infinite sigma (``pinv`` would give it zero: "perfectly
+    known")."""
+    m, n = J.shape
+    s2 = float(f @ f) / max(m - n, 1)
+    _, sv, vt = np.linalg.svd(J, full_matrices=False)
+    weak = sv <= sv[0] * 1e-9 if sv.size and sv[0] > 0 else np.ones_like(sv, bool)
+    v2 = vt.T ** 2                                    # (n params, k directions)
+    var = s2 * (v2[:, ~weak] @ (1.0 / sv[~weak] ** 2))
+    var[(v2[:, weak] > 1e-12).any(axis=1)] = math.inf
+    return np.sqrt(var)
+
+
+def calibrated_description(extends: str, fit: Fit, header: str = "") -> str:
+    """The YAML text of a description that ``extends:`` the original with only the identified
+    machine parameters (per-recording values and unidentified ones stay out)."""
+    import yaml
+    d: dict = {}
+    for p in fit.parameters:
+        if p.recording is None and fit.identifiable.get(p.name):
+            set_value(d, p.path, round(fit.values[p.name], 6))
+    # sections merge by name: each entry keeps its name first
+    if "sections" in d:
+        d["sections"] = [{"name": s["name"], **{k: v for k, v in s.items() if k != "name"}} for s in d["sections"]]
+    body = yaml.safe_dump({"extends": extends, **d}, sort_keys=False)
+    return header + body

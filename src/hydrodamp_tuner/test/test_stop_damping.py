@@ -1,0 +1,68 @@
+"""The stop, in-process with the shipped schedules: quiet at rest, damped stops, no creep.
+
+The boom at rest with the lever at zero and only sensor noise must get exactly 0.0 for 60 s (no
+chatter at the metering edge); the excavator's stops must ring less than half as much as open loop at
+every load; after a damped stop the boom ends within 0.3 deg of where the open loop ends, then creeps
+less than 0.1 deg in 10 s and gets no command at all.
+"""
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.signal import butter, sosfiltfilt
+
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_common.operator_profile import OperatorProfile
+from hydrodamp_controller.gain_schedule import load_schedule
+from hydrodamp_tuner.closed_loop import run_closed_loop
+from hydrodamp_tuner.plan import load_plan
+
+WINDOW_S = 2.5      # the stop: from the lever's return to zero
+CREEP_S = 10.0
+
+
+def shipped(machine_name):
+    plan = load_plan(f"tuning_{machine_name}")
+    machine = load_machine(resolve_config(plan.machine))
+    return plan, machine, load_schedule(resolve_config(f"gain_schedule_{machine_name}"), machine.section_names)
+
+
+def tip_vibration(run, t0: float) -> float:
+    """Eq. 9.3 on the first accelerometer's across reading, high-passed at 0.5 Hz, over the stop."""
+    sos = butter(2, 0.5, "highpass", fs=500.0, output="sos")
+    a = sosfiltfilt(sos, run.accelerometers[:, 0, 1])
+    w = (run.time >= t0) & (run.time <= t0 + WINDOW_S)
+    return float(np.trapezoid(np.abs(a[w]), run.time[w]))
+
+
+@pytest.mark.parametrize("machine_name, angles", [("crane", {"main_boom": 0.78, "outer_boom": 1.9}),
+                                                  ("excavator", {"boom": 0.6})])
+def test_a_boom_at_rest_gets_exactly_zero_for_a_minute(machine_name, angles):
+    plan, machine, schedule = shipped(machine_name)
+    prof = OperatorProfile("at_rest", 60.0, {s: np.array([[0.0, 0.0]]) for s in machine.section_names},
+                           initial_angles=angles)
+    run = run_closed_loop(machine, prof, schedule, machine.load.max_mass / 2, noise=True, seed=4,
+                          supervisor=plan.supervisor, delay_samples=plan.delay_samples)
+    assert run.damping[run.time > 1.0].all()              # the controller was damping, not falling back
+    assert np.count_nonzero(run.currents) == 0            # not one sample off exactly 0.0
+
+
+def test_the_excavators_stops_are_damped_at_every_load_and_the_boom_stays_put():
+    plan, machine, schedule = shipped("excavator")
+    stops = [e for e in plan.episodes if e.at_rest]
+    assert {e.load for e in stops} == set(plan.axes["load_kg"]) and len(stops) >= 6
+    for ep in stops:
+        t0 = ep.t_release
+        prof = dataclasses.replace(ep.profile, duration=t0 + WINDOW_S + CREEP_S)
+        k = machine.section_names.index(ep.section)
+        ol = run_closed_loop(machine, prof, None, ep.load, noise=plan.noise, delay_samples=plan.delay_samples)
+        cl = run_closed_loop(machine, prof, schedule, ep.load, noise=plan.noise, supervisor=plan.supervisor,
+                             delay_samples=plan.delay_samples)
+        w = (cl.time >= t0) & (cl.time <= t0 + WINDOW_S)
+        assert cl.damping[w, k].all(), ep.name
+        assert tip_vibration(cl, t0) < 0.5 * tip_vibration(ol, t0), ep.name
+        settled = np.searchsorted(cl.time, t0 + WINDOW_S)
+        assert abs(np.degrees(cl.angles[settled, k] - ol.angles[settled, k])) < 0.3, ep.name
+        assert abs(np.degrees(cl.angles[-1, k] - cl.angles[settled, k])) < 0.1, ep.name      # no creep
+        assert np.count_nonzero(cl.currents[settled:, k]) == 0, ep.name                    # quiet after it
