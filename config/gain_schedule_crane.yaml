@@ -16,12 +16,12 @@ sections:
       angle_deg: [100.0, 130.0]
     raise:
       P:
-      - - [-0.013923476206230682, -0.00994378934784458]
-        - [-0.18677591779292402, -0.12484235418995158]
-      - - [-0.0037918840227961323, -0.005164554583308849]
-        - [-0.06897459025716036, -0.1391297996998557]
-      - - [-0.005197390180844628, 0.0004797785098489939]
-        - [-0.12021391558175064, -0.07086572810667706]
+      - - [-0.002121722019760066, -0.0023610336925996346]
+        - [-0.06047497118683947, -0.032199418780432594]
+      - - [-0.0006362044179579533, -0.0005450818795094464]
+        - [-0.01684100170445704, -0.014951571160069422]
+      - - [-0.0012085760001408266, -0.0009121528326658529]
+        - [-0.01405570813254358, -0.01469131687431631]
       I:
       - - [0.0, 0.0]
         - [0.0, 0.0]
@@ -30,20 +30,20 @@ sections:
       - - [0.0, 0.0]
         - [0.0, 0.0]
       D:
-      - - [-0.00043078829878383186, -5.0776966180903034e-05]
-        - [0.0005625479141071856, -0.00031695383922151446]
-      - - [0.00010555015470751765, 0.0004985123031411026]
-        - [0.000861793658118709, 0.0008337126559303497]
-      - - [0.00011703836678820526, 0.0008681755402500595]
-        - [0.001629262811770695, 0.003840597528704864]
+      - - [-2.875639214552932e-05, -4.118221510647144e-05]
+        - [0.000721927696963732, -0.0008185098940668743]
+      - - [-3.824561846920542e-06, 1.911181971997276e-06]
+        - [0.0007628879475096833, 0.0015617451004081788]
+      - - [1.4347471042304964e-05, 2.1192698045367223e-05]
+        - [0.0018371312858839167, 0.0005284453709723752]
     lower:
       P:
-      - - [-0.025032952518912008, -0.03217604204826416]
-        - [-0.15224023671912554, -0.13143875883692194]
-      - - [-0.030587342966950128, 0.0]
-        - [-0.19916680137261933, -0.19946471173679828]
-      - - [-0.03574349935455234, 0.0]
-        - [-0.19995038617067612, 0.0]
+      - - [-0.0030755518241630153, -0.0036153814172787285]
+        - [-0.04044829437006338, -0.0707716502640986]
+      - - [-0.001059816740691315, -9.473708558252907e-05]
+        - [-0.0361972380589158, -0.03265868966153878]
+      - - [0.0, -0.0010592086244556576]
+        - [-0.030516139233848612, -0.01865463293473709]
       I:
       - - [0.0, 0.0]
         - [0.0, 0.0]
@@ -52,12 +52,12 @@ sections:
       - - [0.0, 0.0]
         - [0.0, 0.0]
       D:
-      - - [-0.0006955403413105283, -0.0007814793685532586]
-        - [-0.0011619570957210272, -0.001040611053731343]
-      - - [-0.00036129343704073986, 0.0]
-        - [0.0016595916114159235, -0.0008963515576253484]
-      - - [0.0007340485716456284, 0.0]
-        - [0.000664568105208272, 0.0]
+      - - [-9.753022274676451e-05, -7.565489020274391e-05]
+        - [0.00033279452691394154, -0.0028451611553596706]
+      - - [5.423096163562608e-05, -7.470459704946507e-06]
+        - [-0.0013981400902161386, 3.4250231450684816e-05]
+      - - [0.0, 3.1184196733162632e-06]
+        - [0.000337240534271621, 0.0008391692597361565]
     rest_after_raise:
       P:
       - [0.014581907173742123, 0.0207297267359377]
@@ -102,20 +102,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.013923476206230682, D: -0.00043078829878383186}
-    cost: 0.26960148781008364
+    gains: {P: -0.002121722019760066, D: -2.875639214552932e-05}
+    cost: 0.8204909563660374
     open_loop_cost: 1.0
-    reduction_pct: 73.04
-    iterations: 91
+    reduction_pct: 17.95
+    iterations: 78
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.270 against 0.296'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.820 against 0.851'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.0
       open_loop: {f_hz: 2.711, zeta: 0.1076}
-      closed_loop: {f_hz: 2.656, zeta: 0.2255}
+      closed_loop: {f_hz: 2.715, zeta: 0.1243}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_0kg
@@ -123,20 +123,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: -0.00994378934784458, D: -5.0776966180903034e-05}
-    cost: 0.3616726825305703
+    gains: {P: -0.0023610336925996346, D: -4.118221510647144e-05}
+    cost: 0.8876295361728512
     open_loop_cost: 1.0
-    reduction_pct: 63.83
-    iterations: 88
+    reduction_pct: 11.24
+    iterations: 63
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.362 against 0.387'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.888 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000116
       open_loop: {f_hz: 3.807, zeta: 0.0402}
-      closed_loop: {f_hz: 3.87, zeta: 0.0743}
+      closed_loop: {f_hz: 3.814, zeta: 0.0498}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_0kg
@@ -144,11 +144,11 @@ tuning:
     load_kg: 0.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.18677591779292402, D: 0.0005625479141071856}
-    cost: 0.3353328886692672
+    gains: {P: -0.06047497118683947, D: 0.000721927696963732}
+    cost: 0.7014175075420904
     open_loop_cost: 1.0
-    reduction_pct: 66.47
-    iterations: 83
+    reduction_pct: 29.86
+    iterations: 79
     converged: true
     stability:
       lever: 0.869
@@ -156,7 +156,7 @@ tuning:
       flagged: false
       max_abs_z: 1.0
       open_loop: {f_hz: 2.711, zeta: 0.1023}
-      closed_loop: {f_hz: 2.631, zeta: 0.1099}
+      closed_loop: {f_hz: 2.685, zeta: 0.1065}
     flagged: false
     tuned: true
   - episode: raise_130_100pct_0kg
@@ -164,11 +164,11 @@ tuning:
     load_kg: 0.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.12484235418995158, D: -0.00031695383922151446}
-    cost: 0.35828073702956786
+    gains: {P: -0.032199418780432594, D: -0.0008185098940668743}
+    cost: 0.869030256720397
     open_loop_cost: 1.0
-    reduction_pct: 64.17
-    iterations: 63
+    reduction_pct: 13.1
+    iterations: 93
     converged: true
     stability:
       lever: 0.869
@@ -176,7 +176,7 @@ tuning:
       flagged: false
       max_abs_z: 1.000089
       open_loop: {f_hz: 3.787, zeta: 0.0367}
-      closed_loop: {f_hz: 3.742, zeta: 0.0417}
+      closed_loop: {f_hz: 3.771, zeta: 0.0366}
     flagged: false
     tuned: true
   - episode: raise_100_80pct_500kg
@@ -184,20 +184,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.0037918840227961323, D: 0.00010555015470751765}
-    cost: 0.4844994579704038
+    gains: {P: -0.0006362044179579533, D: -3.824561846920542e-06}
+    cost: 0.8965578611324918
     open_loop_cost: 1.0
-    reduction_pct: 51.55
-    iterations: 91
+    reduction_pct: 10.34
+    iterations: 118
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.484 against 1.000'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.897 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.0
       open_loop: {f_hz: 8.502, zeta: 0.1249}
-      closed_loop: {f_hz: 8.51, zeta: 0.1219}
+      closed_loop: {f_hz: 8.505, zeta: 0.1249}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_500kg
@@ -205,20 +205,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: -0.005164554583308849, D: 0.0004985123031411026}
-    cost: 0.4556812711068228
+    gains: {P: -0.0005450818795094464, D: 1.911181971997276e-06}
+    cost: 0.9154316909256102
     open_loop_cost: 1.0
-    reduction_pct: 54.43
-    iterations: 103
+    reduction_pct: 8.46
+    iterations: 98
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.456 against 0.476'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.915 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
-      max_abs_z: 1.00031
+      max_abs_z: 1.000311
       open_loop: {f_hz: 1.794, zeta: 0.1242}
-      closed_loop: {f_hz: 9.886, zeta: 0.1722}
+      closed_loop: {f_hz: 1.794, zeta: 0.1335}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_500kg
@@ -226,20 +226,19 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.06897459025716036, D: 0.000861793658118709}
-    cost: 0.35760935766336077
+    gains: {P: -0.01684100170445704, D: 0.0007628879475096833}
+    cost: 0.8191142640157871
     open_loop_cost: 1.0
-    reduction_pct: 64.24
-    iterations: 85
+    reduction_pct: 18.09
+    iterations: 88
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.358 against 0.373'
     stability:
       lever: 0.869
       stable: true
       flagged: false
       max_abs_z: 1.000017
       open_loop: {f_hz: 2.788, zeta: 0.0647}
-      closed_loop: {f_hz: 2.772, zeta: 0.0682}
+      closed_loop: {f_hz: 2.785, zeta: 0.0665}
     flagged: false
     tuned: true
   - episode: raise_130_100pct_500kg
@@ -247,11 +246,11 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.1391297996998557, D: 0.0008337126559303497}
-    cost: 0.42877337086459166
+    gains: {P: -0.014951571160069422, D: 0.0015617451004081788}
+    cost: 0.8567224938285469
     open_loop_cost: 1.0
-    reduction_pct: 57.12
-    iterations: 74
+    reduction_pct: 14.33
+    iterations: 75
     converged: true
     stability:
       lever: 0.869
@@ -259,7 +258,7 @@ tuning:
       flagged: false
       max_abs_z: 1.000329
       open_loop: {f_hz: 1.782, zeta: 0.1155}
-      closed_loop: {f_hz: 1.677, zeta: 0.115}
+      closed_loop: {f_hz: 1.767, zeta: 0.1234}
     flagged: false
     tuned: true
   - episode: raise_100_80pct_1000kg
@@ -267,20 +266,20 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.005197390180844628, D: 0.00011703836678820526}
-    cost: 0.3912439740509272
+    gains: {P: -0.0012085760001408266, D: 1.4347471042304964e-05}
+    cost: 0.9060018613200858
     open_loop_cost: 1.0
-    reduction_pct: 60.88
-    iterations: 129
+    reduction_pct: 9.4
+    iterations: 97
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.391 against 1.000'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.906 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000047
       open_loop: {f_hz: 1.576, zeta: 0.0996}
-      closed_loop: {f_hz: 4.863, zeta: 0.2062}
+      closed_loop: {f_hz: 1.573, zeta: 0.1239}
     flagged: false
     tuned: true
   - episode: raise_130_80pct_1000kg
@@ -288,20 +287,20 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: 0.0004797785098489939, D: 0.0008681755402500595}
-    cost: 0.5782609106922619
+    gains: {P: -0.0009121528326658529, D: 2.1192698045367223e-05}
+    cost: 0.9530909779263683
     open_loop_cost: 1.0
-    reduction_pct: 42.17
-    iterations: 98
+    reduction_pct: 4.69
+    iterations: 129
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.578 against 1.000'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.953 against 1.000'
     stability:
       lever: 0.8
       stable: true
       flagged: false
       max_abs_z: 1.000164
       open_loop: {f_hz: 1.299, zeta: 0.072}
-      closed_loop: {f_hz: 1.549, zeta: 0.1116}
+      closed_loop: {f_hz: 1.296, zeta: 0.0905}
     flagged: false
     tuned: true
   - episode: raise_100_100pct_1000kg
@@ -309,19 +308,20 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.12021391558175064, D: 0.001629262811770695}
-    cost: 0.2584494753097675
+    gains: {P: -0.01405570813254358, D: 0.0018371312858839167}
+    cost: 0.7876603977732288
     open_loop_cost: 1.0
-    reduction_pct: 74.16
-    iterations: 89
+    reduction_pct: 21.23
+    iterations: 111
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.788 against 0.952'
     stability:
       lever: 0.869
       stable: true
       flagged: false
       max_abs_z: 1.000055
       open_loop: {f_hz: 1.569, zeta: 0.0951}
-      closed_loop: {f_hz: 1.504, zeta: 0.0926}
+      closed_loop: {f_hz: 1.558, zeta: 0.1007}
     flagged: false
     tuned: true
   - episode: raise_130_100pct_1000kg
@@ -329,19 +329,20 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.07086572810667706, D: 0.003840597528704864}
-    cost: 0.5084304113306328
+    gains: {P: -0.01469131687431631, D: 0.0005284453709723752}
+    cost: 0.9845551327701021
     open_loop_cost: 1.0
-    reduction_pct: 49.16
-    iterations: 74
+    reduction_pct: 1.54
+    iterations: 73
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.985 against 0.988'
     stability:
       lever: 0.869
       stable: true
       flagged: false
       max_abs_z: 1.000179
       open_loop: {f_hz: 1.298, zeta: 0.0697}
-      closed_loop: {f_hz: 1.278, zeta: 0.0704}
+      closed_loop: {f_hz: 1.294, zeta: 0.0695}
     flagged: false
     tuned: true
   - episode: lower_100_80pct_0kg
@@ -349,20 +350,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.025032952518912008, D: -0.0006955403413105283}
-    cost: 0.31993002207844407
+    gains: {P: -0.0030755518241630153, D: -9.753022274676451e-05}
+    cost: 0.9093640488948262
     open_loop_cost: 1.0
-    reduction_pct: 68.01
-    iterations: 83
+    reduction_pct: 9.06
+    iterations: 81
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.320 against 0.358'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.909 against 0.930'
     stability:
       lever: -0.8
       stable: true
       flagged: false
       max_abs_z: 1.000091
       open_loop: {f_hz: 4.42, zeta: 0.0373}
-      closed_loop: {f_hz: 10.312, zeta: 0.1251}
+      closed_loop: {f_hz: 4.424, zeta: 0.0587}
     flagged: false
     tuned: true
   - episode: lower_130_80pct_0kg
@@ -370,20 +371,20 @@ tuning:
     load_kg: 0.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: -0.03217604204826416, D: -0.0007814793685532586}
-    cost: 0.29952736314105477
+    gains: {P: -0.0036153814172787285, D: -7.565489020274391e-05}
+    cost: 0.8621909749734707
     open_loop_cost: 1.0
-    reduction_pct: 70.05
-    iterations: 114
+    reduction_pct: 13.78
+    iterations: 78
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.300 against 0.309'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.862 against 0.872'
     stability:
       lever: -0.8
       stable: true
       flagged: false
       max_abs_z: 1.000074
       open_loop: {f_hz: 4.249, zeta: -0.0098}
-      closed_loop: {f_hz: 12.064, zeta: 0.0639}
+      closed_loop: {f_hz: 4.287, zeta: 0.0064}
     flagged: false
     tuned: true
   - episode: lower_100_100pct_0kg
@@ -391,19 +392,20 @@ tuning:
     load_kg: 0.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.15224023671912554, D: -0.0011619570957210272}
-    cost: 0.7101427895435084
+    gains: {P: -0.04044829437006338, D: 0.00033279452691394154}
+    cost: 0.8485015379776562
     open_loop_cost: 1.0
-    reduction_pct: 28.99
-    iterations: 72
+    reduction_pct: 15.15
+    iterations: 99
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.849 against 0.857'
     stability:
       lever: -0.869
       stable: true
       flagged: false
       max_abs_z: 1.000105
       open_loop: {f_hz: 3.94, zeta: 0.0483}
-      closed_loop: {f_hz: 3.763, zeta: 0.0606}
+      closed_loop: {f_hz: 3.896, zeta: 0.0578}
     flagged: false
     tuned: true
   - episode: lower_130_100pct_0kg
@@ -411,11 +413,11 @@ tuning:
     load_kg: 0.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.13143875883692194, D: -0.001040611053731343}
-    cost: 0.6615768224631574
+    gains: {P: -0.0707716502640986, D: -0.0028451611553596706}
+    cost: 0.7694608940526678
     open_loop_cost: 1.0
-    reduction_pct: 33.84
-    iterations: 60
+    reduction_pct: 23.05
+    iterations: 42
     converged: true
     stability:
       lever: -0.869
@@ -423,7 +425,7 @@ tuning:
       flagged: false
       max_abs_z: 1.000013
       open_loop: {f_hz: 4.411, zeta: -0.0015}
-      closed_loop: {f_hz: 4.331, zeta: 0.0102}
+      closed_loop: {f_hz: 4.334, zeta: 0.0008}
     flagged: false
     tuned: true
   - episode: lower_100_80pct_500kg
@@ -431,20 +433,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.030587342966950128, D: -0.00036129343704073986}
-    cost: 0.3514471857276278
+    gains: {P: -0.001059816740691315, D: 5.423096163562608e-05}
+    cost: 0.9622608830607587
     open_loop_cost: 1.0
-    reduction_pct: 64.86
-    iterations: 125
+    reduction_pct: 3.77
+    iterations: 76
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.351 against 0.353'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.962 against 1.000'
     stability:
       lever: -0.8
       stable: true
       flagged: false
-      max_abs_z: 1.000181
+      max_abs_z: 1.000182
       open_loop: {f_hz: 2.535, zeta: 0.0715}
-      closed_loop: {f_hz: 7.043, zeta: 0.1732}
+      closed_loop: {f_hz: 2.542, zeta: 0.0748}
     flagged: false
     tuned: true
   - episode: lower_130_80pct_500kg
@@ -452,20 +454,20 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -9.473708558252907e-05, D: -7.470459704946507e-06}
+    cost: 0.9931790692544653
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 114
+    reduction_pct: 0.68
+    iterations: 42
     converged: true
-    note: 'every good candidate was flagged by the stability check: zero gains written'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.993 against 1.000'
     stability:
       lever: -0.8
       stable: true
       flagged: false
       max_abs_z: 1.000059
       open_loop: {f_hz: 2.272, zeta: 0.0643}
-      closed_loop: {f_hz: 2.272, zeta: 0.0643}
+      closed_loop: {f_hz: 2.272, zeta: 0.0645}
     flagged: false
     tuned: true
   - episode: lower_100_100pct_500kg
@@ -473,11 +475,11 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.19916680137261933, D: 0.0016595916114159235}
-    cost: 0.5916532600196716
+    gains: {P: -0.0361972380589158, D: -0.0013981400902161386}
+    cost: 0.9312298082465365
     open_loop_cost: 1.0
-    reduction_pct: 40.83
-    iterations: 97
+    reduction_pct: 6.88
+    iterations: 67
     converged: true
     stability:
       lever: -0.869
@@ -485,7 +487,7 @@ tuning:
       flagged: false
       max_abs_z: 1.000212
       open_loop: {f_hz: 2.539, zeta: 0.0778}
-      closed_loop: {f_hz: 2.497, zeta: 0.0779}
+      closed_loop: {f_hz: 2.529, zeta: 0.0753}
     flagged: false
     tuned: true
   - episode: lower_130_100pct_500kg
@@ -493,19 +495,21 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.19946471173679828, D: -0.0008963515576253484}
-    cost: 0.5587573351356427
+    gains: {P: -0.03265868966153878, D: 3.4250231450684816e-05}
+    cost: 0.9004834658866612
     open_loop_cost: 1.0
-    reduction_pct: 44.12
-    iterations: 97
+    reduction_pct: 9.95
+    iterations: 81
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.894 against 0.900; the best gains were flagged by the stability
+      check: iteration 75''s, the best that passes, written'
     stability:
       lever: -0.869
       stable: true
       flagged: false
       max_abs_z: 1.000034
       open_loop: {f_hz: 9.223, zeta: 0.0575}
-      closed_loop: {f_hz: 2.25, zeta: 0.0593}
+      closed_loop: {f_hz: 9.331, zeta: 0.0588}
     flagged: false
     tuned: true
   - episode: lower_100_80pct_1000kg
@@ -513,19 +517,19 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.03574349935455234, D: 0.0007340485716456284}
-    cost: 0.2826475467441469
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
     open_loop_cost: 1.0
-    reduction_pct: 71.74
-    iterations: 102
+    reduction_pct: 0.0
+    iterations: 121
     converged: true
     stability:
       lever: -0.8
       stable: true
       flagged: false
-      max_abs_z: 1.000146
+      max_abs_z: 1.000147
       open_loop: {f_hz: 2.093, zeta: 0.0293}
-      closed_loop: {f_hz: 5.913, zeta: 0.1034}
+      closed_loop: {f_hz: 2.093, zeta: 0.0293}
     flagged: false
     tuned: true
   - episode: lower_130_80pct_1000kg
@@ -533,21 +537,20 @@ tuning:
     load_kg: 1000.0
     current: 0.8
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.0010592086244556576, D: 3.1184196733162632e-06}
+    cost: 0.9682593399780544
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 102
+    reduction_pct: 3.17
+    iterations: 74
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.246 against 0.267; every good candidate was flagged by the
-      stability check: zero gains written'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.968 against 1.000'
     stability:
       lever: -0.8
       stable: true
       flagged: false
       max_abs_z: 1.000005
       open_loop: {f_hz: 4.457, zeta: 0.306}
-      closed_loop: {f_hz: 4.457, zeta: 0.306}
+      closed_loop: {f_hz: 4.452, zeta: 0.3054}
     flagged: false
     tuned: true
   - episode: lower_100_100pct_1000kg
@@ -555,11 +558,11 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.19995038617067612, D: 0.000664568105208272}
-    cost: 0.4539022608887293
+    gains: {P: -0.030516139233848612, D: 0.000337240534271621}
+    cost: 0.9357588508708077
     open_loop_cost: 1.0
-    reduction_pct: 54.61
-    iterations: 97
+    reduction_pct: 6.42
+    iterations: 87
     converged: true
     stability:
       lever: -0.869
@@ -567,7 +570,7 @@ tuning:
       flagged: false
       max_abs_z: 1.000155
       open_loop: {f_hz: 2.103, zeta: 0.0323}
-      closed_loop: {f_hz: 2.069, zeta: 0.0308}
+      closed_loop: {f_hz: 2.096, zeta: 0.0324}
     flagged: false
     tuned: true
   - episode: lower_130_100pct_1000kg
@@ -575,20 +578,19 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.01865463293473709, D: 0.0008391692597361565}
+    cost: 0.9697939644229243
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 94
+    reduction_pct: 3.02
+    iterations: 86
     converged: true
-    note: 'every good candidate was flagged by the stability check: zero gains written'
     stability:
       lever: -0.869
       stable: true
       flagged: false
       max_abs_z: 1.000071
       open_loop: {f_hz: 4.421, zeta: 0.286}
-      closed_loop: {f_hz: 4.421, zeta: 0.286}
+      closed_loop: {f_hz: 4.39, zeta: 0.2845}
     flagged: false
     tuned: true
   - episode: stop_after_raise_100_0kg

@@ -40,14 +40,15 @@ iterations: {max: 150, min: 40, window: 20, tolerance: 0.01}
 # point's lever): 'safe' writes the best gains of its search that pass, 'keep' writes them flagged
 on_flagged: safe
 directions: [raise, lower, rest_after_raise, rest_after_lower]
-# vibration (Eq. 9.3 on the tip accelerometer) plus the motion lost beyond 5 % (the controller
-# issue's "no more than 5 % longer"): a controller that damps by slowing the boom pays 10 x the
-# excess, so 10 % slower costs as much as half the open-loop vibration
+# vibration (Eq. 9.3 on the tip accelerometer) plus the motion lost beyond 1 %, at 20 x the excess:
+# the moving tables act during the motion that ends in a stop, and with 5 % (10 x) they bled the
+# second's raise before a stop by 0.6-1.3 deg and made several stops ring more than the rest tables
+# alone (bench/stop_damping.py), as on the excavator (its plan: with 2 % its lowering took 0.5 deg)
 cost:
   kind: weighted
   terms:
   - [1.0, {kind: integral_abs, target: accelerometer, highpass_hz: 0.5}]
-  - [10.0, {kind: travel_loss, target: angle, tolerance: 0.05}]
+  - [20.0, {kind: travel_loss, target: angle, tolerance: 0.01}]
 # current: the lever magnitude |C_n|; each episode's lever is scaled to it. Gains tuned at the full
 # lever alone bleed a part-lever motion to a crawl or make it oscillate (the valve meters steeply
 # between 0.7 and 0.8): the stability check flags them there (docs/tuner.md).

@@ -88,6 +88,13 @@ class SectionStatus:
     table: str = "raise"             # the gain table in use
 
 
+def _floats(a):
+    """A per-section array as a list of Python floats (None stays None)."""
+    if a is None:
+        return None
+    return a.tolist() if isinstance(a, np.ndarray) else [float(v) for v in a]
+
+
 class DampingController:
     def __init__(self, sections: list[str], dt: float, schedule: GainSchedule,
                  supervisor: SupervisorConfig | None = None, limits: InputLimits | None = None,
@@ -198,6 +205,10 @@ class DampingController:
         measured, for the plausibility check of the workports it feeds."""
         lim = self.limits
         out = np.empty(len(self.sections))
+        # Python floats from here on: arithmetic on numpy scalars costs several times as much, and
+        # this loop runs per section at 500 Hz (bench/controller_step.py)
+        command, p_raise, p_lower, pressure_age = (_floats(a) for a in (command, p_raise, p_lower, pressure_age))
+        angles, stroke = _floats(angles), _floats(stroke)
         load_fault = None
         if self.needs_load:
             load_fault = input_fault("load mass", load_mass, load_age, lim.load_timeout_s, 0.0, lim.load_max)

@@ -12,6 +12,10 @@ def test_extremum_seeking_damps_the_raise_from_zero_gains():
     plan = load_plan(config_dir() / "tuning_crane.yaml")
     plan = replace(plan, max_iterations=20, min_iterations=20)
     ep = next(e for e in plan.episodes if e.name == "raise_100_100pct_500kg")
+    # the seeker's speed, on the plan's vibration with lost travel free up to 5 %: the shipped plan's
+    # 1 % (kept for the stop that follows a motion) leaves it 9 % after 20 episodes, 18 % after 88
+    (w_vib, vib), (w_travel, travel) = ep.cost.terms
+    ep = replace(ep, cost=replace(ep.cost, terms=[(w_vib, vib), (10.0, replace(travel, tolerance=0.05))]))
     seen = []
     (r,) = tune_plan(plan, episodes=[ep], progress=lambda *a: seen.append(a))
     assert not r.error
