@@ -55,6 +55,7 @@ def main() -> None:
     ap.add_argument("--point", default="stop_after_lower_45_500kg", help="the excavator plan's point")
     ap.add_argument("--episodes", type=int, default=30, help="live episodes in all (open loop, search, confirmations)")
     ap.add_argument("--confirm", type=int, default=3, help="re-runs of the start and of the result, each")
+    ap.add_argument("--dither", type=float, default=None, help="tuner live --dither (default: the tuner's)")
     args = ap.parse_args()
     from hydrodamp_common.description import load_machine
     tmp = Path(tempfile.mkdtemp(prefix="hydrodamp_live_"))
@@ -90,11 +91,12 @@ def main() -> None:
         r = subprocess.run([sys.executable, "-m", "hydrodamp_tuner.cli", "live", str(config_dir() / "tuning_excavator.yaml"),
                             "--points", f"^{args.point}$", "--out", str(out), "--from", str(sched_path), "--hold-enable",
                             "--iterations", str(iterations), "--confirm", str(args.confirm),
-                            "--angle-topic", "/hydrodamp/joint_states"],
+                            "--angle-topic", "/hydrodamp/joint_states",
+                            *([] if args.dither is None else ["--dither", str(args.dither)])],
                            capture_output=True, text=True, timeout=3600)
     finally:
         stop(plant, ctl)
-    print(r.stderr[-3000:], file=sys.stderr)
+    print(r.stderr[-6000:], file=sys.stderr)
     if r.returncode != 0:
         raise SystemExit(f"tuner live failed ({r.returncode})")
     m = re.search(rf"{args.point}: (\d+) episodes", r.stderr)
