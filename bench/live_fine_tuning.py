@@ -84,6 +84,9 @@ def main() -> None:
     iterations = args.episodes - 1 - 2 * args.confirm
     angle = ep.angle_deg
     plant = node("hydrodamp_plant.plant_node", "machine:=excavator", f"load_kg:={ep.load}", f"initial_deg:=[{angle}]")
+    # the schedule is over load and angle: without the estimator's load and angles the controller
+    # stays in its fallback and every episode is the open loop (J/J_ol 0.999 whatever the gains)
+    est = node("hydrodamp_estimator.estimator_node", "machine:=excavator")
     ctl = node("hydrodamp_controller.controller_node", "machine:=excavator", f"schedule:={sched_path}",
                "commissioning:=true", "allow_flagged_gains:=true", "recovery_hold_s:=0.1", "recovery_ramp_s:=0.1")
     out = tmp / "live"
@@ -95,10 +98,14 @@ def main() -> None:
                             *([] if args.dither is None else ["--dither", str(args.dither)])],
                            capture_output=True, text=True, timeout=3600)
     finally:
-        stop(plant, ctl)
+        stop(plant, est, ctl)
     print(r.stderr[-6000:], file=sys.stderr)
     if r.returncode != 0:
         raise SystemExit(f"tuner live failed ({r.returncode})")
+    live_j = [float(x) for x in re.findall(r" it \d+/\d+: .* J/J_ol ([\d.]+)", r.stderr)]
+    if not live_j or min(live_j) > 0.95:
+        raise SystemExit(f"no live episode was damped (J/J_ol {min(live_j, default=float('nan')):.3f} at best): the "
+                         "controller ran its fallback, this would not measure live tuning")
     m = re.search(rf"{args.point}: (\d+) episodes", r.stderr)
     live = load_schedule(out / "schedule.yaml", true_machine.section_names, allow_flagged=True)
     rec = next(p for p in live.tuning["points"] if p["episode"] == args.point)
