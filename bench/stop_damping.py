@@ -41,6 +41,7 @@ from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_controller.gain_schedule import constant_schedule, load_schedule
 from hydrodamp_tuner.closed_loop import run_closed_loop
+from hydrodamp_tuner.costs import integral_abs
 from hydrodamp_tuner.plan import load_plan
 
 MACHINES = {"crane": ("tuning_crane", "gain_schedule_crane"),
@@ -64,11 +65,9 @@ class StopFigures:
 
 
 def tip_vibration(run, t0: float) -> float:
-    """Eq. 9.3 on the first accelerometer's second reading, high-passed at 0.5 Hz, over [t0, t0 + 2.5 s]."""
-    sos = butter(2, 0.5, "highpass", fs=1.0 / DT, output="sos")
-    a = sosfiltfilt(sos, run.accelerometers[:, 0, 1])
-    w = (run.time >= t0) & (run.time <= t0 + WINDOW_S)
-    return float(np.trapezoid(np.abs(a[w]), run.time[w]))
+    """Eq. 9.3 on the first accelerometer's across reading, high-passed at 0.5 Hz, over the stop
+    [t0, t0 + 2.5 s]: the tuner's own cost (costs.integral_abs)."""
+    return integral_abs(run.time, run.accelerometers[:, 0, 1], t0, t0 + WINDOW_S, highpass_hz=0.5)
 
 
 def angle_at(run, k: int, t: float) -> float:

@@ -143,7 +143,6 @@ class DampingController:
         self._min_demand = [SPOOL_OVERSHOOT * max(m.overlap(1.0), m.overlap(-1.0)) for m in self.maps]
         self.feedback = schedule.feedback
         self.scale = FEEDBACK_SCALE[self.feedback]
-        self._shapers = [m.command for m in self.maps]
         # load the compiled lookup now: its first call reads numba's cache (up to a second in a new
         # process), which in a node must not happen on the first sample with the lever moving
         for t in tables:
@@ -214,7 +213,7 @@ class DampingController:
             load_fault = input_fault("load mass", load_mass, load_age, lim.load_timeout_s, 0.0, lim.load_max)
         fb = self.feedback
         for k, name in enumerate(self.sections):
-            c = float(command[k])
+            c = command[k]
             c = min(max(c, -1.0), 1.0) if c == c else 0.0      # a NaN lever is neutral, as at the valve driver
             last = self._last_command[k]
             leaves_zero = c != 0.0 and last == 0.0
@@ -228,7 +227,7 @@ class DampingController:
                                                   p_supply)
             fault = fault or load_fault
             if self.needs_angle and fault is None:
-                ang = math.nan if angles is None else float(angles[k])
+                ang = math.nan if angles is None else angles[k]
                 fault = input_fault("estimated joint angle", ang, estimate_age, lim.angle_timeout_s, -2 * math.pi, 2 * math.pi)
                 # the angle axis is the angle at which the lever left zero, held through the motion
                 # and the stop after it: the gains tuned for a motion from there (tuner episodes)
@@ -240,7 +239,7 @@ class DampingController:
             elif fb == "raise_pressure":
                 y = pr * self.scale
             elif fb == "rod":
-                x = math.nan if stroke is None else float(stroke[k])
+                x = math.nan if stroke is None else stroke[k]
                 fault = fault or input_fault("estimated stroke", x, estimate_age, lim.timeout_s, 0.0, lim.stroke_max)
                 if fault is None and not estimate_valid:
                     fault = "estimator reports its estimate invalid"
@@ -288,9 +287,9 @@ class DampingController:
                 if c == 0.0:
                     u = self._quiet_at_rest(k, u, comp.high_passed, starts)
                 if u < 0.0 and self.balance is not None and shaper.inside_overlap(c):
-                    u *= self.balance.factor(float(pr))     # the lever at rest: the correction meters alone
+                    u *= self.balance.factor(pr)     # the lever at rest: the correction meters alone
                 if self.holds[k] is not None:
-                    u += self.holds[k].step(c, float(angles[k]))
+                    u += self.holds[k].step(c, angles[k])
             else:
                 # the hold keeps its target through a fault: re-latching after it would ratchet the
                 # carry angle down by whatever the boom sagged meanwhile

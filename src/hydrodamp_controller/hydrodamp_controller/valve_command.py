@@ -69,7 +69,9 @@ class EdgeMap:
         object.__setattr__(self, "_m", np.maximum.accumulate(m).tolist())
 
     def opening(self, i_abs: float) -> float:
-        """m(|i|) in [0, 1]."""
+        """m(|i|) in [0, 1]: valve_characteristic.edge_area / A_max, written out in Python because
+        a numba function's dispatch from a Python caller costs more than the polynomial (0.34 us
+        against 0.23 per call, on the controller's step)."""
         if i_abs <= self.start:
             return 0.0
         if i_abs >= self.end:

@@ -9,13 +9,13 @@ import dataclasses
 
 import numpy as np
 import pytest
-from scipy.signal import butter, sosfiltfilt
 
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.operator_profile import OperatorProfile
 from hydrodamp_controller.gain_schedule import load_schedule
 from hydrodamp_tuner.closed_loop import run_closed_loop
+from hydrodamp_tuner.costs import integral_abs
 from hydrodamp_tuner.plan import load_plan
 
 WINDOW_S = 2.5      # the stop: from the lever's return to zero
@@ -29,11 +29,9 @@ def shipped(machine_name):
 
 
 def tip_vibration(run, t0: float) -> float:
-    """Eq. 9.3 on the first accelerometer's across reading, high-passed at 0.5 Hz, over the stop."""
-    sos = butter(2, 0.5, "highpass", fs=500.0, output="sos")
-    a = sosfiltfilt(sos, run.accelerometers[:, 0, 1])
-    w = (run.time >= t0) & (run.time <= t0 + WINDOW_S)
-    return float(np.trapezoid(np.abs(a[w]), run.time[w]))
+    """Eq. 9.3 on the first accelerometer's across reading, high-passed at 0.5 Hz, over the stop
+    [t0, t0 + 2.5 s]: the tuner's own cost (costs.integral_abs)."""
+    return integral_abs(run.time, run.accelerometers[:, 0, 1], t0, t0 + WINDOW_S, highpass_hz=0.5)
 
 
 @pytest.mark.parametrize("machine_name, angles", [("crane", {"main_boom": 0.78, "outer_boom": 1.9}),
