@@ -10,9 +10,10 @@ after that; and how many valve commands are not exactly zero in those 10 s (a bo
 none). The run is checked to have damped (its supervisor in ``damping`` over the window), so a
 fallback cannot pass for a figure.
 
-For the crane's stop after a raise, ``--bound`` (on by default) also searches a P*-D* grid on the
-same episodes with pressure feedback (what the workport sensors allow at best) and with the tip
-accelerometer's feedback, and gives the information bound of the workport readings over that window
+For the crane's stop after a raise, ``--bound`` (on by default) also searches a P*-D* grid of rest
+gains on the same episodes, behind the shipped moving tables, with pressure feedback (what the
+workport sensors allow at best; also at any final angle, and after an undamped motion) and with the
+tip accelerometer's feedback (crane_bound), and gives the information bound of the workport readings over that window
 (hydrodamp_bringup.estimator_accuracy.linear_bound: how well the best causal linear filter of the
 readings follows the tip's motion, against its floor on unrelated targets): the counterbalance
 valves shut the chambers in after the stop, and these figures say how much of the ringing the
@@ -100,28 +101,31 @@ def halving(lower: float, upper: float, n: int) -> list[float]:
 
 
 def grid_bound(machine, plan, episode, feedback: str, p_bounds: tuple[float, float], d_bounds: tuple[float, float],
-               n_p: int = 6, n_d: int = 3) -> tuple[float, float, float]:
-    """(best reduction %, P*, D*) of a P*-D* grid of rest gains on one stop episode, with ``feedback``;
-    a candidate that leaves the boom more than 0.3 deg off the open loop's end does not count."""
+               motion: dict | None = None, n_p: int = 6, n_d: int = 3) -> tuple[float, float, float, float]:
+    """(best reduction %, P*, D*, best reduction % at any final angle) of a P*-D* grid of rest gains
+    on one stop episode, with ``feedback``; ``motion``: the moving tables that act during the motion
+    before the stop (None: that motion undamped). The first figure counts only a candidate that
+    leaves the boom within 0.3 deg of the open loop's end."""
     t_rel = episode.t_release
     k = machine.section_names.index(episode.section)
     ol = run_closed_loop(machine, episode.profile, None, episode.load, noise=plan.noise, delay_samples=plan.delay_samples)
     j0, end0 = tip_vibration(ol, t_rel), angle_at(ol, k, ol.time[-1])
-    best = (0.0, 0.0, 0.0)
+    best, unconstrained = (0.0, 0.0, 0.0), 0.0
     for p, d in itertools.product(halving(*p_bounds, n_p), halving(*d_bounds, n_d)):
         if p == d == 0.0:
             continue
         sched = constant_schedule(machine.section_names, {episode.section: {"rest_after_raise": (p, 0.0, d),
                                                                             "rest_after_lower": (p, 0.0, d)}},
                                   feedback, plan.hp_cutoff_hz)
+        if motion:
+            sched.tables[episode.section].update(motion)
         run = run_closed_loop(machine, episode.profile, sched, episode.load, noise=plan.noise, supervisor=plan.supervisor,
                               delay_samples=plan.delay_samples)
-        if abs(angle_at(run, k, run.time[-1]) - end0) > 0.3:
-            continue
         red = 100.0 * (1.0 - tip_vibration(run, t_rel) / j0)
-        if red > best[0]:
+        unconstrained = max(unconstrained, red)
+        if abs(angle_at(run, k, run.time[-1]) - end0) <= 0.3 and red > best[0]:
             best = (red, float(p), float(d))
-    return best
+    return (*best, unconstrained)
 
 
 def plot(path: str, runs: list[tuple[str, object, object, float, int]]) -> None:
@@ -181,7 +185,7 @@ def main(argv: list[str] | None = None) -> int:
         worst_machine[name] = min(min(r) for r in by_load.values())
         print(f"stop_reduction_pct_{name}: {worst_machine[name]:.1f}")
         if name == "crane" and not args.no_bound:
-            crane_bound(machine, plan, [e for e in stops if e.direction == "rest_after_raise"])
+            crane_bound(machine, plan, [e for e in stops if e.direction == "rest_after_raise"], schedule)
     if args.png:
         from pathlib import Path
         Path(args.png).parent.mkdir(parents=True, exist_ok=True)
@@ -191,14 +195,25 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def crane_bound(machine, plan, episodes) -> None:
-    """What the crane's stop after a raise allows from the workport sensors, and from the accelerometer."""
+def crane_bound(machine, plan, episodes, schedule) -> None:
+    """What the crane's stop after a raise allows from the workport sensors, and from the accelerometer.
+
+    Grids of rest gains behind the schedule's moving tables (the motion before the stop damped, as
+    the controller runs it): ``grid_best_pressure_fb_pct`` within the 0.3 deg final-angle tolerance,
+    ``..._any_final_pct`` at any final angle (how much of the ringing the tolerance costs: the
+    motion's lost travel uses up part of it), ``..._undamped_motion_pct`` with the motion before the
+    stop undamped (what the moving tables cost the stop), ``grid_best_accel_fb_pct`` the same grid on
+    the tip accelerometer's feedback."""
     from hydrodamp_bringup.estimator_accuracy import linear_bound, surrogate_floor
     bp, bd = (next(b for b in plan.gains if b.name == n) for n in ("P", "D"))
+    motion = {d: schedule.tables[plan.section][d] for d in ("raise", "lower")}
     for ep in episodes:
-        red_p, p, d = grid_bound(machine, plan, ep, "pressure", (bp.lower, bp.upper), (bd.lower, bd.upper))
-        red_a, pa, da = grid_bound(machine, plan, ep, "acceleration", (-0.2, 0.2), (-0.004, 0.004))
+        red_p, _, _, red_any = grid_bound(machine, plan, ep, "pressure", (bp.lower, bp.upper), (bd.lower, bd.upper), motion)
+        red_u = grid_bound(machine, plan, ep, "pressure", (bp.lower, bp.upper), (bd.lower, bd.upper))[0]
+        red_a = grid_bound(machine, plan, ep, "acceleration", (-0.2, 0.2), (-0.004, 0.004), motion)[0]
         print(f"crane_{ep.name}_grid_best_pressure_fb_pct: {red_p:.1f}")
+        print(f"crane_{ep.name}_grid_best_pressure_fb_any_final_pct: {red_any:.1f}")
+        print(f"crane_{ep.name}_grid_best_pressure_fb_undamped_motion_pct: {red_u:.1f}")
         print(f"crane_{ep.name}_grid_best_accel_fb_pct: {red_a:.1f}")
         run = run_closed_loop(machine, ep.profile, None, ep.load, noise=plan.noise)
         k = machine.section_names.index(ep.section)

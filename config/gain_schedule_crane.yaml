@@ -60,30 +60,30 @@ sections:
         - [0.000337240534271621, 0.0008391692597361565]
     rest_after_raise:
       P:
-      - [0.014581907173742123, 0.0207297267359377]
-      - [0.01307134819691093, 0.0]
-      - [0.028376881016787987, -0.014182644431395292]
+      - [-0.1224815039089946, -0.1806685106138255]
+      - [-0.19409275595478426, -0.08471809093059773]
+      - [-0.13525220889975922, -0.014768560970156561]
       I:
       - [0.0, 0.0]
       - [0.0, 0.0]
       - [0.0, 0.0]
       D:
-      - [-0.0008456554059592703, 0.0006766952386956572]
-      - [-0.0010273080405829558, 0.0]
-      - [-0.0038100187687371994, -0.00020002730749188485]
+      - [-0.002094446587151943, 0.00037296663138882823]
+      - [-0.00020835980489810935, 0.003460294293611577]
+      - [0.0017866865834476795, -0.0001975680914880725]
     rest_after_lower:
       P:
-      - [0.024185157731486467, 0.0076252109715164666]
-      - [-0.005892083092194233, 0.04389471344435436]
-      - [0.0, 0.010554222068043661]
+      - [-0.009145839938695785, -0.1925248696529266]
+      - [0.0034902383177433877, -0.06049930129361933]
+      - [0.015971368259592996, -0.003524090585941771]
       I:
       - [0.0, 0.0]
       - [0.0, 0.0]
       - [0.0, 0.0]
       D:
-      - [0.00032368760711225, -0.0010601969126462192]
-      - [3.822770177720869e-05, -0.002406987266329685]
-      - [0.0, -4.209111297933538e-05]
+      - [-0.00286821652875173, -0.002575998702415234]
+      - [-0.003974398205390488, -0.0019126646702554908]
+      - [-0.00010204422921134729, 0.0001280380325433803]
 tuning:
   plan: tuning_crane.yaml
   section: outer_boom
@@ -598,23 +598,22 @@ tuning:
     load_kg: 0.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: 0.014581907173742123, D: -0.0008456554059592703}
-    cost: 0.6401708531117328
+    gains: {P: -0.1224815039089946, D: -0.002094446587151943}
+    cost: 0.8923757174884461
     open_loop_cost: 1.0
-    reduction_pct: 35.98
-    iterations: 106
+    reduction_pct: 10.76
+    iterations: 73
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.640 against 0.901'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.025664
+      max_abs_z: 1.157138
       open_loop: {f_hz: 4.616, zeta: 0.047}
-      closed_loop: {f_hz: 17.921, zeta: -0.1125}
+      closed_loop: {f_hz: 22.818, zeta: -0.509}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.7459
+      tail_vibration_ratio: 0.9748
       linear_flagged: true
     flagged: false
     tuned: true
@@ -623,23 +622,22 @@ tuning:
     load_kg: 0.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: 0.0207297267359377, D: 0.0006766952386956572}
-    cost: 0.6217516299760445
+    gains: {P: -0.1806685106138255, D: 0.00037296663138882823}
+    cost: 0.7523103612652853
     open_loop_cost: 1.0
-    reduction_pct: 37.82
-    iterations: 86
+    reduction_pct: 24.77
+    iterations: 66
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.622 against 0.912'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.114061
+      max_abs_z: 1.12969
       open_loop: {f_hz: 4.02, zeta: 0.0432}
-      closed_loop: {f_hz: 4.02, zeta: 0.0432}
+      closed_loop: {f_hz: 18.319, zeta: -0.5297}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.4824
+      tail_vibration_ratio: 0.8854
       linear_flagged: true
     flagged: false
     tuned: true
@@ -648,23 +646,23 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: 0.01307134819691093, D: -0.0010273080405829558}
-    cost: 0.6881418978601288
+    gains: {P: -0.19409275595478426, D: -0.00020835980489810935}
+    cost: 0.899025315553656
     open_loop_cost: 1.0
-    reduction_pct: 31.19
-    iterations: 61
+    reduction_pct: 10.1
+    iterations: 79
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.688 against 0.707'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.899 against 0.908'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.041641
+      max_abs_z: 1.143872
       open_loop: {f_hz: 3.202, zeta: 0.0312}
-      closed_loop: {f_hz: 18.412, zeta: -0.1763}
+      closed_loop: {f_hz: 20.144, zeta: -0.531}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.6157
+      tail_vibration_ratio: 1.0123
       linear_flagged: true
     flagged: false
     tuned: true
@@ -673,25 +671,23 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: -0.08471809093059773, D: 0.003460294293611577}
+    cost: 0.6383116777100475
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 150
-    converged: false
-    note: 'zero gains written by hand: with the moving tables in force (bench/stop_damping.py) the tuned gains limit-cycled
-      at the metering edge after the stop (207 non-zero commands and 0.31 deg of creep in the 10 s at rest)'
+    reduction_pct: 36.17
+    iterations: 98
+    converged: true
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.0
+      max_abs_z: 1.143065
       open_loop: {f_hz: 2.823, zeta: 0.0293}
       closed_loop: {f_hz: 2.823, zeta: 0.0293}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 1.0
-      linear_flagged: false
+      tail_vibration_ratio: 0.9335
+      linear_flagged: true
     flagged: false
     tuned: true
   - episode: stop_after_raise_100_1000kg
@@ -699,22 +695,22 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: 0.028376881016787987, D: -0.0038100187687371994}
-    cost: 0.41617263246428665
+    gains: {P: -0.13525220889975922, D: 0.0017866865834476795}
+    cost: 0.5465555889170479
     open_loop_cost: 1.0
-    reduction_pct: 58.38
-    iterations: 150
-    converged: false
+    reduction_pct: 45.34
+    iterations: 100
+    converged: true
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.150585
+      max_abs_z: 1.108229
       open_loop: {f_hz: 2.612, zeta: 0.0249}
-      closed_loop: {f_hz: 24.188, zeta: -0.4615}
+      closed_loop: {f_hz: 12.965, zeta: -0.6308}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.1652
+      tail_vibration_ratio: 0.5092
       linear_flagged: true
     flagged: false
     tuned: true
@@ -723,23 +719,23 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.014182644431395292, D: -0.00020002730749188485}
-    cost: 0.7004491711859577
+    gains: {P: -0.014768560970156561, D: -0.0001975680914880725}
+    cost: 0.6947235609022512
     open_loop_cost: 1.0
-    reduction_pct: 29.96
-    iterations: 85
+    reduction_pct: 30.53
+    iterations: 87
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.700 against 0.724'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.695 against 0.721'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.0
+      max_abs_z: 1.001153
       open_loop: {f_hz: 2.309, zeta: 0.0235}
-      closed_loop: {f_hz: 12.679, zeta: 0.0015}
+      closed_loop: {f_hz: 12.65, zeta: -0.0073}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.8163
+      tail_vibration_ratio: 0.8101
       linear_flagged: true
     flagged: false
     tuned: true
@@ -748,23 +744,23 @@ tuning:
     load_kg: 0.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: 0.024185157731486467, D: 0.00032368760711225}
-    cost: 0.6968942173101789
+    gains: {P: -0.009145839938695785, D: -0.00286821652875173}
+    cost: 0.9154257314979551
     open_loop_cost: 1.0
-    reduction_pct: 30.31
-    iterations: 41
+    reduction_pct: 8.46
+    iterations: 62
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.697 against 0.814'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.915 against 0.927'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.098358
+      max_abs_z: 1.136716
       open_loop: {f_hz: 4.616, zeta: 0.047}
-      closed_loop: {f_hz: 4.616, zeta: 0.047}
+      closed_loop: {f_hz: 22.912, zeta: -0.4451}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.6717
+      tail_vibration_ratio: 0.9104
       linear_flagged: true
     flagged: false
     tuned: true
@@ -773,23 +769,23 @@ tuning:
     load_kg: 0.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: 0.0076252109715164666, D: -0.0010601969126462192}
-    cost: 0.8224207921579109
+    gains: {P: -0.1925248696529266, D: -0.002575998702415234}
+    cost: 0.815645594064743
     open_loop_cost: 1.0
-    reduction_pct: 17.76
-    iterations: 77
+    reduction_pct: 18.44
+    iterations: 81
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.822 against 0.835'
+    note: 'the best gains were flagged by the stability check: iteration 59''s, the best that passes, written'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.048451
+      max_abs_z: 1.18733
       open_loop: {f_hz: 4.02, zeta: 0.0432}
-      closed_loop: {f_hz: 18.42, zeta: -0.2044}
+      closed_loop: {f_hz: 24.574, zeta: -0.556}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.7105
+      tail_vibration_ratio: 0.8314
       linear_flagged: true
     flagged: false
     tuned: true
@@ -798,24 +794,24 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.005892083092194233, D: 3.822770177720869e-05}
-    cost: 0.8244771100660041
+    gains: {P: 0.0034902383177433877, D: -0.003974398205390488}
+    cost: 0.6691657190301787
     open_loop_cost: 1.0
-    reduction_pct: 17.55
-    iterations: 75
+    reduction_pct: 33.08
+    iterations: 96
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.824 against 0.854'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.669 against 0.771'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.0
+      max_abs_z: 1.162267
       open_loop: {f_hz: 3.202, zeta: 0.0312}
-      closed_loop: {f_hz: 3.202, zeta: 0.0312}
+      closed_loop: {f_hz: 24.605, zeta: -0.4863}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.8121
-      linear_flagged: false
+      tail_vibration_ratio: 0.319
+      linear_flagged: true
     flagged: false
     tuned: true
   - episode: stop_after_lower_130_500kg
@@ -823,22 +819,23 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: 0.04389471344435436, D: -0.002406987266329685}
-    cost: 0.7846343525867242
+    gains: {P: -0.06049930129361933, D: -0.0019126646702554908}
+    cost: 0.6433060026106157
     open_loop_cost: 1.0
-    reduction_pct: 21.54
-    iterations: 87
+    reduction_pct: 35.67
+    iterations: 138
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.643 against 0.696'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.098473
+      max_abs_z: 1.128464
       open_loop: {f_hz: 2.823, zeta: 0.0293}
-      closed_loop: {f_hz: 21.785, zeta: -0.3431}
+      closed_loop: {f_hz: 21.503, zeta: -0.4473}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.7286
+      tail_vibration_ratio: 0.6545
       linear_flagged: true
     flagged: false
     tuned: true
@@ -847,25 +844,24 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: 0.0, D: 0.0}
-    cost: 1.0
+    gains: {P: 0.015971368259592996, D: -0.00010204422921134729}
+    cost: 0.8513530908446535
     open_loop_cost: 1.0
-    reduction_pct: 0.0
-    iterations: 57
+    reduction_pct: 14.86
+    iterations: 100
     converged: true
-    note: 'zero gains written by hand: with the moving tables in force (bench/stop_damping.py) the tuned gains limit-cycled
-      at the metering edge after the stop (441 non-zero commands and 0.72 deg of creep in the 10 s at rest)'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.851 against 0.859'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.0
+      max_abs_z: 1.054961
       open_loop: {f_hz: 2.612, zeta: 0.0249}
       closed_loop: {f_hz: 2.612, zeta: 0.0249}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 1.0
-      linear_flagged: false
+      tail_vibration_ratio: 0.7387
+      linear_flagged: true
     flagged: false
     tuned: true
   - episode: stop_after_lower_130_1000kg
@@ -873,23 +869,23 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: 0.010554222068043661, D: -4.209111297933538e-05}
-    cost: 0.6883176036568909
+    gains: {P: -0.003524090585941771, D: 0.0001280380325433803}
+    cost: 1.0013615057452332
     open_loop_cost: 1.0
-    reduction_pct: 31.17
-    iterations: 108
+    reduction_pct: -0.14
+    iterations: 70
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.688 against 1.000'
+    note: 'the fine search (asinh scale) won: J/J_ol 1.001 against 1.013'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.043054
+      max_abs_z: 1.0
       open_loop: {f_hz: 2.309, zeta: 0.0235}
       closed_loop: {f_hz: 2.309, zeta: 0.0235}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.4762
-      linear_flagged: true
+      tail_vibration_ratio: 1.0242
+      linear_flagged: false
     flagged: false
     tuned: true

@@ -10,8 +10,8 @@ description: >-
   1.5 s, scaled to the current axis's lever (80 and 100 %), for loads 0 / 500 / 1000 kg from two boom
   positions (psi 100 and 130 deg; lowering from lower angles reaches the end stop psi_min = 57 deg
   within the episode). The rest tables (rest_after_raise, rest_after_lower) are tuned on the stop
-  after a second at full lever (seed 7.4 test condition 2), their cost over the 2.5 s from the lever's
-  return to zero. The controller schedules over the angle at which the lever left zero, so each
+  after a second at full lever (seed 7.4 test condition 2), behind the moving tables just tuned (they
+  damp that second, as in the controller), their cost over the 2.5 s from the lever's return to zero. The controller schedules over the angle at which the lever left zero, so each
   episode runs exactly the gains of its point. Target output: the tip accelerometer (seed 4.5: "the
   undesired vibration is the one measured by the accelerometer at the end of the boom"), cost Eq. 9.3
   on its across-boom reading high-passed at 0.5 Hz, so the share of g that changes with the boom angle

@@ -77,6 +77,7 @@ class PlantNode(Node):
         if len(init) == len(self.names):
             angles = {n: math.radians(a) for n, a in zip(self.names, init) if math.isfinite(a)} or None
         self.sim = make_simulator(machine, seed=gp("seed").value, noise=gp("sensor_noise").value, initial_angles=angles)
+        self.clock_offset = 0.0             # simulated time run before the last reset (clock_now)
         self.rate = gp("rate_hz").value
         self.period = 1.0 / self.rate
         if gp("clock").value not in ("wall", "sim"):
@@ -145,7 +146,7 @@ class PlantNode(Node):
         self.command = v
         # the command's age counts in the plant's own time: simulated on a sim clock (a lockstep
         # graph may take longer than the timeout in wall time between two samples)
-        self.last_command_wall = self.sim.time if self.sim_clock else time.monotonic()
+        self.last_command_wall = self.clock_now() if self.sim_clock else time.monotonic()
         with self.arrived:
             self.commands_arrived += 1
             self.arrived.notify_all()
@@ -179,8 +180,15 @@ class PlantNode(Node):
             if not self.arrived.wait_for(ready, timeout=self.lockstep_timeout):
                 self.counts["lockstep_timeouts"] += 1
 
+    def clock_now(self) -> float:
+        """The simulated time /clock publishes (clock=sim): the simulator's time plus what it ran
+        before its resets, so the graph's clock never runs backwards (the other nodes' timers,
+        staleness checks and a live tuner's lever go by it)."""
+        return self.clock_offset + self.sim.time
+
     def on_reset(self, request, response):
         with self.tick_lock:
+            self.clock_offset += self.sim.time
             self.sim.reset()
             self.command[:] = 0.0
         response.success = True
@@ -222,7 +230,7 @@ class PlantNode(Node):
                 with self.tick_lock:
                     self.tick()
                 if self.lockstep and not self.stopping.is_set():
-                    self._await_step(count, self.sim.time)
+                    self._await_step(count, self.clock_now())
             except Exception as e:  # noqa: BLE001 - a publish racing shutdown is not a failure
                 time.sleep(0.05)   # SIGINT shuts the context down a moment after publishing starts failing
                 if rclpy.ok() and not self.stopping.is_set():
@@ -244,7 +252,7 @@ class PlantNode(Node):
             pass    # the context is already shut down
 
     def tick(self) -> None:
-        now_wall = self.sim.time if self.sim_clock else time.monotonic()
+        now_wall = self.clock_now() if self.sim_clock else time.monotonic()
         stale = now_wall - self.last_command_wall > self.timeout
         if stale and not self.timed_out:
             self.counts["timeouts"] += 1
@@ -252,7 +260,7 @@ class PlantNode(Node):
         self.sim.step(np.zeros(len(self.names)) if stale else self.command, self.period)
 
         if self.sim_clock:
-            stamp = stamp_of(self.sim.time)
+            stamp = stamp_of(self.clock_now())
             self.pub_clock.publish(Clock(clock=stamp))
         else:
             stamp = self.get_clock().now().to_msg()
@@ -339,7 +347,7 @@ class PlantNode(Node):
                      KeyValue(key="last_sample_stamp_ns", value=str(self.last_stamp_ns))]
         st.values += [KeyValue(key=k, value=str(v)) for k, v in self.counts.items()]
         arr = DiagnosticArray(status=[st])
-        arr.header.stamp = stamp_of(self.sim.time) if self.sim_clock else self.get_clock().now().to_msg()
+        arr.header.stamp = stamp_of(self.clock_now()) if self.sim_clock else self.get_clock().now().to_msg()
         self.pub_diag.publish(arr)
 
 

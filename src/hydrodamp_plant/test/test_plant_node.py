@@ -1,4 +1,5 @@
 """The plant node in its own process: topic contract, rates, reset service, bad commands, timeout."""
+import itertools
 import math
 import time
 
@@ -150,6 +151,18 @@ def test_sim_clock_mode_publishes_clock(processes, ros_node):
     assert 2.0 * 0.7 < sim_dt / (time.monotonic() - t_wall0) < 2.0 * 1.1   # time_scale 2
     # stamps are simulated time, starting near zero, not the wall clock
     assert raise_.msgs[-1].header.stamp.sec < 1000
+    # a reset restarts the simulator, not the graph's clock: time never runs backwards on /clock
+    # (the other nodes' staleness checks and a live tuner's lever go by it)
+    cli = ros_node.create_client(Trigger, "/hydrodamp/sim/reset")
+    assert cli.wait_for_service(timeout_sec=5.0)
+    n = len(clocks.msgs)
+    fut = cli.call_async(Trigger.Request())
+    rclpy.spin_until_future_complete(ros_node, fut, timeout_sec=5.0)
+    assert fut.result().success
+    spin_until(ros_node, lambda: len(clocks.msgs) > n + 50, 5.0)
+    t = [c.clock.sec + 1e-9 * c.clock.nanosec for c in clocks.msgs]
+    assert all(b > a for a, b in itertools.pairwise(t)), "the clock ran backwards"
+    assert t[-1] > sim_dt
     assert processes.stop(plant) == 0
 
 

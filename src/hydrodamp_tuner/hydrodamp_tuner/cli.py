@@ -29,7 +29,7 @@ import signal
 import sys
 import threading
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import replace
 from pathlib import Path
 
@@ -47,9 +47,11 @@ from .offline import (
     PointResult,
     QueueProgress,
     evaluate_schedule,
+    motion_tables,
     run_episode,
     stability_record,
     tune_plan,
+    tune_point,
 )
 from .plan import TuningPlan, load_plan, select_episodes
 from .results import (
@@ -117,12 +119,13 @@ def _with_bag(plan: TuningPlan, bag: str) -> TuningPlan:
     return replace(plan, episodes=eps)
 
 
-def _response_plot(plan: TuningPlan, r: PointResult, out: Path) -> None:
+def _response_plot(plan: TuningPlan, r: PointResult, out: Path, done: list[PointResult]) -> None:
+    """Fig. 53 of a point, a stop behind the moving tables of the points ``done`` (tune_plan)."""
     machine = load_machine(resolve_config(plan.machine))
     ep = r.episode
     k = machine.section_names.index(ep.section)
     ol = run_episode(plan, machine, ep, None)
-    cl = run_episode(plan, machine, ep, r.gains)
+    cl = run_episode(plan, machine, ep, r.gains, motion_tables(plan, done) if ep.at_rest else None)
     plot_response(out / f"{ep.name}_response.png", r, ol.time, signals(ol, k), signals(cl, k), ep.cost.target)
 
 
@@ -187,14 +190,14 @@ def offline(args) -> int:
         bar.finished(r)
         if not r.error:
             plot_history(out / f"{r.episode.name}.png", r)
-            _response_plot(plan, r, out)
+            _response_plot(plan, r, out, [q for q in kept + finished if not q.episode.at_rest])
 
     interrupted = False
     t0 = time.monotonic()
     try:
         if args.scheduler:
             with dask_executor(args.scheduler) as ex:
-                tune_plan(plan, ex, None, on_result, eps)
+                tune_plan(plan, ex, None, on_result, eps, kept)
         elif args.jobs > 1 and len(eps) > 1:
             with multiprocessing.Manager() as mgr:
                 q = mgr.Queue()
@@ -210,11 +213,11 @@ def offline(args) -> int:
                 th.start()
                 ctx = multiprocessing.get_context("forkserver")
                 with ProcessPoolExecutor(max_workers=args.jobs, mp_context=ctx) as ex:
-                    tune_plan(plan, ex, QueueProgress(q), on_result, eps)
+                    tune_plan(plan, ex, QueueProgress(q), on_result, eps, kept)
                 stop.set()
                 th.join()
         else:
-            tune_plan(plan, None, progress, on_result, eps)
+            tune_plan(plan, None, progress, on_result, eps, kept)
     except KeyboardInterrupt:
         interrupted = True
         save()
@@ -249,11 +252,20 @@ class dask_executor:
         self.client.close()
 
 
+def _completed_then(ex, futures: dict, eps: dict, plans: dict, results: dict):
+    """The moving points' futures as they complete, then the stop points', which are submitted
+    (into ``futures``) once every moving point is in ``results``."""
+    yield from as_completed(list(futures))
+    stops = {}
+    for name, es in eps.items():
+        motion = motion_tables(plans[name], results[name])
+        stops.update({ex.submit(tune_point, plans[name], ep, None, motion): name for ep in es if ep.at_rest})
+    futures.update(stops)
+    yield from as_completed(list(stops))
+
+
 def fleet(args) -> int:
     """One plan tuned for every description of ``--machines``, all points on one executor."""
-    from concurrent.futures import as_completed
-
-    from .offline import tune_point
     base = load_plan(args.plan)
     if args.max_iterations:
         base = replace(base, max_iterations=args.max_iterations, min_iterations=min(base.min_iterations, args.max_iterations))
@@ -276,8 +288,9 @@ def fleet(args) -> int:
     ctx = dask_executor(args.scheduler) if args.scheduler else None
     ex = ctx.__enter__() if ctx else local
     try:
-        futures = {ex.submit(tune_point, plans[name], ep): name for name, es in eps.items() for ep in es}
-        for i, f in enumerate(as_completed(futures), 1):
+        # the moving points first, then the stops behind the moving tables they made (offline.tune_plan)
+        futures = {ex.submit(tune_point, plans[name], ep): name for name, es in eps.items() for ep in es if not ep.at_rest}
+        for i, f in enumerate(_completed_then(ex, futures, eps, plans, results), 1):
             name = futures[f]
             r = f.result()
             results[name].append(r)
@@ -428,6 +441,9 @@ def build_parser() -> argparse.ArgumentParser:
     li.add_argument("--timeout-s", type=float, default=30.0, help="how long to wait for the nodes and services, s")
     li.add_argument("--angle-topic", default="/hydrodamp/sim/joint_states",
                     help="JointState topic of the tuned joint's angle (a machine: /hydrodamp/joint_states)")
+    li.add_argument("--sim-time", action="store_true",
+                    help="simulator only: the graph runs on the plant's /clock (plant clock:=sim lockstep:=true, the other "
+                         "nodes use_sim_time:=true); the lever and the episodes' length go by it")
     li.add_argument("--hold-enable", action="store_true",
                     help="simulator only: the tuner holds the tuning enable itself (on a machine the operator does)")
     li.add_argument("--authority-ramp", type=int, default=5, help="episodes over which authority rises to the plan's")

@@ -26,8 +26,8 @@ What keeps a machine safe (the controller runs with ``commissioning:=true``):
 Live episodes are few and noisy, so ``--from SCHEDULE`` starts each point at the offline
 (calibrated) schedule's gains with a small dither (``--dither``: a fraction of the plan's alpha),
 and ``--confirm N`` re-runs the starting gains and the best gains found N times each: the result is
-written only if its mean cost is lower than the start's by more than both spreads together (else the
-start's gains are kept, and the note says so).
+written only if its mean cost is lower than the start's beyond their spread (:func:`confirmed_better`,
+else the start's gains are kept, and the note says so).
 
 Targets (every target the cost uses): ``angle`` from ``--angle-topic`` (the simulator's truth
 ``/hydrodamp/sim/joint_states`` by default; ``/hydrodamp/joint_states`` for a machine's angle
@@ -48,6 +48,7 @@ import rclpy
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.node import Node
+from rclpy.parameter import Parameter as NodeParameter
 from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
@@ -75,6 +76,13 @@ from .results import (
 RATE_HZ = 500.0
 LIMIT_FACTOR = 2.0          # default vibration limit: this times the open-loop episode's largest deviation
 TUNER_LEVER = "/hydrodamp/tuner/joy"
+# The lever is played at 100 Hz from its own thread on absolute deadlines, an episode starting on
+# one, each sample the profile at the sample's own time (LiveTuner._lever_loop). From an executor
+# timer, in the process that also takes the targets' 1000 messages/s, the excavator's one-second
+# lowering before a stop lasted 1.000-1.105 s (bag stamps), and 10 ms of motion moves its final
+# angle by 0.15 deg, half the stop cost's tolerance.
+LEVER_PERIOD_S = 0.01
+LEVER_OVERRUN = 10            # periods late: the missed deadlines are skipped (on the same grid)
 ENABLE = "/hydrodamp/tuning/enable"
 
 
@@ -88,6 +96,7 @@ class LiveSettings:
     angle_topic: str = "/hydrodamp/sim/joint_states"
     iterations: int = 0                        # 0: the plan's
     hold_enable: bool = False                  # simulator: the tuner holds the dead-man itself
+    sim_time: bool = False                     # simulator on /clock (lockstep): lever and episodes go by it
     enable_wait_s: float = 600.0               # how long to wait for the operator's enable
     authority_ramp: int = 5                    # episodes over which authority rises to the plan's
     authority_start: float = 0.3               # of the plan's authority, at the first episode
@@ -101,7 +110,8 @@ class LiveTuner(Node):
     """The tuner's ROS side: lever publisher, target recorder, parameter and reset clients."""
 
     def __init__(self, plan: TuningPlan, settings: LiveSettings):
-        super().__init__("hydrodamp_tuner")
+        super().__init__("hydrodamp_tuner", parameter_overrides=[NodeParameter("use_sim_time", value=True)]
+                         if settings.sim_time else [])
         self.plan, self.cfg = plan, settings
         self.machine = load_machine(resolve_config(plan.machine))
         self.names = self.machine.section_names
@@ -115,11 +125,14 @@ class LiveTuner(Node):
         self.peak = 0.0               # the limit signal's largest deviation in this episode
         self.aborted = threading.Event()
         self.profile = None
-        self.t0 = 0.0
+        self.pending = None                      # the profile the next lever deadline starts
+        self.t_start = 0.0                      # the deadline the profile started on (now())
         self.t0_stamp = 0.0
         self.limit = math.inf if settings.vibration_limit is None else settings.vibration_limit
         self.pub_joy = self.create_publisher(Joy, TUNER_LEVER, 10)
-        self.create_timer(0.01, self.publish_joy)
+        self.lever_stop = threading.Event()
+        self.lever_thread = threading.Thread(target=self._lever_loop, name="tuner_lever", daemon=True)
+        self.lever_thread.start()
         # the dead-man: what the operator holds (or, on the simulator, the tuner itself)
         self.enable_held, self.t_enable = False, -math.inf
         self.create_subscription(Bool, ENABLE, self.on_enable, SENSOR_QOS)
@@ -158,14 +171,48 @@ class LiveTuner(Node):
         """The dead-man held, and said so within the controller's timeout."""
         return self.enable_held and time.monotonic() - self.t_enable <= 0.3
 
-    def publish_joy(self) -> None:
+    def now(self) -> float:
+        """The episode's clock, s: the simulator's /clock with ``sim_time``, else the wall's."""
+        return self.get_clock().now().nanoseconds * 1e-9 if self.cfg.sim_time else time.monotonic()
+
+    def _lever_loop(self) -> None:
+        """publish_joy on a grid of absolute deadlines of :meth:`now` (on /clock polled: simulated
+        time runs at the graph's pace). A new episode starts on a deadline, so the profile's edges,
+        at multiples of the period, fall on deadlines; a late wake-up publishes the profile at its
+        own time, and missed deadlines are skipped on the same grid."""
+        next_t = self.now()
+        while not self.lever_stop.is_set():
+            next_t += LEVER_PERIOD_S
+            delay = next_t - self.now()
+            if self.cfg.sim_time:
+                while delay > 0.0 and not self.lever_stop.is_set():
+                    time.sleep(min(delay, 5e-4))
+                    delay = next_t - self.now()
+            elif delay > 0.0:
+                time.sleep(delay)
+            if delay < -LEVER_OVERRUN * LEVER_PERIOD_S:
+                next_t += LEVER_PERIOD_S * math.floor(-delay / LEVER_PERIOD_S)
+            try:
+                self.publish_joy(next_t)
+            except Exception:  # the context shutting down under the thread
+                if not rclpy.ok():
+                    return
+                raise
+
+    def close(self) -> None:
+        """Stop the lever thread (before the node is destroyed)."""
+        self.lever_stop.set()
+        self.lever_thread.join(timeout=1.0)
+
+    def publish_joy(self, deadline: float) -> None:
         if self.pub_enable is not None:
             self.pub_enable.publish(Bool(data=True))
         msg = Joy()
         msg.header.stamp = self.get_clock().now().to_msg()
         with self.lock:
-            prof, t0 = self.profile, self.t0
-        t = time.monotonic() - t0
+            if self.pending is not None:            # the episode starts on this deadline
+                self.profile, self.t_start, self.pending = self.pending, deadline, None
+            prof, t = self.profile, self.now() - self.t_start
         if prof is None or self.aborted.is_set() or t > prof.duration or not self.enabled():
             msg.axes = [0.0] * len(self.names)
         else:
@@ -301,17 +348,17 @@ class LiveTuner(Node):
         self.first = {}
         self.t0_stamp = self.get_clock().now().nanoseconds * 1e-9
         with self.lock:
-            self.t0, self.profile = time.monotonic(), ep.profile
+            self.pending = ep.profile
         self.recording = True
-        end = time.monotonic() + ep.profile.duration
-        while time.monotonic() < end and not self.aborted.is_set():
+        end = self.now() + ep.profile.duration + LEVER_PERIOD_S
+        while self.now() < end and not self.aborted.is_set():
             if not self.enabled():
                 released = True
                 break
             time.sleep(0.01)
         self.recording = False
         with self.lock:
-            self.profile = None
+            self.profile = self.pending = None
             raw = {k: (np.array(sorted(v)) if v else np.zeros((0, 2))) for k, v in self.samples.items()}
         t = np.arange(0.0, ep.profile.duration, 1.0 / RATE_HZ)
         out = {}
@@ -342,6 +389,26 @@ def start_gains(plan: TuningPlan, schedule, ep: Episode) -> np.ndarray:
 
 def _stats(values: list[float]) -> tuple[float, float]:
     return float(np.mean(values)), float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
+
+
+CONFIRM_P = 0.1     # the result is written if a lower mean cost than the start's is this unlikely by chance
+
+
+def confirmed_better(start: list[float], result: list[float]) -> tuple[bool, float]:
+    """Whether the result's re-runs cost less than the start's beyond their spread: Welch's
+    one-sided t-test (scipy.stats.ttest_ind, unequal variances) at CONFIRM_P; (better, p).
+
+    Welch's test, not "the means apart by more than both standard deviations": a start on a cliff
+    edge (the excavator's stop at gains that sink the boom with a sample more latency) scores 0.14
+    in one episode and 0.6 in the next, and that spread of its own kept it against a result at
+    0.131 +/- 0.001. With one run each there is no spread: a lower cost is taken as it is."""
+    from scipy.stats import ttest_ind
+    if min(len(start), len(result)) < 2:
+        return float(np.mean(result)) < float(np.mean(start)), math.nan
+    p = float(ttest_ind(result, start, equal_var=False, alternative="less").pvalue)
+    if math.isnan(p):                        # both without spread
+        return float(np.mean(result)) < float(np.mean(start)), math.nan
+    return p < CONFIRM_P, p
 
 
 def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr, schedule=None) -> PointResult:
@@ -415,9 +482,10 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr, schedule=None)
             runs["start"].append(run(g0)[0])
             runs["result"].append(run(result)[0])
         (m0, s0), (m1, s1) = _stats(runs["start"]), _stats(runs["result"])
-        better = m1 < m0 - (s0 + s1)
+        better, p = confirmed_better(runs["start"], runs["result"])
         verdict = (f"confirmed over {cfg.confirm} runs each: J/J_ol {m1:.3f} +/- {s1:.3f} against the start's "
-                   f"{m0:.3f} +/- {s0:.3f}: " + ("written" if better else "not better beyond the spread, the start's gains kept"))
+                   f"{m0:.3f} +/- {s0:.3f} (Welch p {p:.3f}): "
+                   + ("written" if better else "not better beyond the spread, the start's gains kept"))
         print(f"{ep.name}: {verdict}", file=log, flush=True)
         note = "; ".join(n for n in (note, verdict) if n)
         if not better:
@@ -445,13 +513,15 @@ def main(args) -> int:
     dither = args.dither if args.dither is not None else (0.25 if schedule is not None else 1.0)
     settings = LiveSettings(controller=args.controller, reset=args.reset, vibration_limit=args.vibration_limit,
                             timeout=args.timeout_s, iterations=args.iterations, angle_topic=args.angle_topic,
-                            hold_enable=args.hold_enable, authority_ramp=args.authority_ramp,
+                            hold_enable=args.hold_enable, sim_time=args.sim_time, authority_ramp=args.authority_ramp,
                             authority_start=args.authority_start, start_schedule=args.from_schedule,
                             dither=dither, confirm=args.confirm)
     out = Path(args.out)
     refuse_existing(out / "schedule.yaml", args.force, "out")
     out.mkdir(parents=True, exist_ok=True)
     loopback_default()
+    # the lever thread must get the GIL back promptly from the executor's callbacks (default 5 ms)
+    sys.setswitchinterval(2e-4)
     rclpy.init()
     node = LiveTuner(plan, settings)
     executor = rclpy.executors.SingleThreadedExecutor()
@@ -477,6 +547,7 @@ def main(args) -> int:
     finally:
         # stop the spin thread before anything is destroyed: a thread left inside the executor's
         # wait when the interpreter exits aborts the process ("terminate called ...")
+        node.close()
         executor.shutdown(timeout_sec=5.0)
         spin.join(timeout=5.0)
         node.destroy_node()

@@ -24,7 +24,7 @@ import numpy as np
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.machine import Machine
-from hydrodamp_controller.gain_schedule import GAIN_NAMES, constant_schedule
+from hydrodamp_controller.gain_schedule import GAIN_NAMES, GainTable, constant_schedule
 from hydrodamp_tuner.closed_loop import LoopRun, run_closed_loop
 
 from .costs import Cost
@@ -87,30 +87,42 @@ def gains_tuple(names: list[str], values) -> tuple[float, float, float]:
     return tuple(g.get(n, 0.0) for n in GAIN_NAMES)
 
 
-def point_schedule(plan: TuningPlan, sections: list[str], section: str, gains, at_rest: bool = False):
+def point_schedule(plan: TuningPlan, sections: list[str], section: str, gains, at_rest: bool = False,
+                   motion: dict[str, GainTable] | None = None):
     """The schedule of one set of ``gains`` (plan order) on ``section``, with the plan's feedback,
     high-pass and angle hold: in both moving tables so they act whatever the lever does, or for a
-    stop point (``at_rest``) in both tables for the lever at rest only (the motion before it undamped)."""
+    stop point (``at_rest``) in both tables for the lever at rest only. ``motion``: the moving tables
+    (raise, lower) that damp the motion before the stop; None leaves that motion undamped."""
     g = gains_tuple([b.name for b in plan.gains], gains)
     tables = {"rest_after_raise": g, "rest_after_lower": g} if at_rest else {"raise": g, "lower": g}
-    return constant_schedule(sections, {section: tables}, plan.feedback, plan.hp_cutoff_hz,
-                             plan.angle_hold, plan.lp_cutoff_hz, plan.valve_overlap, plan.lowering_balance)
+    sched = constant_schedule(sections, {section: tables}, plan.feedback, plan.hp_cutoff_hz,
+                              plan.angle_hold, plan.lp_cutoff_hz, plan.valve_overlap, plan.lowering_balance)
+    if at_rest and motion:
+        sched.tables[section].update(motion)
+    return sched
 
 
-def run_episode(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> LoopRun:
+def run_episode(plan: TuningPlan, machine: Machine, episode: Episode, gains,
+                motion: dict[str, GainTable] | None = None) -> LoopRun:
     """One episode with ``gains`` (plan order, see :func:`point_schedule`); None runs open loop (the
-    valve gets the lever)."""
+    valve gets the lever, ``motion`` or not)."""
     schedule = None if gains is None else point_schedule(plan, machine.section_names, episode.section, gains,
-                                                         episode.at_rest)
+                                                         episode.at_rest, motion)
     return run_closed_loop(machine, episode.profile, schedule, episode.load, noise=plan.noise,
                            supervisor=plan.supervisor, delay_samples=plan.delay_samples)
 
 
 class EpisodeScorer:
-    """J of an episode's run against the reference its open-loop run (iteration 1) fixed."""
+    """J of an episode's run against the reference its open-loop run (iteration 1) fixed.
 
-    def __init__(self, plan: TuningPlan, machine: Machine, episode: Episode):
+    ``motion`` (a stop point): the moving tables that damp the motion before the stop in every run
+    scored; the reference stays the machine without control, so a stop is judged against the open
+    loop's ringing and final angle, as the controller that runs both tables will be."""
+
+    def __init__(self, plan: TuningPlan, machine: Machine, episode: Episode,
+                 motion: dict[str, GainTable] | None = None):
         self.plan, self.machine, self.episode = plan, machine, episode
+        self.motion = motion if episode.at_rest else None
         self.k = machine.section_names.index(episode.section)
         zero = np.zeros(len(plan.gains))
         run = run_episode(plan, machine, episode, zero)
@@ -120,13 +132,16 @@ class EpisodeScorer:
         self.open_loop_run = run
         if not self.open_loop_cost > 0.0:
             raise ValueError(f"{episode.name}: the open-loop cost is {self.open_loop_cost}: nothing to damp")
+        # what zero gains of the point cost: the open loop, or for a stop with ``motion`` the damped
+        # motion left to ring
+        self.zero_cost = self.open_loop_cost if self.motion is None else self(zero)
 
     def _signals(self, run: LoopRun):
         return run.time, signals(run, self.k)
 
     def __call__(self, gains) -> float:
         """J (the cost's unit) of the episode with these gains."""
-        return self.score(run_episode(self.plan, self.machine, self.episode, gains))
+        return self.score(run_episode(self.plan, self.machine, self.episode, gains, self.motion))
 
     def score(self, run: LoopRun) -> float:
         t, sig = self._signals(run)
@@ -164,7 +179,7 @@ def _search(plan: TuningPlan, score: EpisodeScorer, bounds: list[GainBounds], na
     j_ol = score.open_loop_cost
     es = ExtremumSeeker(bounds, plan.es)
     history: list[Iteration] = []
-    best_g, best_j = np.zeros(len(bounds)), j_ol
+    best_g, best_j = np.zeros(len(bounds)), score.zero_cost
     if progress:
         progress(name, 0, plan.max_iterations, 1.0)
     is_converged = False
@@ -187,7 +202,8 @@ def _search(plan: TuningPlan, score: EpisodeScorer, bounds: list[GainBounds], na
     return gains, j, history, is_converged
 
 
-def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = None) -> PointResult:
+def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = None,
+               motion: dict[str, GainTable] | None = None) -> PointResult:
     """Seed Table 3 for one scheduling point.
 
     The search normalises the gains linearly over their bounds. If the plan gives a gain a
@@ -198,7 +214,7 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
     names = [b.name for b in plan.gains]
     try:
         machine = load_machine(resolve_config(plan.machine))
-        score = EpisodeScorer(plan, machine, episode)
+        score = EpisodeScorer(plan, machine, episode, motion)
     except (ValueError, KeyError) as e:
         return PointResult(episode, names, np.zeros(len(names)), math.nan, math.nan, 0, False, error=str(e))
     j_ol = score.open_loop_cost
@@ -217,7 +233,7 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
     note = "; ".join(n for n in (won, flat, *getattr(getattr(score, "cost", None), "notes", ())) if n)
     stab = stability_record(plan, machine, episode, gains)
     if stab["flagged"] and plan.on_flagged == "safe":
-        gains, j, stab, why = safe_candidate(plan, machine, episode, ran, j_ol)
+        gains, j, stab, why = safe_candidate(plan, machine, episode, ran, j_ol, score.zero_cost)
         note = (note + "; " if note else "") + why
     return PointResult(episode, names, gains, j, j_ol, len(history), is_converged, history, note=note,
                        stability=stab)
@@ -226,7 +242,8 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
 SAFE_CANDIDATES = 12
 
 
-def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history: list[Iteration], j_ol: float):
+def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history: list[Iteration], j_ol: float,
+                   j_zero: float | None = None):
     """The best gains the search ran that the stability check passes (in-process episodes repeat, so
     an iteration's cost is the cost of its gains); zero gains, the machine without control, if none
     of the ``SAFE_CANDIDATES`` best does."""
@@ -238,7 +255,7 @@ def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history
             return it.gains.copy(), it.cost * j_ol, stab, (f"the best gains were flagged by the stability check: "
                                                            f"iteration {it.k}'s, the best that passes, written")
     zero = np.zeros(len(plan.gains))
-    return zero, j_ol, stability_record(plan, machine, episode, zero), \
+    return zero, j_ol if j_zero is None else j_zero, stability_record(plan, machine, episode, zero), \
         "every good candidate was flagged by the stability check: zero gains written"
 
 
@@ -252,24 +269,30 @@ def stability_record(plan: TuningPlan, machine: Machine, episode: Episode, gains
     return r.record()
 
 
-def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Progress | None = None,
-              on_result: Callable[[PointResult], None] | None = None,
-              episodes: list[Episode] | None = None) -> list[PointResult]:
-    """Tune every point of the plan (or ``episodes``); results in the plan's order.
+def motion_tables(plan: TuningPlan, results: list[PointResult]) -> dict[str, GainTable] | None:
+    """The moving tables (raise, lower) of the plan's section that ``results`` make, for its stop
+    points to run during the motion before the stop; None if no moving point is among them."""
+    from .results import schedule_from_results  # results imports this module
 
-    With an executor, points run in parallel; ``progress`` must then be picklable (a
-    :class:`QueueProgress` on a ``multiprocessing.Manager`` queue is), or None. ``on_result`` is called in this process
-    as each point finishes, so a caller can save finished points before an interrupt."""
-    eps = episodes if episodes is not None else plan.episodes
+    if not any(not r.episode.at_rest and not r.error for r in results):
+        return None
+    sections = load_machine(resolve_config(plan.machine)).section_names
+    schedule = schedule_from_results(plan, sections, "", results)
+    return {d: schedule.tables[plan.section][d] for d in ("raise", "lower")}
+
+
+def _tune_points(plan: TuningPlan, executor: Executor | None, progress: Progress | None,
+                 on_result: Callable[[PointResult], None] | None, eps: list[Episode],
+                 motion: dict[str, GainTable] | None) -> list[PointResult]:
     if executor is None:
         out = []
         for ep in eps:
-            r = tune_point(plan, ep, progress)
+            r = tune_point(plan, ep, progress, motion)
             if on_result:
                 on_result(r)
             out.append(r)
         return out
-    futures: list[Future] = [executor.submit(tune_point, plan, ep, progress) for ep in eps]
+    futures: list[Future] = [executor.submit(tune_point, plan, ep, progress, motion) for ep in eps]
     try:
         for f in as_completed(futures):
             if on_result:
@@ -279,6 +302,29 @@ def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Prog
             f.cancel()
         raise
     return [f.result() for f in futures]
+
+
+def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Progress | None = None,
+              on_result: Callable[[PointResult], None] | None = None,
+              episodes: list[Episode] | None = None, kept: list[PointResult] | None = None) -> list[PointResult]:
+    """Tune every point of the plan (or ``episodes``); results in the plan's order.
+
+    The moving points run first; the stop points then run with the moving tables those results and
+    ``kept`` (the points a ``--keep`` schedule holds) make damping the motion before the stop, as
+    the controller will: rest gains tuned after an undamped motion met, behind the moving tables,
+    another boom state at the release and left it up to 1.4 deg off the open loop's final angle
+    (bench/stop_damping.py). With an executor, points run in parallel; ``progress`` must then be
+    picklable (a :class:`QueueProgress` on a ``multiprocessing.Manager`` queue is), or None.
+    ``on_result`` is called in this process as each point finishes, so a caller can save finished
+    points before an interrupt."""
+    eps = episodes if episodes is not None else plan.episodes
+    stops = [e for e in eps if e.at_rest]
+    out = _tune_points(plan, executor, progress, on_result, [e for e in eps if not e.at_rest], None)
+    if stops:
+        motion = motion_tables(plan, [*(kept or []), *out])
+        out += _tune_points(plan, executor, progress, on_result, stops, motion)
+    order = {e.name: i for i, e in enumerate(eps)}
+    return sorted(out, key=lambda r: order[r.episode.name])
 
 
 @dataclass

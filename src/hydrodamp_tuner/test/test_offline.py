@@ -2,6 +2,7 @@
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from hydrodamp_common.config_files import config_dir
 from hydrodamp_tuner.offline import FINE_SUFFIX, tune_plan
@@ -34,6 +35,7 @@ class _StaticScorer:
 
     def __init__(self, cost):
         self.cost, self.open_loop_cost = cost, 1.0
+        self.zero_cost = self.open_loop_cost
 
     def __call__(self, gains):
         return float(self.cost(np.asarray(gains, float)))
@@ -41,7 +43,7 @@ class _StaticScorer:
 
 def _tune_static(monkeypatch, cost):
     import hydrodamp_tuner.offline as offline
-    monkeypatch.setattr(offline, "EpisodeScorer", lambda plan, machine, episode: _StaticScorer(cost))
+    monkeypatch.setattr(offline, "EpisodeScorer", lambda plan, machine, episode, motion=None: _StaticScorer(cost))
     monkeypatch.setattr(offline, "stability_record", lambda *a: {"flagged": False})
     plan = load_plan(config_dir() / "tuning_crane.yaml")
     return offline.tune_point(plan, plan.episodes[0])
@@ -87,3 +89,46 @@ def test_the_progress_bar_shows_a_points_running_search_only():
                                  reduction_pct=74.0, iterations=80, converged=True))
     assert set(bar.current) == {"raise_100_100pct_0kg"}
     assert "point 1/2 raise_100_80pct_0kg: J 74 % below open loop, 80 iterations" in bar.out.getvalue()
+
+
+def test_stop_points_are_tuned_behind_the_moving_tables_the_moving_points_made(monkeypatch):
+    """The controller runs the moving tables during the motion and the rest tables after it: a stop
+    point's episodes must run both, the moving ones from this run's (or the kept) moving results."""
+    import hydrodamp_tuner.offline as offline
+    plan = load_plan(config_dir() / "tuning_crane.yaml")
+    moving = next(e for e in plan.episodes if e.name == "raise_100_100pct_0kg")
+    stop = next(e for e in plan.episodes if e.name == "stop_after_raise_100_0kg")
+    calls = []
+
+    def fake(plan_, ep, progress=None, motion=None):
+        calls.append((ep.name, motion))
+        g = np.array([-0.05, 0.001]) if not ep.at_rest else np.zeros(2)
+        return offline.PointResult(ep, ["P", "D"], g, 0.5, 1.0, 1, True)
+    monkeypatch.setattr(offline, "tune_point", fake)
+    out = offline.tune_plan(plan, episodes=[stop, moving])
+    assert [r.episode.name for r in out] == [stop.name, moving.name]          # the plan's order
+    assert [c[0] for c in calls] == [moving.name, stop.name]                  # moving first
+    assert calls[0][1] is None
+    motion = calls[1][1]
+    assert set(motion) == {"raise", "lower"}
+    pt = np.array([0.0, 0.0, 0.0, 1.0, np.radians(100.0)])
+    assert motion["raise"].lookup(pt)[0] == pytest.approx((-0.05, 0.0, 0.001))
+
+
+def test_a_stop_episode_runs_the_motion_tables_and_is_judged_against_the_open_loop():
+    from hydrodamp_common.description import load_machine
+    from hydrodamp_controller.gain_schedule import GainTable
+    from hydrodamp_tuner.offline import EpisodeScorer, point_schedule
+    plan = load_plan(config_dir() / "tuning_crane.yaml")
+    machine = load_machine(config_dir() / "crane.yaml")
+    stop = next(e for e in plan.episodes if e.name == "stop_after_raise_100_0kg")
+    # strong moving gains: they bleed the second's raise, the rest gains (zero) cannot undo it
+    strong = {d: GainTable((), [], np.array([-0.2, 0.0, 0.0])) for d in ("raise", "lower")}
+    sched = point_schedule(plan, machine.section_names, stop.section, [0.01, 0.0], at_rest=True, motion=strong)
+    assert sched.tables[stop.section]["raise"] is strong["raise"]
+    assert sched.tables[stop.section]["rest_after_raise"].lookup(np.zeros(5))[0] == pytest.approx((0.01, 0.0, 0.0))
+    plain = EpisodeScorer(plan, machine, stop)
+    behind = EpisodeScorer(plan, machine, stop, strong)
+    assert behind.open_loop_cost == pytest.approx(plain.open_loop_cost)       # the same reference: the open loop
+    assert plain.zero_cost == plain.open_loop_cost
+    assert behind.zero_cost > 1.05 * behind.open_loop_cost                    # the bled motion ends elsewhere

@@ -64,3 +64,27 @@ def test_the_excavators_stops_are_damped_at_every_load_and_the_boom_stays_put():
         assert abs(np.degrees(cl.angles[settled, k] - ol.angles[settled, k])) < 0.3, ep.name
         assert abs(np.degrees(cl.angles[-1, k] - cl.angles[settled, k])) < 0.1, ep.name      # no creep
         assert np.count_nonzero(cl.currents[settled:, k]) == 0, ep.name                    # quiet after it
+
+
+def test_the_cranes_damped_stops_leave_the_boom_where_the_open_loop_does_and_quiet():
+    """Every crane stop in its plan, the whole shipped schedule (the moving tables during the motion,
+    the rest tables after it): the boom ends within 0.3 deg of the open loop's angle, gets no command
+    once settled, and rings no more than open loop. Rest tables tuned after an undamped motion left
+    it up to 1.7 deg off here (100 deg, 1000 kg, after a raise)."""
+    plan, machine, schedule = shipped("crane")
+    stops = [e for e in plan.episodes if e.at_rest]
+    assert {e.direction for e in stops} == {"rest_after_raise", "rest_after_lower"}
+    for ep in stops:
+        t0 = ep.t_release
+        prof = dataclasses.replace(ep.profile, duration=t0 + WINDOW_S + CREEP_S)
+        k = machine.section_names.index(ep.section)
+        ol = run_closed_loop(machine, prof, None, ep.load, noise=plan.noise, delay_samples=plan.delay_samples)
+        cl = run_closed_loop(machine, prof, schedule, ep.load, noise=plan.noise, supervisor=plan.supervisor,
+                             delay_samples=plan.delay_samples)
+        w = (cl.time >= t0) & (cl.time <= t0 + WINDOW_S)
+        assert cl.damping[w, k].all(), ep.name
+        assert tip_vibration(cl, t0) < 1.02 * tip_vibration(ol, t0), ep.name
+        settled = np.searchsorted(cl.time, t0 + WINDOW_S)
+        end = slice(settled - 10, settled)
+        assert abs(np.degrees(cl.angles[end, k].mean() - ol.angles[end, k].mean())) < 0.3, ep.name
+        assert np.count_nonzero(cl.currents[settled:, k]) == 0, ep.name

@@ -11,6 +11,7 @@ import csv
 import re
 import sys
 
+import numpy as np
 import pytest
 import yaml
 
@@ -170,3 +171,57 @@ def test_hold_enable_is_refused_on_a_machine(tmp_path):
     r = subprocess.run([sys.executable, "-m", "hydrodamp_tuner.cli", "live", str(live_plan(tmp_path)),
                         "--hold-enable", "--reset", "operator"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "--hold-enable" in r.stderr and "operator holds the enable" in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("lockstep", [False, True])
+def test_every_episode_plays_the_lever_for_exactly_the_profiles_time(processes, tmp_path, ros_node, lockstep):
+    """Each episode of a stop holds the lever off zero for the profile's second within a few
+    milliseconds, whatever the executor's load: from an executor timer it lasted 1.000-1.105 s, and
+    10 ms more of a motion moved the excavator's final angle by 0.15 deg, half the stop cost's
+    tolerance; in lockstep (``--sim-time``) on the plant's /clock, through its resets, as well."""
+    from sensor_msgs.msg import Joy
+
+    from conftest import Inbox
+    sched = yaml.safe_load(zero_schedule(tmp_path).read_text())
+    for sec in sched["sections"].values():
+        sec.update({"rest_after_raise": {"P": 0.0}, "rest_after_lower": {"P": 0.0}})
+    path = tmp_path / "zero_rest.yaml"
+    path.write_text(yaml.safe_dump(sched))
+    sim = {"use_sim_time": True} if lockstep else {}
+    processes.node("hydrodamp_plant.plant_node", "plant", {"initial_deg": "[45.0,100.0]", "load_kg": 0.0,
+                                                          **({"clock": "sim", "lockstep": True} if lockstep else {})})
+    processes.node("hydrodamp_controller.controller_node", "controller",
+                   {"schedule": str(path), "recovery_hold_s": 0.1, "recovery_ramp_s": 0.1, "commissioning": True, **sim})
+    inbox = Inbox()
+    ros_node.create_subscription(Joy, "/hydrodamp/tuner/joy", inbox, 100)
+    tuner = processes.start([sys.executable, "-m", "hydrodamp_tuner.cli", "live", str(live_plan(tmp_path)),
+                             "--out", str(tmp_path / "live"), "--points", "^stop_after_raise_100_0kg$",
+                             "--iterations", "2", "--hold-enable", *(["--sim-time"] if lockstep else [])], "tuner")
+    assert spin_until(ros_node, lambda: tuner.poll() is not None, 180), processes.log(tuner)
+    assert tuner.returncode == 0, processes.log(tuner)
+    # the lever's own stamps (the tuner's clock: /clock in lockstep): on at 0.3 s, off at 1.3 s
+    runs, on = [], None
+    for m in inbox:
+        t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+        if m.axes[1] != 0.0 and on is None:
+            on = t
+        elif m.axes[1] == 0.0 and on is not None:
+            runs.append(t - on)
+            on = None
+    # three episodes (open loop, two iterations), each with the lever on 1.0 for one second
+    assert len(runs) == 3 and all(abs(d - 1.0) < 0.005 for d in runs), runs
+
+
+def test_a_result_is_written_only_if_better_beyond_the_runs_spread():
+    from hydrodamp_tuner.live import confirmed_better
+    # a start on a cliff edge (live re-runs of the excavator's stop) against a steady result
+    better, p = confirmed_better([0.14, 0.61, 0.23, 0.35, 0.20], [0.130, 0.131, 0.132, 0.130, 0.131])
+    assert better and p < 0.1
+    # a steady start against a result that is lower once and higher twice: kept
+    assert not confirmed_better([0.135, 0.138, 0.132], [0.110, 0.24, 0.19])[0]
+    # the same gains twice: a lower mean by chance is not enough
+    rng = np.random.default_rng(3)
+    wins = sum(confirmed_better(list(0.3 + 0.1 * rng.standard_normal(3)), list(0.3 + 0.1 * rng.standard_normal(3)))[0]
+               for _ in range(400))
+    assert wins < 0.16 * 400                      # about CONFIRM_P of the draws, not half
+    assert confirmed_better([0.5], [0.2]) == (True, pytest.approx(float("nan"), nan_ok=True))
