@@ -47,13 +47,12 @@ from .offline import (
     PointResult,
     QueueProgress,
     evaluate_schedule,
-    motion_tables,
     run_episode,
     stability_record,
-    tune_plan,
     tune_point,
 )
 from .plan import TuningPlan, load_plan, select_episodes
+from .plan_tuning import motion_tables, tune_plan
 from .results import (
     plot_history,
     plot_response,
@@ -288,7 +287,7 @@ def fleet(args) -> int:
     ctx = dask_executor(args.scheduler) if args.scheduler else None
     ex = ctx.__enter__() if ctx else local
     try:
-        # the moving points first, then the stops behind the moving tables they made (offline.tune_plan)
+        # the moving points first, then the stops behind the moving tables they made (plan_tuning.tune_plan)
         futures = {ex.submit(tune_point, plans[name], ep): name for name, es in eps.items() for ep in es if not ep.at_rest}
         for i, f in enumerate(_completed_then(ex, futures, eps, plans, results), 1):
             name = futures[f]

@@ -13,7 +13,7 @@ import numpy as np
 import yaml
 
 from hydrodamp_common.config_files import config_dir
-from hydrodamp_tuner.offline import tune_plan
+from hydrodamp_tuner.plan_tuning import tune_plan
 from hydrodamp_tuner.plan import load_plan
 
 REPO = Path(__file__).resolve().parents[3]

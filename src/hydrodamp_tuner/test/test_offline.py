@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from hydrodamp_common.config_files import config_dir
-from hydrodamp_tuner.offline import FINE_SUFFIX, tune_plan
+from hydrodamp_tuner.offline import FINE_SUFFIX
+from hydrodamp_tuner.plan_tuning import tune_plan
 from hydrodamp_tuner.plan import load_plan
 
 
@@ -105,7 +106,7 @@ def test_stop_points_are_tuned_behind_the_moving_tables_the_moving_points_made(m
         g = np.array([-0.05, 0.001]) if not ep.at_rest else np.zeros(2)
         return offline.PointResult(ep, ["P", "D"], g, 0.5, 1.0, 1, True)
     monkeypatch.setattr(offline, "tune_point", fake)
-    out = offline.tune_plan(plan, episodes=[stop, moving])
+    out = tune_plan(plan, episodes=[stop, moving])
     assert [r.episode.name for r in out] == [stop.name, moving.name]          # the plan's order
     assert [c[0] for c in calls] == [moving.name, stop.name]                  # moving first
     assert calls[0][1] is None

@@ -1,0 +1,77 @@
+"""A whole plan tuned in-process: the moving points, then the stops behind the moving tables they made.
+
+:func:`tune_plan` maps :func:`offline.tune_point` over any ``concurrent.futures.Executor`` (a
+``ProcessPoolExecutor`` on this machine, a cluster's executor, for example Dask's
+``Client.get_executor()``). Its own module: it needs the schedule the finished points make
+(results.schedule_from_results), and results needs offline's point results.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+from concurrent.futures import Executor, Future, as_completed
+
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
+from hydrodamp_controller.gain_schedule import GainTable
+
+from . import offline
+from .episode import Episode
+from .offline import PointResult, Progress
+from .plan import TuningPlan
+from .results import schedule_from_results
+
+
+def motion_tables(plan: TuningPlan, results: list[PointResult]) -> dict[str, GainTable] | None:
+    """The moving tables (raise, lower) of the plan's section that ``results`` make, for its stop
+    points to run during the motion before the stop; None if no moving point is among them."""
+    if not any(not r.episode.at_rest and not r.error for r in results):
+        return None
+    sections = load_machine(resolve_config(plan.machine)).section_names
+    schedule = schedule_from_results(plan, sections, "", results)
+    return {d: schedule.tables[plan.section][d] for d in ("raise", "lower")}
+
+
+def _tune_points(plan: TuningPlan, executor: Executor | None, progress: Progress | None,
+                 on_result: Callable[[PointResult], None] | None, eps: list[Episode],
+                 motion: dict[str, GainTable] | None) -> list[PointResult]:
+    if executor is None:
+        out = []
+        for ep in eps:
+            r = offline.tune_point(plan, ep, progress, motion)
+            if on_result:
+                on_result(r)
+            out.append(r)
+        return out
+    futures: list[Future] = [executor.submit(offline.tune_point, plan, ep, progress, motion) for ep in eps]
+    try:
+        for f in as_completed(futures):
+            if on_result:
+                on_result(f.result())
+    except BaseException:            # Ctrl-C: the finished points were handed out, drop the rest
+        for f in futures:
+            f.cancel()
+        raise
+    return [f.result() for f in futures]
+
+
+def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Progress | None = None,
+              on_result: Callable[[PointResult], None] | None = None,
+              episodes: list[Episode] | None = None, kept: list[PointResult] | None = None) -> list[PointResult]:
+    """Tune every point of the plan (or ``episodes``); results in the plan's order.
+
+    The moving points run first; the stop points then run with the moving tables those results and
+    ``kept`` (the points a ``--keep`` schedule holds) make damping the motion before the stop, as
+    the controller will: rest gains tuned after an undamped motion met, behind the moving tables,
+    another boom state at the release and left it up to 1.4 deg off the open loop's final angle
+    (bench/stop_damping.py). With an executor, points run in parallel; ``progress`` must then be
+    picklable (a :class:`QueueProgress` on a ``multiprocessing.Manager`` queue is), or None.
+    ``on_result`` is called in this process as each point finishes, so a caller can save finished
+    points before an interrupt."""
+    eps = episodes if episodes is not None else plan.episodes
+    stops = [e for e in eps if e.at_rest]
+    out = _tune_points(plan, executor, progress, on_result, [e for e in eps if not e.at_rest], None)
+    if stops:
+        motion = motion_tables(plan, [*(kept or []), *out])
+        out += _tune_points(plan, executor, progress, on_result, stops, motion)
+    order = {e.name: i for i, e in enumerate(eps)}
+    return sorted(out, key=lambda r: order[r.episode.name])
