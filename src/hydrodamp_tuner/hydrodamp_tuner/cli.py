@@ -251,16 +251,17 @@ class dask_executor:
         self.client.close()
 
 
-def _completed_then(ex, futures: dict, eps: dict, plans: dict, results: dict):
-    """The moving points' futures as they complete, then the stop points', which are submitted
-    (into ``futures``) once every moving point is in ``results``."""
-    yield from as_completed(list(futures))
-    stops = {}
-    for name, es in eps.items():
-        motion = motion_tables(plans[name], results[name])
-        stops.update({ex.submit(tune_point, plans[name], ep, None, motion): name for ep in es if ep.at_rest})
-    futures.update(stops)
-    yield from as_completed(list(stops))
+def _fleet_results(ex, eps: dict, plans: dict, results: dict):
+    """(description, point result) as each point finishes: the moving points first, then the stop
+    points, submitted once every moving point is in ``results``, behind the moving tables those made
+    (plan_tuning.tune_plan)."""
+    for at_rest in (False, True):
+        futures = {}
+        for name, es in eps.items():
+            motion = motion_tables(plans[name], results[name]) if at_rest else None
+            futures.update({ex.submit(tune_point, plans[name], ep, None, motion): name for ep in es if ep.at_rest == at_rest})
+        for f in as_completed(futures):
+            yield futures[f], f.result()
 
 
 def fleet(args) -> int:
@@ -287,11 +288,7 @@ def fleet(args) -> int:
     ctx = dask_executor(args.scheduler) if args.scheduler else None
     ex = ctx.__enter__() if ctx else local
     try:
-        # the moving points first, then the stops behind the moving tables they made (plan_tuning.tune_plan)
-        futures = {ex.submit(tune_point, plans[name], ep): name for name, es in eps.items() for ep in es if not ep.at_rest}
-        for i, f in enumerate(_completed_then(ex, futures, eps, plans, results), 1):
-            name = futures[f]
-            r = f.result()
+        for i, (name, r) in enumerate(_fleet_results(ex, eps, plans, results), 1):
             results[name].append(r)
             print(f"[{i}/{total}] {name} {r.episode.name}: J {100 * (1 - r.cost / r.open_loop_cost):.0f} % below open loop"
                   if not r.error else f"[{i}/{total}] {name} {r.episode.name}: {r.error}", file=sys.stderr, flush=True)

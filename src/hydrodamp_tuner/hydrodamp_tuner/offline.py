@@ -242,10 +242,10 @@ SAFE_CANDIDATES = 12
 
 
 def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history: list[Iteration], j_ol: float,
-                   j_zero: float | None = None):
+                   j_zero: float):
     """The best gains the search ran that the stability check passes (in-process episodes repeat, so
-    an iteration's cost is the cost of its gains); zero gains, the machine without control, if none
-    of the ``SAFE_CANDIDATES`` best does."""
+    an iteration's cost is the cost of its gains); zero gains (costing ``j_zero``: the machine
+    without control, or a stop behind its moving tables) if none of the ``SAFE_CANDIDATES`` best does."""
     for it in sorted(history, key=lambda it: it.cost)[:SAFE_CANDIDATES]:
         if it.cost >= 1.0:
             break
@@ -254,7 +254,7 @@ def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history
             return it.gains.copy(), it.cost * j_ol, stab, (f"the best gains were flagged by the stability check: "
                                                            f"iteration {it.k}'s, the best that passes, written")
     zero = np.zeros(len(plan.gains))
-    return zero, j_ol if j_zero is None else j_zero, stability_record(plan, machine, episode, zero), \
+    return zero, j_zero, stability_record(plan, machine, episode, zero), \
         "every good candidate was flagged by the stability check: zero gains written"
 
 

@@ -34,6 +34,21 @@ def tip_vibration(run, t0: float) -> float:
     return integral_abs(run.time, run.accelerometers[:, 0, 1], t0, t0 + WINDOW_S, highpass_hz=0.5)
 
 
+def damped_stop(plan, machine, schedule, ep):
+    """A stop episode, extended by the creep window, open loop and with the schedule; checked to
+    have damped over the stop (a fallback must not pass for a damped stop). (t0, section index,
+    open-loop run, damped run, sample index 2.5 s after the release)."""
+    t0 = ep.t_release
+    prof = dataclasses.replace(ep.profile, duration=t0 + WINDOW_S + CREEP_S)
+    k = machine.section_names.index(ep.section)
+    ol = run_closed_loop(machine, prof, None, ep.load, noise=plan.noise, delay_samples=plan.delay_samples)
+    cl = run_closed_loop(machine, prof, schedule, ep.load, noise=plan.noise, supervisor=plan.supervisor,
+                         delay_samples=plan.delay_samples)
+    w = (cl.time >= t0) & (cl.time <= t0 + WINDOW_S)
+    assert cl.damping[w, k].all(), ep.name
+    return t0, k, ol, cl, int(np.searchsorted(cl.time, t0 + WINDOW_S))
+
+
 @pytest.mark.parametrize("machine_name, angles", [("crane", {"main_boom": 0.78, "outer_boom": 1.9}),
                                                   ("excavator", {"boom": 0.6})])
 def test_a_boom_at_rest_gets_exactly_zero_for_a_minute(machine_name, angles):
@@ -51,16 +66,8 @@ def test_the_excavators_stops_are_damped_at_every_load_and_the_boom_stays_put():
     stops = [e for e in plan.episodes if e.at_rest]
     assert {e.load for e in stops} == set(plan.axes["load_kg"]) and len(stops) >= 6
     for ep in stops:
-        t0 = ep.t_release
-        prof = dataclasses.replace(ep.profile, duration=t0 + WINDOW_S + CREEP_S)
-        k = machine.section_names.index(ep.section)
-        ol = run_closed_loop(machine, prof, None, ep.load, noise=plan.noise, delay_samples=plan.delay_samples)
-        cl = run_closed_loop(machine, prof, schedule, ep.load, noise=plan.noise, supervisor=plan.supervisor,
-                             delay_samples=plan.delay_samples)
-        w = (cl.time >= t0) & (cl.time <= t0 + WINDOW_S)
-        assert cl.damping[w, k].all(), ep.name
+        t0, k, ol, cl, settled = damped_stop(plan, machine, schedule, ep)
         assert tip_vibration(cl, t0) < 0.5 * tip_vibration(ol, t0), ep.name
-        settled = np.searchsorted(cl.time, t0 + WINDOW_S)
         assert abs(np.degrees(cl.angles[settled, k] - ol.angles[settled, k])) < 0.3, ep.name
         assert abs(np.degrees(cl.angles[-1, k] - cl.angles[settled, k])) < 0.1, ep.name      # no creep
         assert np.count_nonzero(cl.currents[settled:, k]) == 0, ep.name                    # quiet after it
@@ -75,16 +82,8 @@ def test_the_cranes_damped_stops_leave_the_boom_where_the_open_loop_does_and_qui
     stops = [e for e in plan.episodes if e.at_rest]
     assert {e.direction for e in stops} == {"rest_after_raise", "rest_after_lower"}
     for ep in stops:
-        t0 = ep.t_release
-        prof = dataclasses.replace(ep.profile, duration=t0 + WINDOW_S + CREEP_S)
-        k = machine.section_names.index(ep.section)
-        ol = run_closed_loop(machine, prof, None, ep.load, noise=plan.noise, delay_samples=plan.delay_samples)
-        cl = run_closed_loop(machine, prof, schedule, ep.load, noise=plan.noise, supervisor=plan.supervisor,
-                             delay_samples=plan.delay_samples)
-        w = (cl.time >= t0) & (cl.time <= t0 + WINDOW_S)
-        assert cl.damping[w, k].all(), ep.name
+        t0, k, ol, cl, settled = damped_stop(plan, machine, schedule, ep)
         assert tip_vibration(cl, t0) < 1.02 * tip_vibration(ol, t0), ep.name
-        settled = np.searchsorted(cl.time, t0 + WINDOW_S)
         end = slice(settled - 10, settled)
         assert abs(np.degrees(cl.angles[end, k].mean() - ol.angles[end, k].mean())) < 0.3, ep.name
         assert np.count_nonzero(cl.currents[settled:, k]) == 0, ep.name
