@@ -18,7 +18,6 @@ something, or the point has nothing more to give at this cost. Then the final an
 from __future__ import annotations
 
 import argparse
-import itertools
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -26,13 +25,8 @@ import numpy as np
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_controller.gain_schedule import load_schedule
-from hydrodamp_tuner.offline import EpisodeScorer, evaluate_schedule
+from hydrodamp_tuner.offline import EpisodeScorer, evaluate_schedule, halving_grid
 from hydrodamp_tuner.plan import load_plan
-
-
-def halving_grid(lower: float, upper: float, n: int) -> list[float]:
-    """0 and each non-zero bound halved 0 .. n-1 times."""
-    return sorted({0.0, *(b / 2 ** k for b in (lower, upper) if b != 0.0 for k in range(n))})
 
 
 def grid_best(plan_name: str, episode_name: str, n_p: int, n_d: int) -> tuple[float, float, float]:
@@ -40,12 +34,11 @@ def grid_best(plan_name: str, episode_name: str, n_p: int, n_d: int) -> tuple[fl
     plan = load_plan(plan_name)
     ep = next(e for e in plan.episodes if e.name == episode_name)
     score = EpisodeScorer(plan, load_machine(resolve_config(plan.machine)), ep)
-    bp, bd = (next(b for b in plan.gains if b.name == n) for n in ("P", "D"))
     best = (0.0, 0.0, 0.0)
-    for p, d in itertools.product(halving_grid(bp.lower, bp.upper, n_p), halving_grid(bd.lower, bd.upper, n_d)):
-        red = 100.0 * (1.0 - score(np.array([p, d])) / score.open_loop_cost)
+    for g in halving_grid(plan.gains, {"P": n_p, "D": n_d}):
+        red = 100.0 * (1.0 - score(g) / score.open_loop_cost)
         if red > best[0]:
-            best = (red, float(p), float(d))
+            best = (red, float(g[0]), float(g[1]))
     return best
 
 

@@ -6,8 +6,9 @@ lever back to zero, at every load and start angle), in-process with the plan's s
 latency: the tip vibration (Eq. 9.3 on the accelerometer's reading high-passed at 0.5 Hz) over the
 2.5 s from the lever's return to zero, open loop and with the shipped schedule; where the boom
 settles against the open loop (the angle 2.5 s after the release); how far it creeps in the 10 s
-after that; and how many valve commands are not exactly zero in those 10 s (a boom at rest gets
-none). The run is checked to have damped (its supervisor in ``damping`` over the window), so a
+after that; how many valve commands are not exactly zero in those 10 s (a boom at rest gets
+none); and how its tip rings in those 10 s against the open loop's (a stop damped over its 2.5 s
+must not ring on longer after them). The run is checked to have damped (its supervisor in ``damping`` over the window), so a
 fallback cannot pass for a figure.
 
 For the crane's stop after a raise, ``--bound`` (on by default) also searches a P*-D* grid of rest
@@ -17,12 +18,13 @@ tip accelerometer's feedback (crane_bound), and gives the information bound of t
 (hydrodamp_bringup.estimator_accuracy.linear_bound: how well the best causal linear filter of the
 readings follows the tip's motion, against its floor on unrelated targets): the counterbalance
 valves shut the chambers in after the stop, and these figures say how much of the ringing the
-sensors still see.
+sensors still see (and, for comparison, would see on the same boom without its counterbalance
+valve).
 
     python bench/stop_damping.py [--machines crane excavator] [--no-bound] [--png out/stop_damping.png]
 
 Prints per episode ``<machine>_<episode>_reduction_pct``, ``..._final_diff_deg``, ``..._creep_deg``,
-``..._nonzero_after``; per machine, table (``rest_after_raise`` / ``rest_after_lower``) and load
+``..._nonzero_after``, ``..._late_vibration_ratio``; per machine, table (``rest_after_raise`` / ``rest_after_lower``) and load
 ``stop_reduction_pct_<machine>_<table>_<load>kg`` (the worst of those episodes); per machine and table
 its worst load; per machine ``stop_reduction_pct_<machine>``; last ``stop_reduction_pct_min``, the
 worst machine and load.
@@ -31,7 +33,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import itertools
 import math
 import sys
 
@@ -43,6 +44,8 @@ from hydrodamp_common.description import load_machine
 from hydrodamp_controller.gain_schedule import constant_schedule, load_schedule
 from hydrodamp_tuner.closed_loop import run_closed_loop
 from hydrodamp_tuner.costs import integral_abs
+from hydrodamp_tuner.extremum_seeking import GainBounds
+from hydrodamp_tuner.offline import halving_grid
 from hydrodamp_tuner.plan import load_plan
 
 MACHINES = {"crane": ("tuning_crane", "gain_schedule_crane"),
@@ -59,16 +62,17 @@ class StopFigures:
     final_diff_deg: float
     creep_deg: float
     nonzero_after: int
+    late_ratio: float    # tip vibration in the creep window, damped / open loop: a stop must not ring on longer
 
     @property
     def reduction_pct(self) -> float:
         return 100.0 * (1.0 - self.j_damped / self.j_open)
 
 
-def tip_vibration(run, t0: float) -> float:
+def tip_vibration(run, t0: float, span: float = WINDOW_S) -> float:
     """Eq. 9.3 on the first accelerometer's across reading, high-passed at 0.5 Hz, over the stop
-    [t0, t0 + 2.5 s]: the tuner's own cost (costs.integral_abs)."""
-    return integral_abs(run.time, run.accelerometers[:, 0, 1], t0, t0 + WINDOW_S, highpass_hz=0.5)
+    [t0, t0 + span] (2.5 s): the tuner's own cost (costs.integral_abs)."""
+    return integral_abs(run.time, run.accelerometers[:, 0, 1], t0, t0 + span, highpass_hz=0.5)
 
 
 def angle_at(run, k: int, t: float) -> float:
@@ -93,11 +97,8 @@ def stop_figures(machine, plan, episode, schedule) -> tuple[StopFigures, object,
     return StopFigures(tip_vibration(ol, t_rel), tip_vibration(cl, t_rel),
                        angle_at(cl, k, settled) - angle_at(ol, k, settled),
                        angle_at(cl, k, cl.time[-1]) - angle_at(cl, k, settled),
-                       int(np.count_nonzero(cl.currents[after, k]))), ol, cl
-
-
-def halving(lower: float, upper: float, n: int) -> list[float]:
-    return sorted({0.0, *(b / 2 ** i for b in (lower, upper) if b != 0.0 for i in range(n))})
+                       int(np.count_nonzero(cl.currents[after, k])),
+                       tip_vibration(cl, settled, CREEP_S) / tip_vibration(ol, settled, CREEP_S)), ol, cl
 
 
 def grid_bound(machine, plan, episode, feedback: str, p_bounds: tuple[float, float], d_bounds: tuple[float, float],
@@ -111,9 +112,8 @@ def grid_bound(machine, plan, episode, feedback: str, p_bounds: tuple[float, flo
     ol = run_closed_loop(machine, episode.profile, None, episode.load, noise=plan.noise, delay_samples=plan.delay_samples)
     j0, end0 = tip_vibration(ol, t_rel), angle_at(ol, k, ol.time[-1])
     best, unconstrained = (0.0, 0.0, 0.0), 0.0
-    for p, d in itertools.product(halving(*p_bounds, n_p), halving(*d_bounds, n_d)):
-        if p == d == 0.0:
-            continue
+    bounds = [GainBounds("P", *p_bounds), GainBounds("D", *d_bounds)]
+    for p, d in halving_grid(bounds, {"P": n_p, "D": n_d}):
         sched = constant_schedule(machine.section_names, {episode.section: {"rest_after_raise": (p, 0.0, d),
                                                                             "rest_after_lower": (p, 0.0, d)}},
                                   feedback, plan.hp_cutoff_hz)
@@ -174,6 +174,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{tag}_final_diff_deg: {f.final_diff_deg:+.2f}")
             print(f"{tag}_creep_deg: {f.creep_deg:+.3f}")
             print(f"{tag}_nonzero_after: {f.nonzero_after}")
+            print(f"{tag}_late_vibration_ratio: {f.late_ratio:.2f}")
             if worst is None or f.reduction_pct < worst[0]:
                 worst = (f.reduction_pct, f"{name} {ep.name}", ol, cl, ep.t_release, machine.section_names.index(ep.section))
             sys.stdout.flush()
@@ -203,8 +204,9 @@ def crane_bound(machine, plan, episodes, schedule) -> None:
     ``..._any_final_pct`` at any final angle (how much of the ringing the tolerance costs: the
     motion's lost travel uses up part of it), ``..._undamped_motion_pct`` with the motion before the
     stop undamped (what the moving tables cost the stop), ``grid_best_accel_fb_pct`` the same grid on
-    the tip accelerometer's feedback."""
-    from hydrodamp_bringup.estimator_accuracy import linear_bound, surrogate_floor
+    the tip accelerometer's feedback; ``workport_bound_corr`` how well the workport readings can
+    follow the tip's ringing at all, and ``..._without_counterbalance`` the same on the boom with its
+    counterbalance valve taken off."""
     bp, bd = (next(b for b in plan.gains if b.name == n) for n in ("P", "D"))
     motion = {d: schedule.tables[plan.section][d] for d in ("raise", "lower")}
     for ep in episodes:
@@ -215,16 +217,28 @@ def crane_bound(machine, plan, episodes, schedule) -> None:
         print(f"crane_{ep.name}_grid_best_pressure_fb_any_final_pct: {red_any:.1f}")
         print(f"crane_{ep.name}_grid_best_pressure_fb_undamped_motion_pct: {red_u:.1f}")
         print(f"crane_{ep.name}_grid_best_accel_fb_pct: {red_a:.1f}")
-        run = run_closed_loop(machine, ep.profile, None, ep.load, noise=plan.noise)
-        k = machine.section_names.index(ep.section)
-        readings = np.column_stack([run.p_wr[:, k], run.p_wl[:, k]]) / 1e5
-        sos = butter(2, [0.5, 20.0], "bandpass", fs=1.0 / DT, output="sos")
-        target = sosfiltfilt(sos, run.accelerometers[:, 0, 1])
-        i0 = int(ep.t_release / DT)
-        window = (i0, i0 + int(WINDOW_S / DT))
-        print(f"crane_{ep.name}_workport_bound_corr: {linear_bound(readings, target, *window):.2f}")
-        print(f"crane_{ep.name}_workport_bound_floor: {surrogate_floor(readings, target, *window):.2f}")
+        corr, floor = workport_bound(machine, plan, ep)
+        print(f"crane_{ep.name}_workport_bound_corr: {corr:.2f}")
+        print(f"crane_{ep.name}_workport_bound_floor: {floor:.2f}")
+        # the same boom with no counterbalance valve on the section: what the valves hide
+        bare = dataclasses.replace(machine, sections=[dataclasses.replace(s, counterbalance=None) if s.name == ep.section
+                                                      else s for s in machine.sections])
+        print(f"crane_{ep.name}_workport_bound_corr_without_counterbalance: {workport_bound(bare, plan, ep)[0]:.2f}")
         sys.stdout.flush()
+
+
+def workport_bound(machine, plan, ep) -> tuple[float, float]:
+    """(correlation, its floor on unrelated targets) of the best causal linear filter of the open
+    loop's workport readings with the tip's band-passed motion over the stop (estimator_accuracy)."""
+    from hydrodamp_bringup.estimator_accuracy import linear_bound, surrogate_floor
+    run = run_closed_loop(machine, ep.profile, None, ep.load, noise=plan.noise)
+    k = machine.section_names.index(ep.section)
+    readings = np.column_stack([run.p_wr[:, k], run.p_wl[:, k]]) / 1e5
+    sos = butter(2, [0.5, 20.0], "bandpass", fs=1.0 / DT, output="sos")
+    target = sosfiltfilt(sos, run.accelerometers[:, 0, 1])
+    i0 = int(ep.t_release / DT)
+    window = (i0, i0 + int(WINDOW_S / DT))
+    return linear_bound(readings, target, *window), surrogate_floor(readings, target, *window)
 
 
 if __name__ == "__main__":

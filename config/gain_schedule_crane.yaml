@@ -60,30 +60,30 @@ sections:
         - [0.000337240534271621, 0.0008391692597361565]
     rest_after_raise:
       P:
-      - [-0.1224815039089946, -0.1806685106138255]
-      - [-0.19409275595478426, -0.08471809093059773]
-      - [-0.13525220889975922, -0.014768560970156561]
+      - [-0.1224815039089946, 0.025]
+      - [-0.2, 0.003617173617445202]
+      - [0.002122599846729648, 0.0]
       I:
       - [0.0, 0.0]
       - [0.0, 0.0]
       - [0.0, 0.0]
       D:
-      - [-0.002094446587151943, 0.00037296663138882823]
-      - [-0.00020835980489810935, 0.003460294293611577]
-      - [0.0017866865834476795, -0.0001975680914880725]
+      - [-0.002094446587151943, -0.002]
+      - [0.004, 0.003968597307320368]
+      - [-0.0034315521979088478, -0.004]
     rest_after_lower:
       P:
-      - [-0.009145839938695785, -0.1925248696529266]
-      - [0.0034902383177433877, -0.06049930129361933]
-      - [0.015971368259592996, -0.003524090585941771]
+      - [0.05, -0.1925248696529266]
+      - [0.002404825406411893, -0.061843939785210224]
+      - [0.015971368259592996, 0.0125]
       I:
       - [0.0, 0.0]
       - [0.0, 0.0]
       - [0.0, 0.0]
       D:
-      - [-0.00286821652875173, -0.002575998702415234]
-      - [-0.003974398205390488, -0.0019126646702554908]
-      - [-0.00010204422921134729, 0.0001280380325433803]
+      - [-0.004, -0.002575998702415234]
+      - [-0.0036434147467241367, -0.0014103442175125585]
+      - [-0.00010204422921134729, -0.004]
 tuning:
   plan: tuning_crane.yaml
   section: outer_boom
@@ -599,11 +599,12 @@ tuning:
     current: 1.0
     angle_deg: 100.0
     gains: {P: -0.1224815039089946, D: -0.002094446587151943}
-    cost: 0.8923757174884461
-    open_loop_cost: 1.0
-    reduction_pct: 10.76
-    iterations: 73
+    cost: 1.4609382691151018
+    open_loop_cost: 1.5
+    reduction_pct: 2.6
+    iterations: 83
     converged: true
+    note: 'the kept schedule''s gains scored better than the search''s: J/J_ol 0.974 against 0.991; kept'
     stability:
       lever: 0.0
       stable: true
@@ -622,22 +623,23 @@ tuning:
     load_kg: 0.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.1806685106138255, D: 0.00037296663138882823}
-    cost: 0.7523103612652853
-    open_loop_cost: 1.0
-    reduction_pct: 24.77
-    iterations: 66
+    gains: {P: 0.025, D: -0.002}
+    cost: 0.8930974830288418
+    open_loop_cost: 1.5
+    reduction_pct: 40.46
+    iterations: 87
     converged: true
+    note: 'the stop grid''s best (of 76) scored better than the search''s: J/J_ol 0.595 against 0.597'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.12969
+      max_abs_z: 1.089838
       open_loop: {f_hz: 4.02, zeta: 0.0432}
-      closed_loop: {f_hz: 18.319, zeta: -0.5297}
+      closed_loop: {f_hz: 20.961, zeta: -0.3266}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.8854
+      tail_vibration_ratio: 0.8879
       linear_flagged: true
     flagged: false
     tuned: true
@@ -646,23 +648,23 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.19409275595478426, D: -0.00020835980489810935}
-    cost: 0.899025315553656
-    open_loop_cost: 1.0
-    reduction_pct: 10.1
-    iterations: 79
+    gains: {P: -0.2, D: 0.004}
+    cost: 1.41263849039128
+    open_loop_cost: 1.5
+    reduction_pct: 5.82
+    iterations: 94
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.899 against 0.908'
+    note: 'the stop grid''s best (of 76) scored better than the search''s: J/J_ol 0.942 against 1.032'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.143872
+      max_abs_z: 1.13522
       open_loop: {f_hz: 3.202, zeta: 0.0312}
-      closed_loop: {f_hz: 20.144, zeta: -0.531}
+      closed_loop: {f_hz: 12.446, zeta: -0.8109}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 1.0123
+      tail_vibration_ratio: 1.2305
       linear_flagged: true
     flagged: false
     tuned: true
@@ -671,22 +673,23 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.08471809093059773, D: 0.003460294293611577}
-    cost: 0.6383116777100475
-    open_loop_cost: 1.0
-    reduction_pct: 36.17
-    iterations: 98
-    converged: true
+    gains: {P: 0.003617173617445202, D: 0.003968597307320368}
+    cost: 0.6510572215147503
+    open_loop_cost: 1.5
+    reduction_pct: 56.6
+    iterations: 150
+    converged: false
+    note: 'the kept schedule''s gains scored better than the search''s: J/J_ol 0.434 against 0.474; kept'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.143065
+      max_abs_z: 1.231962
       open_loop: {f_hz: 2.823, zeta: 0.0293}
       closed_loop: {f_hz: 2.823, zeta: 0.0293}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.9335
+      tail_vibration_ratio: 0.6299
       linear_flagged: true
     flagged: false
     tuned: true
@@ -695,22 +698,23 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.13525220889975922, D: 0.0017866865834476795}
-    cost: 0.5465555889170479
-    open_loop_cost: 1.0
-    reduction_pct: 45.34
-    iterations: 100
+    gains: {P: 0.002122599846729648, D: -0.0034315521979088478}
+    cost: 0.8513073098423708
+    open_loop_cost: 1.5
+    reduction_pct: 43.25
+    iterations: 104
     converged: true
+    note: 'the fine search (asinh scale) won: J/J_ol 0.568 against 0.598'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.108229
+      max_abs_z: 1.148796
       open_loop: {f_hz: 2.612, zeta: 0.0249}
-      closed_loop: {f_hz: 12.965, zeta: -0.6308}
+      closed_loop: {f_hz: 23.788, zeta: -0.464}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.5092
+      tail_vibration_ratio: 0.5392
       linear_flagged: true
     flagged: false
     tuned: true
@@ -719,23 +723,24 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.014768560970156561, D: -0.0001975680914880725}
-    cost: 0.6947235609022512
-    open_loop_cost: 1.0
-    reduction_pct: 30.53
-    iterations: 87
+    gains: {P: 0.0, D: -0.004}
+    cost: 1.2811600770785072
+    open_loop_cost: 1.5
+    reduction_pct: 14.59
+    iterations: 42
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.695 against 0.721'
+    note: 'the stop grid''s best (of 76) scored better than the search''s: J/J_ol 0.709 against 0.947; the best
+      gains were flagged by the stability check: iteration 36''s, the best that passes, written'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.001153
+      max_abs_z: 1.163893
       open_loop: {f_hz: 2.309, zeta: 0.0235}
-      closed_loop: {f_hz: 12.65, zeta: -0.0073}
+      closed_loop: {f_hz: 24.669, zeta: -0.4896}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.8101
+      tail_vibration_ratio: 0.682
       linear_flagged: true
     flagged: false
     tuned: true
@@ -744,23 +749,23 @@ tuning:
     load_kg: 0.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.009145839938695785, D: -0.00286821652875173}
-    cost: 0.9154257314979551
-    open_loop_cost: 1.0
-    reduction_pct: 8.46
-    iterations: 62
+    gains: {P: 0.05, D: -0.004}
+    cost: 1.2808293392222159
+    open_loop_cost: 1.5
+    reduction_pct: 14.61
+    iterations: 77
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.915 against 0.927'
+    note: 'the stop grid''s best (of 76) scored better than the search''s: J/J_ol 0.854 against 0.932'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.136716
+      max_abs_z: 1.149013
       open_loop: {f_hz: 4.616, zeta: 0.047}
-      closed_loop: {f_hz: 22.912, zeta: -0.4451}
+      closed_loop: {f_hz: 24.337, zeta: -0.4542}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.9104
+      tail_vibration_ratio: 1.2076
       linear_flagged: true
     flagged: false
     tuned: true
@@ -770,12 +775,12 @@ tuning:
     current: 1.0
     angle_deg: 130.0
     gains: {P: -0.1925248696529266, D: -0.002575998702415234}
-    cost: 0.815645594064743
-    open_loop_cost: 1.0
-    reduction_pct: 18.44
-    iterations: 81
+    cost: 1.222919439491639
+    open_loop_cost: 1.5
+    reduction_pct: 18.47
+    iterations: 79
     converged: true
-    note: 'the best gains were flagged by the stability check: iteration 59''s, the best that passes, written'
+    note: 'the best gains were flagged by the stability check: iteration 0''s, the best that passes, written'
     stability:
       lever: 0.0
       stable: true
@@ -794,23 +799,23 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: 0.0034902383177433877, D: -0.003974398205390488}
-    cost: 0.6691657190301787
-    open_loop_cost: 1.0
-    reduction_pct: 33.08
-    iterations: 96
-    converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.669 against 0.771'
+    gains: {P: 0.002404825406411893, D: -0.0036434147467241367}
+    cost: 0.7815811058628919
+    open_loop_cost: 1.5
+    reduction_pct: 47.89
+    iterations: 150
+    converged: false
+    note: 'the fine search (asinh scale) won: J/J_ol 0.521 against 0.794'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.162267
+      max_abs_z: 1.15431
       open_loop: {f_hz: 3.202, zeta: 0.0312}
-      closed_loop: {f_hz: 24.605, zeta: -0.4863}
+      closed_loop: {f_hz: 24.12, zeta: -0.4735}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.319
+      tail_vibration_ratio: 0.7936
       linear_flagged: true
     flagged: false
     tuned: true
@@ -819,23 +824,23 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.06049930129361933, D: -0.0019126646702554908}
-    cost: 0.6433060026106157
-    open_loop_cost: 1.0
-    reduction_pct: 35.67
-    iterations: 138
+    gains: {P: -0.061843939785210224, D: -0.0014103442175125585}
+    cost: 0.9409430961265118
+    open_loop_cost: 1.5
+    reduction_pct: 37.27
+    iterations: 114
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.643 against 0.696'
+    note: 'the fine search (asinh scale) won: J/J_ol 0.627 against 0.637'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.128464
+      max_abs_z: 1.112933
       open_loop: {f_hz: 2.823, zeta: 0.0293}
-      closed_loop: {f_hz: 21.503, zeta: -0.4473}
+      closed_loop: {f_hz: 20.227, zeta: -0.4209}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.6545
+      tail_vibration_ratio: 0.6484
       linear_flagged: true
     flagged: false
     tuned: true
@@ -845,12 +850,12 @@ tuning:
     current: 1.0
     angle_deg: 100.0
     gains: {P: 0.015971368259592996, D: -0.00010204422921134729}
-    cost: 0.8513530908446535
-    open_loop_cost: 1.0
-    reduction_pct: 14.86
-    iterations: 100
+    cost: 0.9704945672157995
+    open_loop_cost: 1.5
+    reduction_pct: 35.3
+    iterations: 132
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.851 against 0.859'
+    note: 'the kept schedule''s gains scored better than the search''s: J/J_ol 0.647 against 0.718; kept'
     stability:
       lever: 0.0
       stable: true
@@ -869,23 +874,23 @@ tuning:
     load_kg: 1000.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: -0.003524090585941771, D: 0.0001280380325433803}
-    cost: 1.0013615057452332
-    open_loop_cost: 1.0
-    reduction_pct: -0.14
-    iterations: 70
+    gains: {P: 0.0125, D: -0.004}
+    cost: 1.0325236031542668
+    open_loop_cost: 1.5
+    reduction_pct: 31.17
+    iterations: 40
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 1.001 against 1.013'
+    note: 'the stop grid''s best (of 76) scored better than the search''s: J/J_ol 0.688 against 0.906'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.0
+      max_abs_z: 1.160261
       open_loop: {f_hz: 2.309, zeta: 0.0235}
-      closed_loop: {f_hz: 2.309, zeta: 0.0235}
+      closed_loop: {f_hz: 24.575, zeta: -0.4813}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 1.0242
-      linear_flagged: false
+      tail_vibration_ratio: 1.1334
+      linear_flagged: true
     flagged: false
     tuned: true

@@ -44,6 +44,7 @@ from hydrodamp_controller.gain_schedule import load_schedule
 from .episode import profile_from_bag, signals, with_start
 from .offline import (
     FINE_SUFFIX,
+    GRID_SUFFIX,
     PointResult,
     QueueProgress,
     evaluate_schedule,
@@ -79,6 +80,10 @@ class ProgressBar:
     def update(self, name: str, k: int, n: int, cost: float) -> None:
         if name.endswith(FINE_SUFFIX):               # a point's second search: its first one is done
             self.current.pop(name.removesuffix(FINE_SUFFIX), None)
+        if name.endswith(GRID_SUFFIX):               # a stop point's grid: its searches are done
+            base = name.removesuffix(GRID_SUFFIX)
+            self.current.pop(base, None)
+            self.current.pop(base + FINE_SUFFIX, None)
         self.current[name] = (k, cost)
         self._draw()
 
@@ -86,6 +91,7 @@ class ProgressBar:
         self.done += 1
         self.current.pop(r.episode.name, None)
         self.current.pop(r.episode.name + FINE_SUFFIX, None)
+        self.current.pop(r.episode.name + GRID_SUFFIX, None)
         status = f"failed: {r.error}" if r.error else (f"J {r.reduction_pct:.0f} % below open loop, "
                                                        f"{r.iterations} iterations" + ("" if r.converged else ", not converged"))
         self._line(f"point {self.done}/{self.total} {r.episode.name}: {status}", final=True)
@@ -149,11 +155,15 @@ def offline(args) -> int:
     bar = ProgressBar(len(eps), plan.max_iterations)
     finished: list[PointResult] = []
     kept: list[PointResult] = []
+    incumbents: dict[str, np.ndarray] = {}
     if args.keep:
         # the points not tuned now keep the results a schedule of this plan recorded for them
         selected = {e.name for e in eps}
         old = load_schedule(resolve_config(args.keep), machine.section_names, allow_flagged=True)
-        kept = [r for r in results_from_schedule(plan, old) if r.episode.name not in selected]
+        held = results_from_schedule(plan, old)
+        kept = [r for r in held if r.episode.name not in selected]
+        # the points tuned again: their old gains are a candidate of the new search (tune_point)
+        incumbents = {r.episode.name: r.gains for r in held if r.episode.name in selected}
         # a kept verdict is re-made: the schedule must not carry a stale stability check's
         for r in kept:
             r.stability = stability_record(plan, machine, r.episode, r.gains)
@@ -196,7 +206,7 @@ def offline(args) -> int:
     try:
         if args.scheduler:
             with dask_executor(args.scheduler) as ex:
-                tune_plan(plan, ex, None, on_result, eps, kept)
+                tune_plan(plan, ex, None, on_result, eps, kept, incumbents)
         elif args.jobs > 1 and len(eps) > 1:
             with multiprocessing.Manager() as mgr:
                 q = mgr.Queue()
@@ -212,11 +222,11 @@ def offline(args) -> int:
                 th.start()
                 ctx = multiprocessing.get_context("forkserver")
                 with ProcessPoolExecutor(max_workers=args.jobs, mp_context=ctx) as ex:
-                    tune_plan(plan, ex, QueueProgress(q), on_result, eps, kept)
+                    tune_plan(plan, ex, QueueProgress(q), on_result, eps, kept, incumbents)
                 stop.set()
                 th.join()
         else:
-            tune_plan(plan, None, progress, on_result, eps, kept)
+            tune_plan(plan, None, progress, on_result, eps, kept, incumbents)
     except KeyboardInterrupt:
         interrupted = True
         save()
@@ -397,7 +407,7 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("--bag", default="", help="replay the operator commands of this bag as every episode's input (default: the plan's profiles)")
     o.add_argument("--scheduler", default="", help="a Dask scheduler's address: run the points there (default: local processes)")
     o.add_argument("--machine", default="", help="tune on this description instead of the plan's (a calibrated one) (default: the plan's)")
-    o.add_argument("--keep", default="", help="a schedule of this plan: the points --points leaves out keep its results (default: they are not tuned)")
+    o.add_argument("--keep", default="", help="a schedule of this plan: the points --points leaves out keep its results, a point tuned again keeps its gains there if the new search ends worse on the plan's cost (default: they are not tuned)")
     o.set_defaults(func=offline)
     f = command("fleet", "tune one plan for many machine descriptions at once (local processes or a Dask cluster)")
     f.add_argument("plan", help="tuning plan: a name in config/ or a path")

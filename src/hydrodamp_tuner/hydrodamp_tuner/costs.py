@@ -7,6 +7,7 @@
 | ``fft_band`` | int_{f1}^{f2} mod_FFT(y) df, the one-sided amplitude spectrum over a band | Eq. 9.4 |
 | ``travel_loss`` | max(0, abs(dpsi(k) - dpsi(1)) / abs(dpsi(1)) - tol), dpsi = psi(t2) - psi(t1): the share of the motion lost or gained beyond a tolerance | (speed kept) |
 | ``final_offset`` | max(0, abs(y(k, t2) - y(1, t2)) - tol), tol in the target's unit: where the boom ends against where the open loop ends, beyond a tolerance (a damped stop must not leave the boom elsewhere) | (position kept) |
+| ``creep`` | max(0, abs(dy(k) - dy(1)) - tol), dy = y(t2) - y(t1) (each the mean of 10 samples): how far the boom moves over a window after a stop beyond the open loop's own drift, tol in the target's unit | (position kept) |
 | ``weighted`` | sum_i w_i J_i / J_i(1), each term normalised by its own iteration-1 value (a term that is 0 at iteration 1, like ``travel_loss``, is taken as it is) | 10.4 trade-off |
 
 ``integral_abs`` and ``fft_band`` take an optional zero-phase high-pass (``highpass_hz``): an
@@ -26,7 +27,7 @@ from hydrodamp_controller.performance import Reference, j_psi, reference_fit
 # older plans name the tuned section's joint angle ``psi`` (the crane's outer boom); it is ``angle`` on every machine
 TARGET_ALIASES = {"psi": "angle"}
 
-COST_KINDS = ("j_psi", "integral_abs", "fft_band", "travel_loss", "final_offset", "weighted")
+COST_KINDS = ("j_psi", "integral_abs", "fft_band", "travel_loss", "final_offset", "creep", "weighted")
 
 
 def _window(t: np.ndarray, t1: float, t2: float) -> np.ndarray:
@@ -62,8 +63,13 @@ def end_value(t: np.ndarray, y: np.ndarray, t2: float) -> float:
     """y at t2: the mean of the 10 samples up to it (a sensor's noise averaged)."""
     i = int(np.searchsorted(t, t2, side="right"))
     if i < 10:
-        raise ValueError(f"final_offset: fewer than 10 samples up to t2 = {t2} s")
+        raise ValueError(f"fewer than 10 samples up to t = {t2} s")
     return float(np.mean(np.asarray(y)[i - 10:i]))
+
+
+def drift(t: np.ndarray, y: np.ndarray, t1: float, t2: float) -> float:
+    """y(t2) - y(t1), each the mean of the 10 samples up to it: where a boom at rest went."""
+    return end_value(t, y, t2) - end_value(t, y, t1)
 
 
 def amplitude_spectrum(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -105,7 +111,8 @@ class CostSpec:
     highpass_hz: float | None = None
     end_tol: float = 0.1             # j_psi: psi_D meets iteration 1 at t1, t2 within this (deg)
     tolerance: float = 0.0           # travel_loss: this share of the motion may be lost for free;
-                                     # final_offset: this much (target unit) off the open loop's end is free
+                                     # final_offset: this much (target unit) off the open loop's end is free;
+                                     # creep: this much drift (target unit) beyond the open loop's is free
     terms: list[tuple[float, "CostSpec"]] = field(default_factory=list)   # weighted: (w_i, spec_i)
 
     def __post_init__(self) -> None:
@@ -142,12 +149,15 @@ class Cost:
         self.terms: list[tuple[float, Cost, float]] = []
         self.travel1 = 0.0
         self.final1 = 0.0
+        self.drift1 = 0.0
         if spec.kind == "travel_loss":
             self.travel1 = travel(t, target_signal(signals1, spec.target), self.t1, self.t2)
             if self.travel1 == 0.0:
                 raise ValueError(f"travel_loss: {spec.target} does not move in [{self.t1}, {self.t2}] s at iteration 1")
         elif spec.kind == "final_offset":
             self.final1 = end_value(t, target_signal(signals1, spec.target), self.t2)
+        elif spec.kind == "creep":
+            self.drift1 = drift(t, target_signal(signals1, spec.target), self.t1, self.t2)
         elif spec.kind == "j_psi":
             self.reference = reference_fit(t, target_signal(signals1, spec.target), self.t1, self.t2, spec.end_tol)
         elif spec.kind == "weighted":
@@ -173,6 +183,8 @@ class Cost:
             return max(0.0, abs(travel(t, y, self.t1, self.t2) - self.travel1) / abs(self.travel1) - s.tolerance)
         if s.kind == "final_offset":
             return max(0.0, abs(end_value(t, y, self.t2) - self.final1) - s.tolerance)
+        if s.kind == "creep":
+            return max(0.0, abs(drift(t, y, self.t1, self.t2) - self.drift1) - s.tolerance)
         if s.kind == "integral_abs":
             return integral_abs(t, y, self.t1, self.t2, s.highpass_hz)
         return fft_band(t, y, self.t1, self.t2, s.f1, s.f2, s.highpass_hz)

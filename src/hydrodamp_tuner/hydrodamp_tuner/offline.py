@@ -14,6 +14,7 @@ for example Dask's ``Client.get_executor()``, for a large machine family).
 """
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Callable
@@ -159,6 +160,7 @@ def converged(history: list[Iteration], window: int, tolerance: float, bounds: l
 
 
 FINE_SUFFIX = " (fine)"   # the progress name of a point's second search
+GRID_SUFFIX = " (grid)"   # ... and of a stop point's grid of candidates
 
 FLAT = 0.01     # J/J_ol spread below this over every iteration: the dither never left a plateau
 
@@ -202,14 +204,22 @@ def _search(plan: TuningPlan, score: EpisodeScorer, bounds: list[GainBounds], na
 
 
 def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = None,
-               motion: dict[str, GainTable] | None = None) -> PointResult:
+               motion: dict[str, GainTable] | None = None, incumbent: np.ndarray | None = None) -> PointResult:
     """Seed Table 3 for one scheduling point.
 
     The search normalises the gains linearly over their bounds. If the plan gives a gain a
     ``scale``, a second search from the same start runs in asinh(gain / scale) units (fine near
     zero, see extremum_seeking) and the point keeps the better of the two: at the crane's full lever
     the cost is flat around zero gains and only a wide dither finds the slope, at part lever the
-    best gains are a tenth of the bound and a wide dither jumps over them."""
+    best gains are a tenth of the bound and a wide dither jumps over them. A stop point of a plan
+    with a ``stop_grid`` then scores that grid (:func:`halving_grid`) and keeps its best if the
+    searches end worse: the crane's stop costs are rugged (a factor 2 between D* 0.002 and 0.004 at
+    P* 0), and at 130 deg / 1000 kg the seeker ended where the boom crept 0.18 deg while the grid
+    held gains that leave it put. ``incumbent``: the gains
+    a schedule already holds at this point (``tuner offline --keep``), scored on the same episode
+    and kept if the searches end worse, so that re-tuning a point never writes gains its own cost
+    rates below the ones it replaces (a search from zero at the crane's 100 deg / 500 kg stop ended
+    on zero gains, 14 points below the shipped ones)."""
     names = [b.name for b in plan.gains]
     try:
         machine = load_machine(resolve_config(plan.machine))
@@ -227,6 +237,25 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
         if fine[1] < j:
             won = f"the fine search (asinh scale) won: J/J_ol {fine[1] / j_ol:.3f} against {j / j_ol:.3f}"
             gains, j, history, is_converged = fine
+    if episode.at_rest and plan.stop_grid:
+        grid = halving_grid(plan.gains, plan.stop_grid)
+        for k, g in enumerate(grid, 1):
+            j_g = score(g)
+            ran.append(Iteration(k, g, min(j_g / j_ol, 1e3), g))
+            if progress:
+                progress(episode.name + GRID_SUFFIX, k, len(grid), j_g / j_ol)
+        best = min(ran[-len(grid):], key=lambda it: it.cost)
+        if best.cost * j_ol < j:
+            won = (f"the stop grid's best (of {len(grid)}) scored better than the search's: J/J_ol {best.cost:.3f} "
+                   f"against {j / j_ol:.3f}")
+            gains, j = best.gains.copy(), best.cost * j_ol
+    if incumbent is not None and np.any(incumbent):
+        j_inc = score(incumbent)
+        ran.append(Iteration(0, np.asarray(incumbent, float).copy(), j_inc / j_ol, np.asarray(incumbent, float).copy()))
+        if j_inc < j:
+            won = (f"the kept schedule's gains scored better than the search's: J/J_ol {j_inc / j_ol:.3f} "
+                   f"against {j / j_ol:.3f}; kept")
+            gains, j = np.asarray(incumbent, float).copy(), j_inc
     flat = flat_note(history)
     is_converged = is_converged and not flat
     note = "; ".join(n for n in (won, flat, *getattr(getattr(score, "cost", None), "notes", ())) if n)
@@ -239,6 +268,17 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
 
 
 SAFE_CANDIDATES = 12
+
+
+def halving_grid(bounds: list[GainBounds], halvings: dict[str, int]) -> list[np.ndarray]:
+    """Every combination of 0 and each bound halved 0 .. n-1 times, per gain (n = ``halvings``, 1 for
+    a gain not named), zero gains left out: a grid fine near zero, where a stop's gains lie a
+    decade apart (bench/stop_damping.py's bound uses the same)."""
+    axes = []
+    for b in bounds:
+        n = halvings.get(b.name, 1)
+        axes.append(sorted({0.0, *(v / 2 ** i for v in (b.lower, b.upper) if v != 0.0 for i in range(n))}))
+    return [np.array(g) for g in itertools.product(*axes) if any(g)]
 
 
 def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history: list[Iteration], j_ol: float,

@@ -58,6 +58,7 @@ class TuningPlan:
     lp_cutoff_hz: float | None = None     # the feedback's low-pass, as the schedule's key
     valve_overlap: float = 0.0            # the spool overlap the correction jumps at rest, as the schedule's key
     lowering_balance: LoweringBalance | None = None   # lowering corrections scaled at rest, as the schedule's key
+    stop_grid: dict[str, int] = field(default_factory=dict)   # gain -> halvings: a stop point's grid of candidates
     source: str = ""
     extra: dict = field(default_factory=dict)
 
@@ -97,7 +98,7 @@ def _cost(d, where: str, source: str) -> CostSpec:
         if v is not None and (not isinstance(v, (int, float)) or v < 0):
             raise ConfigError(f"{where}.{k}", v, "must be a non-negative number", source)
     tol = d.get("tolerance", 0.0)
-    if kind == "final_offset":
+    if kind in ("final_offset", "creep"):
         if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not 0.0 <= tol < 1e3:
             raise ConfigError(f"{where}.tolerance", tol, "must be a non-negative number in the target's unit", source)
     elif not isinstance(tol, (int, float)) or not 0.0 <= tol < 1.0:
@@ -115,7 +116,7 @@ def load_plan(path: str | Path) -> TuningPlan:
         raise ConfigError("file", type(d).__name__, "top level must be a mapping", src)
     allowed = {"machine", "section", "feedback", "hp_cutoff_hz", "supervisor", "gains", "extremum_seeking",
                "iterations", "cost", "axes", "episodes", "delay_samples", "sensor_noise", "description", "on_flagged",
-               "directions", "angle_hold", "lp_cutoff_hz", "valve_overlap", "lowering_balance"}
+               "directions", "angle_hold", "lp_cutoff_hz", "valve_overlap", "lowering_balance", "stop_grid"}
     for k in d:
         if k not in allowed:
             raise ConfigError(k, d[k], f"unknown key; allowed: {', '.join(sorted(allowed))}", src)
@@ -259,12 +260,20 @@ def load_plan(path: str | Path) -> TuningPlan:
                     episodes.append(Episode(f"{name}{tag}_{load:g}kg", section, direction, load, a,
                                             with_start(prof, section, a, load), ep_cost,
                                             1.0 if cur is None else cur))
+    stop_grid = d.get("stop_grid") or {}
+    if not isinstance(stop_grid, dict):
+        raise ConfigError("stop_grid", stop_grid, "must be a mapping gain: halvings, e.g. {P: 5, D: 3}", src)
+    for g, n in stop_grid.items():
+        if g not in [b.name for b in bounds]:
+            raise ConfigError(f"stop_grid.{g}", n, f"must be a tuned gain: {', '.join(b.name for b in bounds)}", src)
+        if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 8:
+            raise ConfigError(f"stop_grid.{g}", n, "must be a whole number of halvings in [1, 8]", src)
     on_flagged = d.get("on_flagged", "safe")
     if on_flagged not in ("safe", "keep"):
         raise ConfigError("on_flagged", on_flagged, "must be 'safe' (best gains that pass the stability check) or 'keep'", src)
     return TuningPlan(
         on_flagged=on_flagged, directions=tuple(directions), angle_hold=angle_hold, machine=str(machine_name), section=section, feedback=feedback, hp_cutoff_hz=hp, supervisor=sup,
-        lp_cutoff_hz=lp, valve_overlap=overlap, lowering_balance=balance,
+        lp_cutoff_hz=lp, valve_overlap=overlap, lowering_balance=balance, stop_grid=dict(stop_grid),
         gains=bounds, es=es, axes=axes, episodes=episodes,
         max_iterations=int(_num(it, "max", 150, 2, 100000, "iterations.", src)),
         min_iterations=int(_num(it, "min", 30, 1, 100000, "iterations.", src)),

@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from concurrent.futures import Executor, Future, as_completed
 
+import numpy as np
+
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_controller.gain_schedule import GainTable
@@ -33,16 +35,17 @@ def motion_tables(plan: TuningPlan, results: list[PointResult]) -> dict[str, Gai
 
 def _tune_points(plan: TuningPlan, executor: Executor | None, progress: Progress | None,
                  on_result: Callable[[PointResult], None] | None, eps: list[Episode],
-                 motion: dict[str, GainTable] | None) -> list[PointResult]:
+                 motion: dict[str, GainTable] | None, incumbents: dict[str, np.ndarray]) -> list[PointResult]:
     if executor is None:
         out = []
         for ep in eps:
-            r = offline.tune_point(plan, ep, progress, motion)
+            r = offline.tune_point(plan, ep, progress, motion, incumbents.get(ep.name))
             if on_result:
                 on_result(r)
             out.append(r)
         return out
-    futures: list[Future] = [executor.submit(offline.tune_point, plan, ep, progress, motion) for ep in eps]
+    futures: list[Future] = [executor.submit(offline.tune_point, plan, ep, progress, motion, incumbents.get(ep.name))
+                              for ep in eps]
     try:
         for f in as_completed(futures):
             if on_result:
@@ -56,7 +59,8 @@ def _tune_points(plan: TuningPlan, executor: Executor | None, progress: Progress
 
 def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Progress | None = None,
               on_result: Callable[[PointResult], None] | None = None,
-              episodes: list[Episode] | None = None, kept: list[PointResult] | None = None) -> list[PointResult]:
+              episodes: list[Episode] | None = None, kept: list[PointResult] | None = None,
+              incumbents: dict[str, np.ndarray] | None = None) -> list[PointResult]:
     """Tune every point of the plan (or ``episodes``); results in the plan's order.
 
     The moving points run first; the stop points then run with the moving tables those results and
@@ -66,12 +70,14 @@ def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Prog
     (bench/stop_damping.py). With an executor, points run in parallel; ``progress`` must then be
     picklable (a :class:`QueueProgress` on a ``multiprocessing.Manager`` queue is), or None.
     ``on_result`` is called in this process as each point finishes, so a caller can save finished
-    points before an interrupt."""
+    points before an interrupt. ``incumbents``: by point name, the gains a schedule already holds
+    for points tuned again (see :func:`offline.tune_point`)."""
     eps = episodes if episodes is not None else plan.episodes
     stops = [e for e in eps if e.at_rest]
-    out = _tune_points(plan, executor, progress, on_result, [e for e in eps if not e.at_rest], None)
+    incumbents = incumbents or {}
+    out = _tune_points(plan, executor, progress, on_result, [e for e in eps if not e.at_rest], None, incumbents)
     if stops:
         motion = motion_tables(plan, [*(kept or []), *out])
-        out += _tune_points(plan, executor, progress, on_result, stops, motion)
+        out += _tune_points(plan, executor, progress, on_result, stops, motion, incumbents)
     order = {e.name: i for i, e in enumerate(eps)}
     return sorted(out, key=lambda r: order[r.episode.name])

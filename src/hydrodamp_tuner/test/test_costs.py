@@ -90,3 +90,13 @@ def test_a_reference_fit_that_misses_its_ends_says_so():
     assert "no polynomial up to order 3 meets the open loop" in ref.note
     smooth = reference_fit(t, 2.0 * t, 0.0, 1.0)
     assert smooth.meets_ends and smooth.order == 1 and smooth.note == ""
+
+
+def test_creep_is_the_drift_over_a_window_beyond_the_open_loops_own():
+    settle1 = 140.0 + 0.03 * np.clip(T - 4.0, 0.0, None) / 6.0      # the open loop drifts 0.03 deg in [4, 10] s
+    cost = Cost(CostSpec("creep", "angle", t1=4.0, tolerance=0.05), T, {"angle": settle1})
+    assert cost(T, {"angle": settle1}) == 0.0
+    assert cost(T, {"angle": settle1 + 0.3}) == 0.0                   # elsewhere, but not moving: final_offset's job
+    up = settle1 + 0.2 * np.clip(T - 4.0, 0.0, 2.0) / 2.0             # creeps 0.2 deg up after t1, then holds
+    assert cost(T, {"angle": up}) == pytest.approx(0.15, abs=1e-3)
+    assert cost(T, {"angle": settle1 - 0.06 * np.clip(T - 4.0, 0.0, None) / 6.0}) == pytest.approx(0.01, abs=1e-3)

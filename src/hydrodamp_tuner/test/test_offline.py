@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from hydrodamp_common.config_files import config_dir
-from hydrodamp_tuner.offline import FINE_SUFFIX
+from hydrodamp_tuner.offline import FINE_SUFFIX, GRID_SUFFIX
 from hydrodamp_tuner.plan_tuning import tune_plan
 from hydrodamp_tuner.plan import load_plan
 
@@ -42,12 +42,38 @@ class _StaticScorer:
         return float(self.cost(np.asarray(gains, float)))
 
 
-def _tune_static(monkeypatch, cost):
+def _tune_static(monkeypatch, cost, incumbent=None, max_iterations=0, stop=False, stop_grid=None):
     import hydrodamp_tuner.offline as offline
     monkeypatch.setattr(offline, "EpisodeScorer", lambda plan, machine, episode, motion=None: _StaticScorer(cost))
     monkeypatch.setattr(offline, "stability_record", lambda *a: {"flagged": False})
     plan = load_plan(config_dir() / "tuning_crane.yaml")
-    return offline.tune_point(plan, plan.episodes[0])
+    if max_iterations:
+        plan = replace(plan, max_iterations=max_iterations, min_iterations=max_iterations)
+    if stop_grid is not None:
+        plan = replace(plan, stop_grid=stop_grid)
+    ep = next(e for e in plan.episodes if e.at_rest == stop)
+    return offline.tune_point(plan, ep, incumbent=incumbent)
+
+
+def _far_optimum(g):
+    # a narrow optimum far from the zero start: a short search does not reach it
+    return 1.0 - 0.8 * np.exp(-((g[0] + 0.15) / 0.01) ** 2 - ((g[1] - 0.003) / 0.0003) ** 2)
+
+
+def test_a_point_tuned_again_keeps_the_schedules_gains_when_the_search_ends_worse(monkeypatch):
+    old = np.array([-0.15, 0.003])
+    r = _tune_static(monkeypatch, _far_optimum, incumbent=old, max_iterations=10)
+    assert r.gains == pytest.approx(old) and r.cost == pytest.approx(0.2)
+    assert "kept schedule's gains scored better" in r.note
+    r = _tune_static(monkeypatch, _far_optimum, max_iterations=10)            # without them: the search's
+    assert r.cost > 0.9 and "kept" not in r.note
+
+
+def test_a_point_tuned_again_takes_the_search_when_it_beats_the_schedules_gains(monkeypatch):
+    near = lambda g: 1.0 - 0.6 * np.exp(-((g[0] + 0.006) / 0.004) ** 2 - (g[1] / 0.001) ** 2)  # noqa: E731
+    old = np.array([0.1, -0.002])                                          # on the plateau: J = 1
+    r = _tune_static(monkeypatch, near, incumbent=old)
+    assert r.cost < 0.45 and abs(r.gains[0] + 0.006) < 0.002 and "kept" not in r.note
 
 
 def test_the_fine_search_wins_a_narrow_optimum_near_zero(monkeypatch):
@@ -90,6 +116,9 @@ def test_the_progress_bar_shows_a_points_running_search_only():
                                  reduction_pct=74.0, iterations=80, converged=True))
     assert set(bar.current) == {"raise_100_100pct_0kg"}
     assert "point 1/2 raise_100_80pct_0kg: J 74 % below open loop, 80 iterations" in bar.out.getvalue()
+    bar.update("raise_100_100pct_0kg" + FINE_SUFFIX, 5, 150, 0.7)
+    bar.update("raise_100_100pct_0kg" + GRID_SUFFIX, 1, 76, 0.9)      # a stop's grid: both searches done
+    assert set(bar.current) == {"raise_100_100pct_0kg" + GRID_SUFFIX}
 
 
 def test_stop_points_are_tuned_behind_the_moving_tables_the_moving_points_made(monkeypatch):
@@ -101,7 +130,7 @@ def test_stop_points_are_tuned_behind_the_moving_tables_the_moving_points_made(m
     stop = next(e for e in plan.episodes if e.name == "stop_after_raise_100_0kg")
     calls = []
 
-    def fake(plan_, ep, progress=None, motion=None):
+    def fake(plan_, ep, progress=None, motion=None, incumbent=None):
         calls.append((ep.name, motion))
         g = np.array([-0.05, 0.001]) if not ep.at_rest else np.zeros(2)
         return offline.PointResult(ep, ["P", "D"], g, 0.5, 1.0, 1, True)
@@ -133,3 +162,49 @@ def test_a_stop_episode_runs_the_motion_tables_and_is_judged_against_the_open_lo
     assert behind.open_loop_cost == pytest.approx(plain.open_loop_cost)       # the same reference: the open loop
     assert plain.zero_cost == plain.open_loop_cost
     assert behind.zero_cost > 1.05 * behind.open_loop_cost                    # the bled motion ends elsewhere
+
+
+def test_tuner_offline_keep_hands_a_re_tuned_points_old_gains_to_its_search(monkeypatch, tmp_path):
+    """``--keep S --points P``: the points P leaves out keep S's results, the points P tunes again
+    get S's gains there as a candidate (tune_point's ``incumbent``)."""
+    import hydrodamp_tuner.cli as cli
+    from hydrodamp_common.config_files import resolve_config
+    from hydrodamp_controller.gain_schedule import load_schedule
+    from hydrodamp_tuner.results import results_from_schedule
+    plan = load_plan(config_dir() / "tuning_crane.yaml")
+    shipped = {r.episode.name: r.gains for r in results_from_schedule(plan, load_schedule(resolve_config("gain_schedule_crane")))}
+    seen = {}
+
+    def fake(plan_, executor, progress, on_result, eps, kept, incumbents):
+        seen.update(eps=[e.name for e in eps], kept={r.episode.name for r in kept}, incumbents=incumbents)
+        return []
+    monkeypatch.setattr(cli, "tune_plan", fake)
+    cli.main(["offline", "tuning_crane", "--points", "^stop_after_raise_130", "--keep", "gain_schedule_crane",
+              "--out", str(tmp_path), "--jobs", "1"])
+    assert seen["eps"] == [n for n in shipped if n.startswith("stop_after_raise_130")] and len(seen["eps"]) == 3
+    assert set(seen["incumbents"]) == set(seen["eps"])
+    for name in seen["eps"]:
+        assert seen["incumbents"][name] == pytest.approx(shipped[name]) and name not in seen["kept"]
+    assert seen["kept"] == set(shipped) - set(seen["eps"])
+
+
+def test_the_halving_grid_is_fine_near_zero_and_leaves_zero_gains_out():
+    from hydrodamp_tuner.extremum_seeking import GainBounds
+    from hydrodamp_tuner.offline import halving_grid
+    grid = halving_grid([GainBounds("P", -0.2, 0.2), GainBounds("D", -0.004, 0.004)], {"P": 3, "D": 1})
+    ps = sorted({float(g[0]) for g in grid})
+    assert ps == pytest.approx([-0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2])
+    assert sorted({float(g[1]) for g in grid}) == pytest.approx([-0.004, 0.0, 0.004])
+    assert len(grid) == 7 * 3 - 1 and not any(np.all(g == 0.0) for g in grid)
+
+
+def test_a_stop_point_keeps_its_grids_best_when_the_searches_end_worse(monkeypatch):
+    # at P* = -0.1, D* = 0.002 (both on the grid) a narrow optimum a 10-episode search does not reach
+    def cost(g):
+        return 1.0 - 0.7 * np.exp(-((g[0] + 0.1) / 0.01) ** 2 - ((g[1] - 0.002) / 0.0003) ** 2)
+    r = _tune_static(monkeypatch, cost, max_iterations=10, stop=True, stop_grid={"P": 5, "D": 3})
+    assert r.gains == pytest.approx([-0.1, 0.002]) and r.cost == pytest.approx(0.3)
+    assert "stop grid's best (of 76)" in r.note
+    assert _tune_static(monkeypatch, cost, max_iterations=10, stop=True, stop_grid={}).cost > 0.9   # no grid
+    # a moving point does not run the stop grid
+    assert _tune_static(monkeypatch, cost, max_iterations=10, stop=False, stop_grid={"P": 5, "D": 3}).cost > 0.9
