@@ -61,7 +61,7 @@ sections:
     rest_after_raise:
       P:
       - [-0.1224815039089946, 0.025]
-      - [-0.2, 0.003617173617445202]
+      - [-0.19503552599414783, 0.0125]
       - [0.002122599846729648, 0.0]
       I:
       - [0.0, 0.0]
@@ -69,7 +69,7 @@ sections:
       - [0.0, 0.0]
       D:
       - [-0.002094446587151943, -0.002]
-      - [0.004, 0.003968597307320368]
+      - [-0.00022675448237694703, -0.004]
       - [-0.0034315521979088478, -0.004]
     rest_after_lower:
       P:
@@ -614,7 +614,7 @@ tuning:
       closed_loop: {f_hz: 22.818, zeta: -0.509}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.9748
+      tail_vibration_ratio: 0.9476
       linear_flagged: true
     flagged: false
     tuned: true
@@ -639,7 +639,7 @@ tuning:
       closed_loop: {f_hz: 20.961, zeta: -0.3266}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.8879
+      tail_vibration_ratio: 0.5547
       linear_flagged: true
     flagged: false
     tuned: true
@@ -648,23 +648,24 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.2, D: 0.004}
-    cost: 1.41263849039128
+    gains: {P: -0.19503552599414783, D: -0.00022675448237694703}
+    cost: 1.5475264041324936
     open_loop_cost: 1.5
-    reduction_pct: 5.82
+    reduction_pct: -3.17
     iterations: 94
     converged: true
-    note: 'the stop grid''s best (of 76) scored better than the search''s: J/J_ol 0.942 against 1.032'
+    note: 'the stop grid''s best (of 76) scored better than the search''s: J/J_ol 0.942 against 1.032; the best
+      gains were flagged by the stability check: iteration 39''s, the best that passes, written'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.13522
+      max_abs_z: 1.144537
       open_loop: {f_hz: 3.202, zeta: 0.0312}
-      closed_loop: {f_hz: 12.446, zeta: -0.8109}
+      closed_loop: {f_hz: 20.211, zeta: -0.5315}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 1.2305
+      tail_vibration_ratio: 1.3234
       linear_flagged: true
     flagged: false
     tuned: true
@@ -673,23 +674,24 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 130.0
-    gains: {P: 0.003617173617445202, D: 0.003968597307320368}
-    cost: 0.6510572215147503
+    gains: {P: 0.0125, D: -0.004}
+    cost: 0.7104519605379969
     open_loop_cost: 1.5
-    reduction_pct: 56.6
+    reduction_pct: 52.64
     iterations: 150
     converged: false
-    note: 'the kept schedule''s gains scored better than the search''s: J/J_ol 0.434 against 0.474; kept'
+    note: 'the kept schedule''s gains scored better than the search''s: J/J_ol 0.434 against 0.474; kept; the best
+      gains were flagged by the stability check: iteration 42''s, the best that passes, written'
     stability:
       lever: 0.0
       stable: true
       flagged: false
-      max_abs_z: 1.231962
+      max_abs_z: 1.160261
       open_loop: {f_hz: 2.823, zeta: 0.0293}
-      closed_loop: {f_hz: 2.823, zeta: 0.0293}
+      closed_loop: {f_hz: 24.575, zeta: -0.4813}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.6299
+      tail_vibration_ratio: 0.3525
       linear_flagged: true
     flagged: false
     tuned: true
@@ -714,7 +716,7 @@ tuning:
       closed_loop: {f_hz: 23.788, zeta: -0.464}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.5392
+      tail_vibration_ratio: 0.388
       linear_flagged: true
     flagged: false
     tuned: true
@@ -740,7 +742,7 @@ tuning:
       closed_loop: {f_hz: 24.669, zeta: -0.4896}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.682
+      tail_vibration_ratio: 0.8941
       linear_flagged: true
     flagged: false
     tuned: true
@@ -765,7 +767,7 @@ tuning:
       closed_loop: {f_hz: 24.337, zeta: -0.4542}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 1.2076
+      tail_vibration_ratio: 0.8498
       linear_flagged: true
     flagged: false
     tuned: true
@@ -790,7 +792,7 @@ tuning:
       closed_loop: {f_hz: 24.574, zeta: -0.556}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.8314
+      tail_vibration_ratio: 0.7999
       linear_flagged: true
     flagged: false
     tuned: true
@@ -815,7 +817,7 @@ tuning:
       closed_loop: {f_hz: 24.12, zeta: -0.4735}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.7936
+      tail_vibration_ratio: 0.2145
       linear_flagged: true
     flagged: false
     tuned: true
@@ -840,7 +842,7 @@ tuning:
       closed_loop: {f_hz: 20.227, zeta: -0.4209}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.6484
+      tail_vibration_ratio: 0.6135
       linear_flagged: true
     flagged: false
     tuned: true
@@ -865,7 +867,7 @@ tuning:
       closed_loop: {f_hz: 2.612, zeta: 0.0249}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 0.7387
+      tail_vibration_ratio: 0.2093
       linear_flagged: true
     flagged: false
     tuned: true
@@ -890,7 +892,7 @@ tuning:
       closed_loop: {f_hz: 24.575, zeta: -0.4813}
       check: nonlinear at rest
       quiet_tail: true
-      tail_vibration_ratio: 1.1334
+      tail_vibration_ratio: 0.5743
       linear_flagged: true
     flagged: false
     tuned: true

@@ -165,8 +165,9 @@ def offline(args) -> int:
         # the points tuned again: their old gains are a candidate of the new search (tune_point)
         incumbents = {r.episode.name: r.gains for r in held if r.episode.name in selected}
         # a kept verdict is re-made: the schedule must not carry a stale stability check's
+        motion = motion_tables(plan, held)
         for r in kept:
-            r.stability = stability_record(plan, machine, r.episode, r.gains)
+            r.stability = stability_record(plan, machine, r.episode, r.gains, motion)
     # Python raises Ctrl-C's KeyboardInterrupt wherever the main thread is, and a destructor or a
     # weakref callback (a garbage collection after the plots) swallows it ("Exception ignored in"):
     # a fresh clone's tuner ran on to the end that way. The request is kept, and raised again at the

@@ -259,15 +259,17 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
     flat = flat_note(history)
     is_converged = is_converged and not flat
     note = "; ".join(n for n in (won, flat, *getattr(getattr(score, "cost", None), "notes", ())) if n)
-    stab = stability_record(plan, machine, episode, gains)
+    motion = getattr(score, "motion", None)
+    stab = stability_record(plan, machine, episode, gains, motion)
     if stab["flagged"] and plan.on_flagged == "safe":
-        gains, j, stab, why = safe_candidate(plan, machine, episode, ran, j_ol, score.zero_cost)
+        gains, j, stab, why = safe_candidate(plan, machine, episode, ran, j_ol, score.zero_cost, motion, score)
         note = (note + "; " if note else "") + why
     return PointResult(episode, names, gains, j, j_ol, len(history), is_converged, history, note=note,
                        stability=stab)
 
 
 SAFE_CANDIDATES = 12
+BACK_OFF = (0.5, 0.25, 0.125)
 
 
 def halving_grid(bounds: list[GainBounds], halvings: dict[str, int]) -> list[np.ndarray]:
@@ -282,29 +284,47 @@ def halving_grid(bounds: list[GainBounds], halvings: dict[str, int]) -> list[np.
 
 
 def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history: list[Iteration], j_ol: float,
-                   j_zero: float):
+                   j_zero: float, motion: dict[str, GainTable] | None = None,
+                   score: Callable[[np.ndarray], float] | None = None):
     """The best gains the search ran that the stability check passes (in-process episodes repeat, so
-    an iteration's cost is the cost of its gains); zero gains (costing ``j_zero``: the machine
-    without control, or a stop behind its moving tables) if none of the ``SAFE_CANDIDATES`` best does."""
+    an iteration's cost is the cost of its gains); if none of the ``SAFE_CANDIDATES`` best does, the
+    best gains backed off towards zero (``BACK_OFF``, scored by ``score``: a limit cycle grows with
+    the gain, and the searches' best candidates cluster where the cost is lowest); zero gains
+    (costing ``j_zero``: the machine without control, or a stop behind its moving tables) if none
+    of those passes and beats them."""
     for it in sorted(history, key=lambda it: it.cost)[:SAFE_CANDIDATES]:
-        if it.cost >= 1.0:
+        # better than zero gains, not than open loop: behind its moving tables a stop's zero gains can
+        # ring more than the machine without control (the crane at 100 deg / 500 kg: 1.34 x)
+        if it.cost * j_ol >= j_zero:
             break
-        stab = stability_record(plan, machine, episode, it.gains)
+        stab = stability_record(plan, machine, episode, it.gains, motion)
         if not stab["flagged"]:
             return it.gains.copy(), it.cost * j_ol, stab, (f"the best gains were flagged by the stability check: "
                                                            f"iteration {it.k}'s, the best that passes, written")
+    ranked = sorted(history, key=lambda it: it.cost)
+    if score is not None and ranked:
+        for f in BACK_OFF:
+            g = ranked[0].gains * f
+            stab = stability_record(plan, machine, episode, g, motion)
+            if not stab["flagged"]:
+                j = score(g)
+                if j < j_zero:
+                    return g, j, stab, (f"the best gains were flagged by the stability check and so were the next "
+                                        f"{SAFE_CANDIDATES - 1}: the best backed off to {f:g} x, which passes, written")
     zero = np.zeros(len(plan.gains))
-    return zero, j_zero, stability_record(plan, machine, episode, zero), \
+    return zero, j_zero, stability_record(plan, machine, episode, zero, motion), \
         "every good candidate was flagged by the stability check: zero gains written"
 
 
-def stability_record(plan: TuningPlan, machine: Machine, episode: Episode, gains) -> dict:
+def stability_record(plan: TuningPlan, machine: Machine, episode: Episode, gains,
+                     motion: dict[str, GainTable] | None = None) -> dict:
     """Seed 6.3's check of the written gains (``stability``): a moving point at the lever its episode
-    plays (a ride with the lever at zero: the valve at rest, judged linearly), a stop point at rest,
-    any feedback the plan uses."""
+    plays (a ride with the lever at zero: the valve at rest, judged linearly), a stop point at rest
+    behind ``motion`` (the moving tables its episodes run), any feedback the plan uses."""
     r = check_point(machine, episode.section, episode.load, episode.profile.initial_angles, episode.direction,
                     gains_tuple([b.name for b in plan.gains], gains), plan.hp_cutoff_hz, plan.feedback,
-                    plan.delay_samples, lever=0.0 if episode.at_rest else episode.lever, lp_cutoff_hz=plan.lp_cutoff_hz)
+                    plan.delay_samples, lever=0.0 if episode.at_rest else episode.lever, lp_cutoff_hz=plan.lp_cutoff_hz,
+                    motion=motion if episode.at_rest else None)
     return r.record()
 
 

@@ -340,10 +340,13 @@ def linearise(machine, section: str, load: float, angles: dict[str, float], dire
 
 def check_point(machine, section: str, load: float, angles: dict[str, float], direction: str,
                 gains, hp_cutoff_hz: float, feedback: str = "pressure", delay_samples: int = 0,
-                lever: float = 0.7, dt: float = 0.002, lp_cutoff_hz: float | None = None) -> StabilityResult:
+                lever: float = 0.7, dt: float = 0.002, lp_cutoff_hz: float | None = None,
+                motion: dict | None = None) -> StabilityResult:
     """Open- and closed-loop modes of one point, any feedback, any machine (``lever`` 0 with a rest
     table's ``direction``: judged by :func:`check_rest` on a schedule of these gains in both rest
-    tables; with a moving one, by the linear model at rest)."""
+    tables and ``motion``'s moving tables (raise, lower) during the motion before the stop, as the
+    controller runs them - behind the crane's moving tables a grid corner's rest gains kept the valve
+    cycling at -0.8 for good, alone they passed; with a moving one, by the linear model at rest)."""
     signed, (A, B, C) = linearise(machine, section, load, angles, direction, lever, feedback, dt)
     comp = compensator_state_space(dt, hp_cutoff_hz, gains, delay_samples, lp_cutoff_hz)
     zero = compensator_state_space(dt, hp_cutoff_hz, (0.0, 0.0, 0.0), delay_samples, lp_cutoff_hz)
@@ -358,6 +361,8 @@ def check_point(machine, section: str, load: float, angles: dict[str, float], di
     g = tuple(float(v) for v in gains)
     schedule = constant_schedule(machine.section_names, {section: {"rest_after_raise": g, "rest_after_lower": g}},
                                  feedback, hp_cutoff_hz, lp_cutoff_hz=lp_cutoff_hz)
+    if motion:
+        schedule.tables[section].update(motion)
     return check_rest(machine, section, load, angles, direction, schedule, linear, delay_samples, dt)
 
 
@@ -486,6 +491,8 @@ def check_schedule(machine, schedule, section: str, delay_samples: int = 1,
     angles0 = {s.name: s.joint.initial for s in machine.sections}
     angles0.update(other_angles or {})
     out = []
+    # a rest point is checked behind the schedule's own moving tables (check_point)
+    motion = {d: schedule.tables[section][d] for d in ("raise", "lower") if d in schedule.tables[section]}
     points = schedule_points(machine, schedule, section)
     for i, (name, load, ang, lev) in enumerate(points):
         point = np.zeros(len(AXES))
@@ -498,7 +505,7 @@ def check_schedule(machine, schedule, section: str, delay_samples: int = 1,
         angles[machine.section_names[k]] = math.radians(ang)
         direction = name if name.startswith("rest_") else name
         r = check_point(machine, section, load, angles, direction, g, schedule.hp_cutoff_hz, schedule.feedback,
-                        delay_samples, lev, lp_cutoff_hz=schedule.lp_cutoff_hz)
+                        delay_samples, lev, lp_cutoff_hz=schedule.lp_cutoff_hz, motion=motion)
         out.append(CheckedPoint(name, load, ang, lev, g, inside, r))
         if progress:
             progress(i + 1, len(points))

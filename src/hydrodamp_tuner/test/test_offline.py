@@ -208,3 +208,21 @@ def test_a_stop_point_keeps_its_grids_best_when_the_searches_end_worse(monkeypat
     assert _tune_static(monkeypatch, cost, max_iterations=10, stop=True, stop_grid={}).cost > 0.9   # no grid
     # a moving point does not run the stop grid
     assert _tune_static(monkeypatch, cost, max_iterations=10, stop=False, stop_grid={"P": 5, "D": 3}).cost > 0.9
+
+
+def test_a_flagged_stop_falls_back_to_the_best_passing_gains_even_above_the_open_loops_cost(monkeypatch):
+    """Behind its moving tables a stop with zero rest gains can ring more than open loop (J_zero 1.3 x):
+    passing gains that ring 1.05 x still beat them. The search's best candidates all sit where the
+    check flags them; the best backed off to half passes."""
+    import hydrodamp_tuner.offline as offline
+
+    def cost(g):
+        return 1.3 - 0.25 * min(abs(g[0]), 0.1) / 0.1 - 1.0 * max(0.0, abs(g[0]) - 0.1) + 1e4 * g[1] ** 2
+    scorer = _StaticScorer(cost)
+    scorer.zero_cost = 1.3
+    monkeypatch.setattr(offline, "EpisodeScorer", lambda plan, machine, episode, motion=None: scorer)
+    monkeypatch.setattr(offline, "stability_record", lambda plan, machine, ep, g, motion=None: {"flagged": abs(g[0]) > 0.1})
+    plan = replace(load_plan(config_dir() / "tuning_crane.yaml"), max_iterations=40, min_iterations=40, stop_grid={})
+    r = offline.tune_point(plan, next(e for e in plan.episodes if e.at_rest))
+    assert "backed off to 0.5 x" in r.note
+    assert abs(r.gains[0]) <= 0.1 and 1.0 < r.cost < 1.2

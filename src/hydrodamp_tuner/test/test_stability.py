@@ -156,3 +156,20 @@ def test_the_stability_command_loads_a_schedule_as_the_controller_does(tmp_path)
                         "--out", str(tmp_path / "st")], capture_output=True, text=True, timeout=300)
     assert r.returncode == 2 and "sections.boom.raise.P" in r.stderr and "shape" in r.stderr, r.stderr
     assert re.search(r"shape \[1, 2\] where the axes want \[3, 2\]", r.stderr), r.stderr
+
+
+def test_a_rest_table_is_checked_behind_the_moving_tables_that_run_before_the_stop():
+    """The controller runs the moving tables during the motion and the rest table after it: on the
+    crane at 100 deg / 500 kg these rest gains pass after an undamped motion, and behind the shipped
+    moving tables keep the valve cycling at rest (a sustained command near -0.8, the counterbalance
+    valves holding the boom)."""
+    m = load_machine(resolve_config("crane"))
+    sched = load_schedule(resolve_config("gain_schedule_crane"), m.section_names)
+    motion = {d: sched.tables["outer_boom"][d] for d in ("raise", "lower")}
+    angles = {"main_boom": math.radians(45), "outer_boom": math.radians(100)}
+    gains = (-0.2, 0.0, 0.004)
+    alone = check_point(m, "outer_boom", 500.0, angles, "rest_after_raise", gains, 1.0, delay_samples=1, lever=0.0)
+    behind = check_point(m, "outer_boom", 500.0, angles, "rest_after_raise", gains, 1.0, delay_samples=1, lever=0.0,
+                         motion=motion)
+    assert not alone.flagged
+    assert behind.flagged
