@@ -16,8 +16,9 @@ description: >-
   undesired vibration is the one measured by the accelerometer at the end of the boom"), cost Eq. 9.3
   on its across-boom reading high-passed at 0.5 Hz, so the share of g that changes with the boom angle
   is not counted as vibration; plus, for a motion, a penalty on lost travel (bleeding flow off damps
-  too, by slowing the boom down, which an operator would not accept), and for a stop one on where the
-  boom is against the open loop 2.5 and 5 s after the release. The correction is a share of the valve's metered
+  too, by slowing the boom down, which an operator would not accept), and for a stop the ringing in the
+  next 2.5 s, where the boom is against the open loop at both ends and how far it creeps after the
+  first 2.5 s. The correction is a share of the valve's metered
   opening (hydrodamp_controller.valve_command): with the lever at rest it jumps the 42 % overlap.
 machine: crane
 section: outer_boom
