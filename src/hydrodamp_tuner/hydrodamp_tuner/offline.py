@@ -250,12 +250,13 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
                    f"against {j / j_ol:.3f}")
             gains, j = best.gains.copy(), best.cost * j_ol
     if incumbent is not None and np.any(incumbent):
-        j_inc = score(incumbent)
-        ran.append(Iteration(0, np.asarray(incumbent, float).copy(), j_inc / j_ol, np.asarray(incumbent, float).copy()))
+        inc = np.array(incumbent, float)
+        j_inc = score(inc)
+        ran.append(Iteration(0, inc, j_inc / j_ol, inc))
         if j_inc < j:
             won = (f"the kept schedule's gains scored better than the search's: J/J_ol {j_inc / j_ol:.3f} "
                    f"against {j / j_ol:.3f}; kept")
-            gains, j = np.asarray(incumbent, float).copy(), j_inc
+            gains, j = inc, j_inc
     flat = flat_note(history)
     is_converged = is_converged and not flat
     note = "; ".join(n for n in (won, flat, *getattr(getattr(score, "cost", None), "notes", ())) if n)
@@ -292,7 +293,8 @@ def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history
     the gain, and the searches' best candidates cluster where the cost is lowest); zero gains
     (costing ``j_zero``: the machine without control, or a stop behind its moving tables) if none
     of those passes and beats them."""
-    for it in sorted(history, key=lambda it: it.cost)[:SAFE_CANDIDATES]:
+    ranked = sorted(history, key=lambda it: it.cost)
+    for it in ranked[:SAFE_CANDIDATES]:
         # better than zero gains, not than open loop: behind its moving tables a stop's zero gains can
         # ring more than the machine without control (the crane at 100 deg / 500 kg: 1.34 x)
         if it.cost * j_ol >= j_zero:
@@ -301,7 +303,6 @@ def safe_candidate(plan: TuningPlan, machine: Machine, episode: Episode, history
         if not stab["flagged"]:
             return it.gains.copy(), it.cost * j_ol, stab, (f"the best gains were flagged by the stability check: "
                                                            f"iteration {it.k}'s, the best that passes, written")
-    ranked = sorted(history, key=lambda it: it.cost)
     if score is not None and ranked:
         for f in BACK_OFF:
             g = ranked[0].gains * f
