@@ -18,8 +18,61 @@ REPO = Path(__file__).resolve().parent
 CONFIG = REPO / "config"
 
 
+def descendants(pid: int) -> list[int]:
+    """Every process below ``pid``, by the parent PIDs in /proc/<pid>/stat (a launcher's node runs in
+    a session of its own, out of reach of a kill of the launcher's group; this kernel has no
+    /proc/<pid>/task/<tid>/children). Read it while ``pid`` lives: an orphan's parent becomes init."""
+    parent_of: dict[int, int] = {}
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                parent_of[int(d.name)] = int((d / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                continue
+    out, todo = [], [pid]
+    while todo:
+        q = todo.pop()
+        kids = [c for c, parent in parent_of.items() if parent == q]
+        out += kids
+        todo += kids
+    return out
+
+
+def alive(pid: int) -> bool:
+    """The process runs (a zombie does not)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return False
+
+
+def stop_tree(p: subprocess.Popen, timeout: float = 5.0) -> int:
+    """SIGINT to ``p``'s process group (its clean stop), SIGKILL after ``timeout``; then every
+    descendant still alive after as long again, by PID: nothing ``p`` started outlives the test."""
+    kids = descendants(p.pid) if p.poll() is None else []
+    if p.poll() is None:
+        os.killpg(p.pid, signal.SIGINT)
+        try:
+            p.wait(timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+    end = time.monotonic() + timeout
+    while any(alive(k) for k in kids) and time.monotonic() < end:
+        time.sleep(0.05)
+    for k in kids:
+        if alive(k):
+            try:
+                os.kill(k, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+    return p.returncode
+
+
 class Processes:
-    """Starts node processes in their own process groups and kills every one of them at teardown."""
+    """Starts node processes in their own process groups and kills every one of them, and whatever
+    they started, at teardown."""
 
     def __init__(self, tmp: Path):
         self.tmp = tmp
@@ -49,14 +102,7 @@ class Processes:
         return ""
 
     def stop(self, p: subprocess.Popen, timeout: float = 5.0) -> int:
-        if p.poll() is None:
-            os.killpg(p.pid, signal.SIGINT)
-            try:
-                p.wait(timeout)
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.wait()
-        return p.returncode
+        return stop_tree(p, timeout)
 
     def cleanup(self) -> None:
         for p, _ in self.procs:

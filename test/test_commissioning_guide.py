@@ -11,14 +11,13 @@ checkout would have them.
 import os
 import re
 import shlex
-import signal
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
-from conftest import REPO
+from conftest import REPO, alive, descendants, stop_tree
 
 pytest.importorskip("rclpy")
 GUIDE = REPO / "docs" / "commissioning.md"
@@ -56,14 +55,12 @@ def test_every_command_of_the_guide_runs(tmp_path):
     try:
         for i, line in enumerate(guide_commands()):
             if line == "kill -INT %1":
-                cmd, p, out = background.pop()
-                os.killpg(p.pid, signal.SIGINT)
-                try:
-                    rc = p.wait(60)
-                except subprocess.TimeoutExpired:
-                    os.killpg(p.pid, signal.SIGKILL)
-                    rc = p.wait()
+                cmd, p, out = background[-1]
+                nodes = descendants(p.pid)
+                rc = stop_tree(p, 60.0)
+                background.pop()
                 assert rc == 0, f"{cmd}: stopped with {rc}\n{tail(out)}"
+                assert not any(alive(q) for q in nodes), f"{cmd}: left nodes running after its Ctrl-C\n{tail(out)}"
                 continue
             bg = line.endswith(" &")
             args = shlex.split(line[:-2] if bg else line)
@@ -85,10 +82,10 @@ def test_every_command_of_the_guide_runs(tmp_path):
             ok = r.returncode == 0 or (documented is not None and documented in r.stdout)
             assert ok, f"{line}: exit {r.returncode}\n{(r.stdout + r.stderr)[-3000:]}{running}"
     finally:
+        # a failed step leaves a launcher running: it and every node it started go, by PID (a node
+        # left behind publishes into the next tests of this domain)
         for _, p, _ in background:
-            if p.poll() is None:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.wait()
+            stop_tree(p, 10.0)
     # what the steps leave behind
     for f in ("bags/session_a/metadata.yaml", "bags/session_b/metadata.yaml", "out/calibration/calibration.md",
               "out/calibration/my_excavator_calibrated.yaml", "my_schedule.yaml", "out/live/schedule.yaml",

@@ -5,26 +5,18 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 import yaml
 
-from conftest import CONFIG, REPO
+from conftest import CONFIG, REPO, alive
 
 LAUNCH = [sys.executable, "-m", "hydrodamp_bringup.launcher", "launch"]
 
 
 def pids(text):
     return [int(p) for p in re.findall(r"\(pid (\d+)\)", text)]
-
-
-def alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    with open(f"/proc/{pid}/stat") as f:          # a zombie is not alive
-        return f.read().rsplit(")", 1)[1].split()[0] != "Z"
 
 
 def suite(tmp_path, nodes):
@@ -53,12 +45,13 @@ def test_a_crashing_node_is_reported_and_the_others_stopped(processes, tmp_path)
     assert len(pids(text)) == 2 and not any(alive(q) for q in pids(text))
 
 
-def test_ctrl_c_stops_every_node_and_leaves_none(processes, tmp_path):
+def start_three(processes, tmp_path, name):
+    """Plant, estimator and recorder under ``hydrodamp launch``, all up; (launcher, log, node PIDs)."""
     f = suite(tmp_path, [{"name": "plant", "module": "hydrodamp_plant.plant_node"},
                          {"name": "estimator", "module": "hydrodamp_estimator.estimator_node"},
                          {"name": "recorder", "module": "hydrodamp_bringup.recorder_node",
                           "params": {"output": str(tmp_path / "bag")}}])
-    p, log = run_launcher(["--suite", str(f)], processes, "launch_ok")
+    p, log = run_launcher(["--suite", str(f)], processes, name)
     # all three up: on a fresh clone the estimator compiles its numba functions first (seconds)
     end = time.monotonic() + 90
     while time.monotonic() < end and not all(k in log.read_text() for k in ("recording", "[plant]", "[estimator]")):
@@ -68,12 +61,35 @@ def test_ctrl_c_stops_every_node_and_leaves_none(processes, tmp_path):
     assert "[plant]" in text and "[estimator]" in text and "recording" in text, text
     children = pids(text)
     assert len(children) == 3 and all(alive(q) for q in children)
+    return p, log, children
+
+
+def test_ctrl_c_stops_every_node_and_leaves_none(processes, tmp_path):
+    p, log, children = start_three(processes, tmp_path, "launch_ok")
     os.kill(p.pid, signal.SIGINT)                       # Ctrl-C on the launcher
     p.wait(30)
     text = log.read_text()
     assert p.returncode == 0, text
     assert not any(alive(q) for q in children)
     assert (tmp_path / "bag" / "metadata.yaml").exists()   # the recorder closed its bag on the way out
+
+
+def test_a_killed_launcher_takes_its_nodes_with_it(processes, tmp_path):
+    """SIGKILL leaves the launcher no time to stop its nodes (each in a session of its own): the
+    kernel's parent-death signal does, the recorder closing its bag as on a Ctrl-C."""
+    from rosbags.highlevel import AnyReader
+    p, _, children = start_three(processes, tmp_path, "launch_killed")
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait(10)
+    end = time.monotonic() + 30
+    while any(alive(q) for q in children) and time.monotonic() < end:
+        time.sleep(0.1)
+    left = {q: Path(f"/proc/{q}/cmdline").read_bytes().replace(b"\0", b" ").decode() for q in children if alive(q)}
+    for q in left:                  # orphans of the dead launcher: out of the fixture's reach
+        os.kill(q, signal.SIGKILL)
+    assert not left
+    with AnyReader([tmp_path / "bag"]) as reader:        # closed: its metadata written
+        assert reader.message_count > 0
 
 
 def test_a_bad_suite_or_option_is_refused_with_the_reason(tmp_path):

@@ -2,11 +2,15 @@
 
 Every node runs in its own process group with DDS on loopback by default
 (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST unless the caller's environment says otherwise); its output
-is forwarded line by line prefixed with its name. No process is left behind: each is waited for.
+is forwarded line by line prefixed with its name. No process is left behind: each is waited for,
+and on Linux each gets SIGINT when the launcher itself dies (killed, SIGKILL included): a node of its
+own process group outlives a killed launcher otherwise, and a plant or controller left running keeps
+publishing into the next session on the same domain.
 Used by ``hydrodamp launch`` (:mod:`launcher`) and the demo.
 """
 from __future__ import annotations
 
+import ctypes
 import os
 import signal
 import subprocess
@@ -15,6 +19,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 from hydrodamp_common.config_files import read_yaml, resolve_config
 from hydrodamp_common.errors import ConfigError
@@ -69,6 +74,25 @@ def load_suite(path: str | Path) -> list[NodeSpec]:
     return out
 
 
+PR_SET_PDEATHSIG = 1        # linux/prctl.h
+
+
+def dies_with_this_process() -> Callable[[], None] | None:
+    """A ``preexec_fn`` that has the child get SIGINT (its clean stop: the recorder closes its bag)
+    when the process that starts it dies (prctl PR_SET_PDEATHSIG), or None off Linux. The signal
+    follows the starting *thread*: start children from the thread that lives as long as they do."""
+    if not sys.platform.startswith("linux"):
+        return None
+    prctl = ctypes.CDLL(None, use_errno=True).prctl       # loaded here: the child only calls it
+    parent = os.getpid()
+
+    def preexec() -> None:
+        prctl(PR_SET_PDEATHSIG, int(signal.SIGINT))
+        if os.getppid() != parent:        # the parent died before the prctl took
+            os._exit(1)
+    return preexec
+
+
 class Suite:
     def __init__(self, specs: list[NodeSpec], grace: float = 5.0, out=sys.stdout):
         self.specs, self.grace, self.out = [s for s in specs if s.enabled], grace, out
@@ -88,9 +112,10 @@ class Suite:
     def start(self) -> None:
         env = dict(os.environ)
         env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")   # the loopback rule (docs/architecture.md)
+        preexec = dies_with_this_process()
         for s in self.specs:
             p = subprocess.Popen(s.command(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                 env=env, start_new_session=True, bufsize=1)
+                                 env=env, start_new_session=True, bufsize=1, preexec_fn=preexec)
             self.procs[s.name] = p
             threading.Thread(target=self._forward, args=(s.name, p.stdout), daemon=True).start()
             self._say(f"[hydrodamp] started {s.name} (pid {p.pid}): {' '.join(s.command()[2:])}")

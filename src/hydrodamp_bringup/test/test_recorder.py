@@ -121,3 +121,23 @@ def test_a_killed_recorder_leaves_a_recoverable_bag(processes, ros_node, tmp_pat
     assert len(msgs) > 2.5 * 500, len(msgs)
     assert all(m.fluid_pressure == m.fluid_pressure for m in msgs)
     processes.stop(plant)
+
+
+def test_ctrl_c_pressed_again_while_the_bag_closes_keeps_the_bag(processes, ros_node, tmp_path):
+    """The first SIGINT stops the recorder; the ones after it (an impatient second Ctrl-C, a dead
+    launcher's parent-death signal repeated per thread) must not kill it before the bag is closed."""
+    import time
+    plant = processes.node("hydrodamp_plant.plant_node", "plant")
+    bag = tmp_path / "twice"
+    diag = Inbox()
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder", {"output": str(bag)})
+    assert spin_until(ros_node, lambda: recording(diag) > 1000, 60.0), processes.log(rec) + processes.log(plant)
+    end = time.monotonic() + 30.0
+    while rec.poll() is None and time.monotonic() < end:      # SIGINT every 10 ms until it has ended
+        os.kill(rec.pid, signal.SIGINT)
+        time.sleep(0.01)
+    assert rec.wait(5) == 0, processes.log(rec)
+    _, msgs = recorded(bag)          # closed: read with its metadata, the 500 Hz pressure in it
+    assert len(msgs) > 100
+    processes.stop(plant)

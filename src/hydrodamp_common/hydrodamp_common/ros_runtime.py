@@ -51,6 +51,10 @@ SENSOR_PUB_QOS = QoSProfile(depth=250, reliability=ReliabilityPolicy.RELIABLE, h
 # Longest a stop request waits for the executor's wait to return (the Python-level signal handler
 # only runs once the main thread is back in the interpreter).
 STOP_POLL_S = 0.1
+# A node's teardown (bag closed, DDS entities destroyed) that takes longer than this has hung: the
+# process exits 1 and says so. A launcher waits its grace (5 s) before SIGKILL; run alone, the
+# node has no other way out, its signals being ignored during the teardown (spin_node).
+TEARDOWN_LIMIT_S = 15.0
 
 # Parameters rclpy or the runner declare on every node (not in the nodes' tables).
 RUNNER_PARAMETERS = ("use_sim_time", "realtime_priority", "start_type_description_service")
@@ -309,7 +313,11 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
     message conversion of ``take_message`` or numba's unpickler, where it surfaces as a RuntimeError
     or SystemError and the process exits 1 on a normal stop (seen in CI). Here the signal only sets
     a flag; the loop ends between callbacks and the node is torn down in order: executor shutdown,
-    ``destroy_node``, ``rclpy.try_shutdown``.
+    the node's ``stop``, ``destroy_node``, ``rclpy.try_shutdown``. The flag stays the handler until
+    the process ends (this is a process's main): a second signal during the teardown (a second
+    Ctrl-C; a dead launcher's parent-death signal, sent again as each of its threads exits) killed
+    the recorder before it closed its bag; once torn down, both signals are ignored to the exit. A
+    teardown that hangs ends the process after ``TEARDOWN_LIMIT_S`` (exit 1).
     """
     argv = list(sys.argv if args is None else args)
     try:
@@ -357,8 +365,9 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
         print(f"{prog}: {e}", file=sys.stderr)
         return 2
     finally:
-        signal.signal(signal.SIGINT, signal.SIG_DFL)
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        watchdog = threading.Timer(TEARDOWN_LIMIT_S, _hung_teardown, args=(prog,))
+        watchdog.daemon = True
+        watchdog.start()
         if ex is not None:
             try:
                 ex.shutdown(timeout_sec=1.0)
@@ -369,4 +378,14 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
                 node.stop()
             node.destroy_node()
         rclpy.try_shutdown()
+        # stopped: ignored from here on, or the interpreter's exit (which puts SIG_DFL back in place
+        # of a Python handler) turns a late signal into a death by SIGINT, exit code -2
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        watchdog.cancel()
     return 1 if getattr(node, "failed", False) else 0
+
+
+def _hung_teardown(prog: str) -> None:
+    print(f"{prog}: the node's teardown still runs after {TEARDOWN_LIMIT_S:g} s: exiting (1)", file=sys.stderr, flush=True)
+    os._exit(1)

@@ -40,6 +40,7 @@ import math
 import sys
 import threading
 import time
+import traceback
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -130,9 +131,6 @@ class LiveTuner(Node):
         self.t0_stamp = 0.0
         self.limit = math.inf if settings.vibration_limit is None else settings.vibration_limit
         self.pub_joy = self.create_publisher(Joy, TUNER_LEVER, 10)
-        self.lever_stop = threading.Event()
-        self.lever_thread = threading.Thread(target=self._lever_loop, name="tuner_lever", daemon=True)
-        self.lever_thread.start()
         # the dead-man: what the operator holds (or, on the simulator, the tuner itself)
         self.enable_held, self.t_enable = False, -math.inf
         self.create_subscription(Bool, ENABLE, self.on_enable, SENSOR_QOS)
@@ -162,6 +160,13 @@ class LiveTuner(Node):
         self.set_client = self.create_client(SetParameters, f"{ctl}/set_parameters")
         self.get_client = self.create_client(GetParameters, f"{ctl}/get_parameters")
         self.reset_client = self.create_client(Trigger, "/hydrodamp/sim/reset")
+        # started last: publish_joy reads the enable's publisher and state, and under load the thread
+        # ran its first period before the constructor had made them (AttributeError, the enable never
+        # held, the tuner waiting enable_wait_s for it)
+        self.lever_stop = threading.Event()
+        self.lever_error: BaseException | None = None
+        self.lever_thread = threading.Thread(target=self._lever_loop, name="tuner_lever", daemon=True)
+        self.lever_thread.start()
 
     # -- ROS callbacks (executor thread) ----------------------------------------------------------
     def on_enable(self, msg: Bool) -> None:
@@ -194,10 +199,18 @@ class LiveTuner(Node):
                 next_t += LEVER_PERIOD_S * math.floor(-delay / LEVER_PERIOD_S)
             try:
                 self.publish_joy(next_t)
-            except Exception:  # the context shutting down under the thread
-                if not rclpy.ok():
+            except Exception as e:
+                if not rclpy.ok():      # the context shutting down under the thread
                     return
-                raise
+                self.lever_error = e    # the tuning thread raises it (check_lever), not waits on
+                traceback.print_exc(file=self.cfg.log)
+                return
+
+    def check_lever(self) -> None:
+        """Raises TuningError if the lever thread has died: without it no lever and, with
+        ``--hold-enable``, no enable reaches the controller, and every wait would run to its timeout."""
+        if not self.lever_thread.is_alive() and not self.lever_stop.is_set():
+            raise TuningError(f"the lever thread ({TUNER_LEVER}) failed: {self.lever_error!r}")
 
     def close(self) -> None:
         """Stop the lever thread (before the node is destroyed)."""
@@ -282,6 +295,7 @@ class LiveTuner(Node):
         (an open-loop episode played before discovery finished would be a wrong reference)."""
         end = time.monotonic() + self.cfg.timeout
         while self.pub_joy.get_subscription_count() == 0:
+            self.check_lever()
             if time.monotonic() > end:
                 raise TuningError(f"nobody subscribes to {TUNER_LEVER} after {self.cfg.timeout:g} s: is the "
                                   "controller running with commissioning:=true?")
@@ -292,6 +306,7 @@ class LiveTuner(Node):
         self.recording = True
         try:
             while not all(self.samples[t] for t in self.targets):
+                self.check_lever()
                 if time.monotonic() > end:
                     missing = [t for t in self.targets if not self.samples[t]]
                     raise TuningError(f"no samples of the target(s) {', '.join(missing)} after {self.cfg.timeout:g} s")
@@ -307,6 +322,7 @@ class LiveTuner(Node):
         print("hold the tuning enable to start the episode", file=self.cfg.log, flush=True)
         end = time.monotonic() + self.cfg.enable_wait_s
         while not self.enabled():
+            self.check_lever()
             if time.monotonic() > end:
                 raise TuningError(f"the enable ({ENABLE}) was not held within {self.cfg.enable_wait_s:g} s")
             time.sleep(0.02)
@@ -352,6 +368,7 @@ class LiveTuner(Node):
         self.recording = True
         end = self.now() + ep.profile.duration + LEVER_PERIOD_S
         while self.now() < end and not self.aborted.is_set():
+            self.check_lever()
             if not self.enabled():
                 released = True
                 break

@@ -90,8 +90,13 @@ def test_live_fine_tuning_from_the_offline_schedule_confirms_and_sets_the_gains(
     # real-time episode alone is noisy (one of them scored 1.01 between 0.38 and confirmations of
     # 0.44 +/- 0.05), so the confirmations' means say it; the first ran at 30 % of it and damped less
     assert min(costs[2:]) < 0.8 and costs[0] > min(costs[2:]), log
+    # what is written damps in its re-runs: the result, or the start's gains if the result was not
+    # better beyond the spread (under load a best episode of 0.64 re-ran at 0.95 +/- 0.03 against
+    # the start's 0.58 +/- 0.02: what the confirmation is for)
     m = re.search(r"confirmed over 2 runs each: J/J_ol ([\d.]+) \+/- [\d.]+ against the start's ([\d.]+)", log)
-    assert m and float(m.group(1)) < 0.8 and float(m.group(2)) < 0.8, log
+    assert m and float(m.group(2)) < 0.8, log
+    kept = float(m.group(2)) if "the start's gains kept" in log else float(m.group(1))
+    assert kept < 0.8, log
     sched = yaml.safe_load((out / "schedule.yaml").read_text())
     rec = next(p for p in sched["tuning"]["points"] if p["episode"] == PLAN_POINT)
     assert rec["tuned"] and rec["cost"] < 0.8 * rec["open_loop_cost"]
@@ -226,3 +231,55 @@ def test_a_result_is_written_only_if_better_beyond_the_runs_spread():
                for _ in range(400))
     assert wins < 0.16 * 400                      # about CONFIRM_P of the draws, not half
     assert confirmed_better([0.5], [0.2]) == (True, pytest.approx(float("nan"), nan_ok=True))
+
+
+def _tuner_in_process(tmp_path, **settings):
+    from hydrodamp_tuner.live import LiveSettings, LiveTuner
+    from hydrodamp_tuner.plan import load_plan
+    return LiveTuner(load_plan(live_plan(tmp_path)), LiveSettings(hold_enable=True, **settings))
+
+
+def test_the_lever_thread_starts_only_once_the_tuner_is_whole(tmp_path, monkeypatch, ros_node):
+    """Under load the constructor took longer than a lever period: the thread's first sample met a
+    tuner without its enable publisher, died, and the tuner waited ten minutes for an enable that
+    nobody held. Here every subscription takes 50 ms (five periods) to make."""
+    import time
+
+    from rclpy.node import Node
+
+    from hydrodamp_tuner.live import LiveTuner
+    slow = Node.create_subscription
+
+    def slow_subscription(self, *a, **k):
+        time.sleep(0.05)
+        return slow(self, *a, **k)
+    monkeypatch.setattr(LiveTuner, "create_subscription", slow_subscription)
+    node = _tuner_in_process(tmp_path)
+    try:
+        time.sleep(0.2)
+        assert node.lever_thread.is_alive(), node.lever_error
+        node.check_lever()
+    finally:
+        node.close()
+        node.destroy_node()
+
+
+def test_a_failed_lever_thread_ends_the_tuning_at_once(tmp_path, monkeypatch, ros_node):
+    """Whatever kills the lever thread, the tuner says so instead of waiting out the enable."""
+    import time
+
+    from hydrodamp_common.errors import TuningError
+    from hydrodamp_tuner.live import LiveTuner
+
+    def broken(self, deadline):
+        raise RuntimeError("no lever")
+    monkeypatch.setattr(LiveTuner, "publish_joy", broken)
+    node = _tuner_in_process(tmp_path, enable_wait_s=20.0)
+    try:
+        t0 = time.monotonic()
+        with pytest.raises(TuningError, match="lever thread .* failed: RuntimeError\\('no lever'\\)"):
+            node.wait_enable()
+        assert time.monotonic() - t0 < 5.0
+    finally:
+        node.close()
+        node.destroy_node()
