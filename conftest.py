@@ -47,9 +47,10 @@ def alive(pid: int) -> bool:
         return False
 
 
-def stop_tree(p: subprocess.Popen, timeout: float = 5.0) -> int:
+def stop_tree(p: subprocess.Popen, timeout: float = 5.0) -> tuple[int, list[int]]:
     """SIGINT to ``p``'s process group (its clean stop), SIGKILL after ``timeout``; then every
-    descendant still alive after as long again, by PID: nothing ``p`` started outlives the test."""
+    descendant still alive after as long again, by PID: nothing ``p`` started outlives the test.
+    (``p``'s exit code, the descendants that had to be killed)."""
     kids = descendants(p.pid) if p.poll() is None else []
     if p.poll() is None:
         os.killpg(p.pid, signal.SIGINT)
@@ -61,13 +62,13 @@ def stop_tree(p: subprocess.Popen, timeout: float = 5.0) -> int:
     end = time.monotonic() + timeout
     while any(alive(k) for k in kids) and time.monotonic() < end:
         time.sleep(0.05)
-    for k in kids:
-        if alive(k):
-            try:
-                os.kill(k, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-    return p.returncode
+    left = [k for k in kids if alive(k)]
+    for k in left:
+        try:
+            os.kill(k, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    return p.returncode, left
 
 
 class Processes:
@@ -102,7 +103,7 @@ class Processes:
         return ""
 
     def stop(self, p: subprocess.Popen, timeout: float = 5.0) -> int:
-        return stop_tree(p, timeout)
+        return stop_tree(p, timeout)[0]
 
     def cleanup(self) -> None:
         for p, _ in self.procs:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO, alive, descendants, stop_tree
+from conftest import REPO, stop_tree
 
 pytest.importorskip("rclpy")
 GUIDE = REPO / "docs" / "commissioning.md"
@@ -56,11 +56,10 @@ def test_every_command_of_the_guide_runs(tmp_path):
         for i, line in enumerate(guide_commands()):
             if line == "kill -INT %1":
                 cmd, p, out = background[-1]
-                nodes = descendants(p.pid)
-                rc = stop_tree(p, 60.0)
+                rc, left = stop_tree(p, 60.0)
                 background.pop()
                 assert rc == 0, f"{cmd}: stopped with {rc}\n{tail(out)}"
-                assert not any(alive(q) for q in nodes), f"{cmd}: left nodes running after its Ctrl-C\n{tail(out)}"
+                assert not left, f"{cmd}: left nodes {left} running after its Ctrl-C\n{tail(out)}"
                 continue
             bg = line.endswith(" &")
             args = shlex.split(line[:-2] if bg else line)

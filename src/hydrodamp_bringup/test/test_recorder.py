@@ -3,6 +3,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -126,7 +127,6 @@ def test_a_killed_recorder_leaves_a_recoverable_bag(processes, ros_node, tmp_pat
 def test_ctrl_c_pressed_again_while_the_bag_closes_keeps_the_bag(processes, ros_node, tmp_path):
     """The first SIGINT stops the recorder; the ones after it (an impatient second Ctrl-C, a dead
     launcher's parent-death signal repeated per thread) must not kill it before the bag is closed."""
-    import time
     plant = processes.node("hydrodamp_plant.plant_node", "plant")
     bag = tmp_path / "twice"
     diag = Inbox()

@@ -10,6 +10,7 @@ vibration limit.
 import csv
 import re
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -141,8 +142,6 @@ def test_live_fine_tuning_from_the_offline_schedule_confirms_and_sets_the_gains(
 def test_an_episode_waits_for_the_enable_and_a_release_drops_it(processes, tmp_path, ros_node):
     """Without --hold-enable the operator starts each episode by holding the enable; released in the
     middle, the episode is dropped and run again once it is held again."""
-    import time
-
     from std_msgs.msg import Bool
     ctl = start_graph(processes, tmp_path)
     out = tmp_path / "live"
@@ -243,8 +242,6 @@ def test_the_lever_thread_starts_only_once_the_tuner_is_whole(tmp_path, monkeypa
     """Under load the constructor took longer than a lever period: the thread's first sample met a
     tuner without its enable publisher, died, and the tuner waited ten minutes for an enable that
     nobody held. Here every subscription takes 50 ms (five periods) to make."""
-    import time
-
     from rclpy.node import Node
 
     from hydrodamp_tuner.live import LiveTuner
@@ -266,8 +263,6 @@ def test_the_lever_thread_starts_only_once_the_tuner_is_whole(tmp_path, monkeypa
 
 def test_a_failed_lever_thread_ends_the_tuning_at_once(tmp_path, monkeypatch, ros_node):
     """Whatever kills the lever thread, the tuner says so instead of waiting out the enable."""
-    import time
-
     from hydrodamp_common.errors import TuningError
     from hydrodamp_tuner.live import LiveTuner
 
