@@ -156,9 +156,13 @@ def set_realtime_priority(priority: int) -> str:
         return f"realtime_priority {priority} not applied ({e}); running with the normal scheduler"
 
 
-def _refuse_live_realtime_priority(params) -> SetParametersResult:
-    if any(p.name == "realtime_priority" for p in params):
-        return SetParametersResult(successful=False, reason="realtime_priority is read at start-up only")
+def _refuse_live_runner_parameters(params) -> SetParametersResult:
+    """``realtime_priority`` and ``use_sim_time`` are read at start-up only: a live switch of the
+    clock would stop a node's timers (no /clock on a machine) and turn every age its supervisor
+    computes into nonsense; simulated time is for a graph started in simulation."""
+    for p in params:
+        if p.name in ("realtime_priority", "use_sim_time"):
+            return SetParametersResult(successful=False, reason=f"{p.name} is read at start-up only")
     return SetParametersResult(successful=True)
 
 
@@ -350,7 +354,7 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
         node.declare_parameter("realtime_priority", 0, describe(
             "SCHED_FIFO priority of this node's process (1-99, as chrt -f); 0 = the normal scheduler",
             0, 99, integer=True))
-        node.add_on_set_parameters_callback(_refuse_live_realtime_priority)
+        node.add_on_set_parameters_callback(_refuse_live_runner_parameters)
         check_overrides(node, argv)
         if hasattr(node, "start"):
             node.start()

@@ -18,7 +18,12 @@ tens of microseconds):
   then the closed centre builds p_P up to the relief) and p_P <= p_W + dp_open + tol, where dp_open
   is the drop of the pump's whole flow across the fully open edge, rho/2 (Q_P / (c_d A_max))^2.
 
-Both give a reason string (None when plausible); the caller falls back as for a stale sensor.
+- **supply too low for damping**: below ``supply_min_pa``, half the supply's pressure with every
+  section at rest (the load-sensing standby, or the constant flow's drop across the open centres):
+  the pump is off or unloaded. The valve can then still let oil out of the raise chamber but not in,
+  so a correction that swings about zero would rectify into a sinking boom.
+
+All give a reason string (None when plausible); the caller falls back as for a stale sensor.
 """
 from __future__ import annotations
 
@@ -37,6 +42,7 @@ class PlausibilityConfig:
     saturation: float = 0.9         # |i_n| beyond this: the valve is fully open
     open_drop_pa: float = 10e5      # dp_open: the pump's flow across the fully open edge
     supply_tolerance_pa: float = 20e5
+    supply_min_pa: float = 0.0      # Pa: below this the supply cannot feed a raising correction
     range_pa: tuple[float, float] = (-math.inf, math.inf)   # a reading at a range limit is clipped, not frozen
 
     def __post_init__(self) -> None:
@@ -89,6 +95,9 @@ class SectionPlausibility:
         self.open_s[into] = self.open_s[into] + dt if a >= cfg.saturation else 0.0
         self.open_s[1 - into] = 0.0
         values = (p_raise, p_lower)
+        if p_supply is not None and p_supply < cfg.supply_min_pa:
+            return (f"supply pressure {p_supply / 1e5:.1f} bar below the {cfg.supply_min_pa / 1e5:.1f} bar damping "
+                    "needs (pump off or unloaded: a correction could only lower)")
         for k in (0, 1):
             if self.readings[k].update(values[k], dt):
                 self.other_at_anchor[k] = values[1 - k]
@@ -136,6 +145,23 @@ def config_for(machine, section_index: int, **overrides) -> PlausibilityConfig:
     drop = 0.5 * f.density * (flow / (f.discharge_coefficient * a_max)) ** 2 if flow and a_max > 0 else 10e5
     pr = machine.sensors.pressure
     kw = dict(resolution_pa=pr.resolution, overlap=overlap, saturation=saturation, open_drop_pa=drop,
-              range_pa=(pr.range_min, pr.range_max))
+              range_pa=(pr.range_min, pr.range_max), supply_min_pa=0.5 * idle_supply_pressure(machine))
     kw.update(overrides)
     return PlausibilityConfig(**kw)
+
+
+def idle_supply_pressure(machine) -> float:
+    """The supply pressure with every section at rest, Pa: a load-sensing pump's standby pressure;
+    on a constant flow Q_P the drop across the sections' fully open centres in parallel,
+    rho/2 (Q_P / (c_d sum A_PT,max))^2 (seed 6.1, the orifice law 3.16); 0 for a machine without
+    a described supply (nothing to check)."""
+    supply = getattr(machine, "supply", None)
+    if supply is None:
+        return 0.0
+    if supply.kind == "load_sensing":
+        return supply.standby_pressure
+    centres = [s.valve.open_centre.max_area for s in machine.sections if getattr(s.valve, "open_centre", None)]
+    if not centres or not supply.flow:
+        return 0.0
+    f = machine.fluid
+    return 0.5 * f.density * (supply.flow / (f.discharge_coefficient * sum(centres))) ** 2

@@ -65,6 +65,17 @@ SPOOL_OVERSHOOT = 0.015
 QUIET_S = 0.3
 RESTART_DEADBANDS = 3.0
 
+# Hard limit on the correction's current (valve current minus lever) from one sample to the next,
+# fixed by the valve and no parameter: the jump over the larger overlap, plus STEP_BEYOND_OVERLAP.
+# The correction must jump the overlap to act at rest, but a reversal from one metering edge to the
+# other in one sample (seen at 1.17 of full current with a live authority and slew far above the
+# shipped ones) would slam the spool across; limited, it spends one sample inside the overlap.
+# 0.1 per sample is 50 /s at 500 Hz, over twice the current the shipped slew rate (20 /s of
+# opening) asks for through the steepest metering map (for_machine). Exempt is only the removal of
+# the correction (the lever's own current: a fault's pass-through, open loop), which must act in
+# the sample it is decided in, and is what the valve gets without the controller.
+STEP_BEYOND_OVERLAP = 0.1
+
 
 @dataclass(kw_only=True)
 class InputLimits:
@@ -141,6 +152,8 @@ class DampingController:
         self._quiet_s = np.zeros(n)            # how long the demand has been zero with the lever at rest
         self._restart = db * RESTART_DEADBANDS
         self._min_demand = [SPOOL_OVERSHOOT * max(m.overlap(1.0), m.overlap(-1.0)) for m in self.maps]
+        self.step_limit = [max(m.overlap(1.0), m.overlap(-1.0)) + STEP_BEYOND_OVERLAP for m in self.maps]
+        self._correction = [0.0] * n           # the current sent minus the lever, last sample
         self.feedback = schedule.feedback
         self.scale = FEEDBACK_SCALE[self.feedback]
         # load the compiled lookup now: its first call reads numba's cache (up to a second in a new
@@ -187,6 +200,18 @@ class DampingController:
             self._quiet_s[k] = 0.0
         return u
 
+    def _limit_step(self, k: int, lever: float, current: float) -> float:
+        """The current sent: its correction (current - lever) moved by at most ``step_limit`` from
+        the last sample's (see STEP_BEYOND_OVERLAP) unless it is removed, the sum in [-1, 1]."""
+        last, lim = self._correction[k], self.step_limit[k]
+        if current == lever:
+            self._correction[k] = 0.0
+            return current
+        u = min(max(current - lever, last - lim), last + lim)
+        out = min(max(lever + u, -1.0), 1.0)
+        self._correction[k] = out - lever
+        return out
+
     def leaves_zero(self, command) -> bool:
         """Whether this command moves a lever off zero: the sample at which a schedule over
         ``angle_deg`` latches the angle (a node converts its newest estimate just then)."""
@@ -196,8 +221,10 @@ class DampingController:
     def step(self, command, p_raise, p_lower, pressure_age, load_mass: float = 0.0, load_age: float = math.inf,
              stroke=None, estimate_age: float = math.inf, estimate_valid: bool = False,
              accel: float = math.nan, accel_age: float = math.inf, open_loop: bool = False,
-             angles=None, p_supply: float | None = None) -> np.ndarray:
+             angles=None, p_supply: float | None = None, sample_fault: str | None = None) -> np.ndarray:
         """One control period. Arrays are per section (SI); ages in s since the input's sample.
+        ``sample_fault``: why the node cannot use this pressure sample as a whole (its stamp), which
+        sends every section to pass-through like a fault of its own inputs.
 
         ``angles``: the sections' joint angles (rad, the estimator's, as old as ``estimate_age``),
         needed only by a schedule over ``angle_deg``. ``p_supply`` (Pa): the supply pressure if it is
@@ -219,7 +246,8 @@ class DampingController:
             leaves_zero = c != 0.0 and last == 0.0
             raise_label, lower_label = self._labels[k]
             pr, pl = p_raise[k], p_lower[k]
-            fault = input_fault(raise_label, pr, pressure_age[k], lim.timeout_s, lim.pressure_min, lim.pressure_max)
+            fault = sample_fault or input_fault(raise_label, pr, pressure_age[k], lim.timeout_s, lim.pressure_min,
+                                                lim.pressure_max)
             if fault is None and fb != "raise_pressure":
                 fault = input_fault(lower_label, pl, pressure_age[k], lim.timeout_s, lim.pressure_min, lim.pressure_max)
             if fault is None and self.plausibility is not None:
@@ -296,7 +324,7 @@ class DampingController:
                 comp.reset()
                 u = 0.0
             dm = self.supervisors[k].limited(u, fault, open_loop)
-            out[k] = c if dm is None else shaper.command(c, dm, pr)
+            out[k] = self._limit_step(k, c, c if dm is None else shaper.command(c, dm, pr))
             self._sent[k] = out[k]
             st.mode, st.reason, st.table = self.supervisors[k].mode, self.supervisors[k].reason, table
             st.gains, st.correction = comp.gains, out[k] - c

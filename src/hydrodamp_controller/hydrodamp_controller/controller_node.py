@@ -37,14 +37,19 @@ from hydrodamp_common.ros_runtime import (
 
 from .controller import DampingController, InputLimits
 from .gain_schedule import GAIN_NAMES, TABLES, load_schedule
-from .supervisor import Mode, SupervisorConfig
+from .supervisor import SLEW_RATE_MIN, Mode, SupervisorConfig, stamp_fault
 
 MODES = ("damping", "open_loop")
+RECOVERY_MIN_S = 0.05     # s: the floor of recovery_hold_s and recovery_ramp_s on the machine
 LEVEL = {Mode.DAMPING: DiagnosticStatus.OK, Mode.OPEN_LOOP: DiagnosticStatus.OK,
          Mode.RECOVERING: DiagnosticStatus.WARN, Mode.FALLBACK: DiagnosticStatus.ERROR}
 
 
 ANGLE_PARSE_S = 0.02     # s: how old the scheduling angle may be at most
+# what the controller reads once: changing them under a running supervisor would change what a
+# timeout or a sample means mid-way (use_sim_time is refused by the runner for every node)
+STARTUP_ONLY = ("machine", "schedule", "sample_rate_hz", "input_timeout_s", "command_timeout_s", "load_timeout_s",
+                "angle_timeout_s", "watchdog_hz", "accelerometer", "allow_flagged_gains", "stamp_skew_s")
 
 
 PARAMETERS = (
@@ -58,11 +63,17 @@ PARAMETERS = (
     ("load_timeout_s", 0.5, describe("the estimator's load mass older than this is stale (schedules over M_L)",
      0.01, 60.0)),
     ("command_timeout_s", 0.2, describe("no operator Joy for this long: the command is neutral (0)", 0.01, 10.0)),
+    ("stamp_skew_s", 0.05, describe("a pressure sample or Joy stamped further than this ahead of the node's clock is "
+     "refused (a clock ahead, a replayed future); one older than its timeout or before the last is refused too",
+     0.001, 1.0)),
     ("watchdog_hz", 100.0, describe("publish rate while no pressure sample arrives (pass-through)", 1.0, 1000.0)),
     ("authority", 0.3, describe("largest |correction| added to the operator command", 0.0, 1.0)),
-    ("slew_rate", 20.0, describe("largest change of the correction, 1/s", 0.0, 1e6)),
-    ("recovery_hold_s", 0.5, describe("inputs healthy this long before damping resumes", 0.0, 60.0)),
-    ("recovery_ramp_s", 0.5, describe("the correction ramps back in over this time", 0.0, 60.0)),
+    ("slew_rate", 20.0, describe("largest change of the correction, 1/s (floor: a slew rate near zero would "
+     "freeze a correction where it is, the valve open with the lever at rest)", SLEW_RATE_MIN, 1e6)),
+    ("recovery_hold_s", 0.5, describe("inputs healthy this long before damping resumes (floor: one flicker of "
+     "health must not bring damping back)", RECOVERY_MIN_S, 60.0)),
+    ("recovery_ramp_s", 0.5, describe("the correction ramps back in over this time (floor: no full-strength "
+     "correction on the first healthy sample)", RECOVERY_MIN_S, 60.0)),
     ("accelerometer", "", describe("IMU name for acceleration feedback; empty = the machine's first")),
     ("allow_flagged_gains", False, describe("load a schedule with points the tuner's stability check flagged")),
     ("commissioning", False, describe("commissioning mode, read at start-up only: live gains (gains.*) are "
@@ -131,6 +142,7 @@ class ControllerNode(Node):
             self._apply_overrides({})      # gains given at start-up (-p gains...:=) are configuration, not a live change
         self.open_loop = gp("mode").value == "open_loop"
         self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.add_post_set_parameters_callback(self.after_set_parameters)
 
         n = len(self.names)
         self.command = np.zeros(n)
@@ -141,7 +153,14 @@ class ControllerNode(Node):
         self.angles = np.full(n, math.nan)
         self.load_mass, self.t_load = 0.0, -math.inf
         self.accel, self.t_accel = math.nan, -math.inf
-        self.counts = {"samples": 0, "watchdog_steps": 0}
+        self.counts = {"samples": 0, "watchdog_steps": 0, "stamps_refused": 0}
+        ros_clock = self.get_clock()
+        self.clock_s = lambda: ros_clock.now().nanoseconds * 1e-9     # the sensors' stamps are on this clock
+        self.stamp_skew = gp("stamp_skew_s").value
+        self.stamp_fault, self.last_stamp = None, -math.inf
+        self.last_joy_stamp = self.last_tuner_stamp = -math.inf
+        self.last_stamp_refusal = ""
+        self.p_supply, self.t_supply = math.nan, -math.inf
         # sample stamp -> command published, s (the plant stamps with the same machine clock)
         self.latency: deque[float] = deque(maxlen=30000)
         self.pending: dict[tuple[int, int], dict[int, float]] = {}
@@ -155,6 +174,9 @@ class ControllerNode(Node):
         for i, t in enumerate(self.topics):
             self.create_subscription(FluidPressure, t, lambda m, i=i: self.on_pressure(i, m), fresh)
         self.create_subscription(Joy, f"{ns}/operator/joy", self.on_joy, SENSOR_QOS)
+        # the supply pressure, where the machine has the sensor: its plausibility against the workports
+        # and the pump running at all (sensor_plausibility)
+        self.create_subscription(FluidPressure, f"{ns}/supply/pressure", self.on_supply, fresh)
         if self.commissioning:
             self.enable_timeout = gp("enable_timeout_s").value
             self.create_subscription(Joy, gp("tuner_lever_topic").value, self.on_tuner_joy, SENSOR_QOS)
@@ -234,41 +256,58 @@ class ControllerNode(Node):
         return None
 
     def on_set_parameters(self, params) -> SetParametersResult:
+        """Validates the whole set and changes nothing (rclpy calls it once for an atomic set, once
+        per name otherwise): a refused name refuses the set, so an atomic set is all or nothing.
+        :meth:`after_set_parameters` applies what was accepted."""
+        for prm in params:
+            why = self._check_change(prm.name, prm.value)
+            if why:
+                return self._refuse(why)
+        return SetParametersResult(successful=True)
+
+    def _check_change(self, name: str, value) -> str | None:
+        """Why a live change of ``name`` to ``value`` cannot be taken (None if it can). The
+        descriptors' ranges (the floors and ceilings of the table) are rclpy's check, before this."""
+        if name == "mode":
+            return None if value in MODES else f"mode must be one of {', '.join(MODES)}"
+        if name.startswith("gains."):
+            return self._check_gain(name, float(value))
+        if name in ("authority", "slew_rate"):
+            v = float(value)
+            if not math.isfinite(v):
+                return f"{name} must be finite"
+            if v > self.ceiling[name]:
+                return f"{name} {v:g} above its ceiling {self.ceiling[name]:g} (fixed at start-up)"
+            return None
+        if name in ("recovery_hold_s", "recovery_ramp_s"):
+            return None if math.isfinite(float(value)) else f"{name} must be finite"
+        if name in STARTUP_ONLY:
+            return f"{name} is read at start-up only"
+        return None
+
+    def after_set_parameters(self, params) -> None:
+        """Applies a set that :meth:`on_set_parameters` accepted as a whole."""
         changed, accepted = {}, []
         for prm in params:
             if prm.name == "mode":
-                if prm.value not in MODES:
-                    return self._refuse(f"mode must be one of {', '.join(MODES)}")
                 self.open_loop = prm.value == "open_loop"
                 accepted.append(f"mode = {prm.value}")
             elif prm.name.startswith("gains."):
-                v = float(prm.value)
-                why = self._check_gain(prm.name, v)
-                if why:
-                    return self._refuse(why)
-                changed[prm.name] = v
-                accepted.append(f"{prm.name} = {v:g}")
-            elif prm.name in ("authority", "slew_rate"):
-                v = float(prm.value)
-                if v > self.ceiling[prm.name]:
-                    return self._refuse(f"{prm.name} {v:g} above its ceiling {self.ceiling[prm.name]:g} (fixed at start-up)")
-                for sup in self.ctl.supervisors:
-                    setattr(sup.cfg, prm.name, v)
-                accepted.append(f"{prm.name} = {v:g}")
-            elif prm.name in ("recovery_hold_s", "recovery_ramp_s"):
+                changed[prm.name] = float(prm.value)
+                accepted.append(f"{prm.name} = {float(prm.value):g}")
+            elif prm.name in ("authority", "slew_rate", "recovery_hold_s", "recovery_ramp_s"):
                 for sup in self.ctl.supervisors:
                     setattr(sup.cfg, prm.name, float(prm.value))
                 accepted.append(f"{prm.name} = {float(prm.value):g}")
-            elif prm.name in ("machine", "schedule", "sample_rate_hz", "input_timeout_s", "command_timeout_s", "load_timeout_s", "angle_timeout_s",
-                              "watchdog_hz", "accelerometer", "allow_flagged_gains"):
-                return self._refuse(f"{prm.name} is read at start-up only")
         if changed and self.enabled:
             self._apply_overrides(changed)
         if accepted:
             self._log_change("accepted: " + ", ".join(accepted))
-        return SetParametersResult(successful=True)
 
     def on_tuner_joy(self, msg: Joy) -> None:
+        ok, self.last_tuner_stamp = self._joy_usable(msg, self.last_tuner_stamp)
+        if not ok:
+            return
         ax = list(msg.axes)[:len(self.names)]
         self.tuner_command[:] = ax + [0.0] * (len(self.names) - len(ax))
         self.t_tuner = self.now()
@@ -291,7 +330,27 @@ class ControllerNode(Node):
                                                  else "released: the tuner's gains withdrawn, the operator's lever passes through"))
 
     # -- inputs ------------------------------------------------------------------------------
+    def on_supply(self, msg: FluidPressure) -> None:
+        self.p_supply, self.t_supply = msg.fluid_pressure, self.now()
+
+    def _joy_usable(self, msg: Joy, last: float) -> tuple[bool, float]:
+        """A lever whose stamp is bad is ignored (the last good one ages into neutral); an unstamped
+        Joy (0: a CLI publisher) goes by its arrival alone."""
+        st = msg.header.stamp
+        if st.sec == 0 and st.nanosec == 0:
+            return True, last
+        stamp = st.sec + 1e-9 * st.nanosec
+        why = stamp_fault("lever (Joy)", stamp, self.clock_s(), last, self.command_timeout, self.stamp_skew)
+        if why:
+            self.counts["stamps_refused"] += 1
+            self.last_stamp_refusal = why
+            return False, last
+        return True, stamp
+
     def on_joy(self, msg: Joy) -> None:
+        ok, self.last_joy_stamp = self._joy_usable(msg, self.last_joy_stamp)
+        if not ok:
+            return
         ax = list(msg.axes)[:len(self.names)]
         self.command[:] = ax + [0.0] * (len(self.names) - len(ax))
         self.t_command = self.now()
@@ -341,6 +400,12 @@ class ControllerNode(Node):
         self.p_lower[:] = [sample[n + j] for j in range(n)]
         self.t_pressure = self.now()
         self.counts["samples"] += 1
+        stamp = key[0] + 1e-9 * key[1]
+        self.stamp_fault = stamp_fault("pressure sample", stamp, self.clock_s(), self.last_stamp, self.timeout,
+                                       self.stamp_skew)
+        if self.stamp_fault:
+            self.counts["stamps_refused"] += 1
+        self.last_stamp = stamp       # a jump back is one fault, not a fallback until the clock catches up
         self.step(key)
 
     # -- control -----------------------------------------------------------------------------
@@ -361,9 +426,15 @@ class ControllerNode(Node):
         if self.ctl.needs_angle and self.schedule.feedback != "rod" and self.ctl.leaves_zero(command):
             self._parse_estimate(now)         # a lever leaves zero: the schedule latches the newest angle
         age = np.full(len(self.names), now - self.t_pressure)
+        p_supply, sample_fault = None, self.stamp_fault
+        if self.t_supply > -math.inf:          # the machine has the sensor: a stale one is a fault
+            if now - self.t_supply <= self.timeout:
+                p_supply = self.p_supply
+            else:
+                sample_fault = sample_fault or f"supply pressure: stale ({(now - self.t_supply) * 1e3:.0f} ms old)"
         out = self.ctl.step(command, self.p_raise, self.p_lower, age, self.load_mass, now - self.t_load,
                             self.stroke, now - self.t_estimate, self.estimate_valid,
-                            self.accel, now - self.t_accel, open_loop, self.angles)
+                            self.accel, now - self.t_accel, open_loop, self.angles, p_supply, sample_fault)
         self.msg_cmd.data = out.tolist()
         self.pub_cmd.publish(self.msg_cmd)
         if key is not None and not self.sim_time:      # on /clock the stamps are simulated: no latency
@@ -406,6 +477,8 @@ class ControllerNode(Node):
             vals["authority_ceiling"] = f"{self.ceiling['authority']:g}"
             if self.live_log:
                 vals["last_live_change"] = self.live_log[-1]
+            if self.last_stamp_refusal:
+                vals["last_lever_stamp_refused"] = self.last_stamp_refusal
             ds.values = [KeyValue(key=k, value=v) for k, v in vals.items()]
             arr.status.append(ds)
         self.pub_diag.publish(arr)

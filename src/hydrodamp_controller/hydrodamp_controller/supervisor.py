@@ -7,7 +7,12 @@ Per section, every sample:
 - a fault on an input the section needs (stale, NaN, out of range, estimator invalid) drops the
   section to pass-through of the operator command in that same sample and keeps the reason;
 - recovery is deliberate: the inputs must stay healthy for ``recovery_hold_s``, then the correction
-  is ramped back in over ``recovery_ramp_s``.
+  is ramped back in over ``recovery_ramp_s``;
+- the slew rate has a floor (``SLEW_RATE_MIN``): a correction limited to a slew rate of zero would
+  freeze where it was and keep the valve open with the lever at rest; and a cut of ``authority``
+  acts in the same sample (the held correction is clamped to it, not slewed down to it).
+(The node floors the recovery times too; the in-process simulations run them at zero. The
+controller's hard limit on the current's step per sample: :mod:`controller`.)
 (That a boom at rest with a zero command gets exactly zero current is the compensator's signal
 dead band: see :mod:`compensator`.)
 """
@@ -25,6 +30,9 @@ class Mode(Enum):
     OPEN_LOOP = "open_loop"      # pass-through by choice (the node's mode parameter)
 
 
+SLEW_RATE_MIN = 1.0     # 1/s: the correction can always return to zero within one second
+
+
 @dataclass(kw_only=True)
 class SupervisorConfig:
     authority: float = 0.3          # |correction| limit, normalised current
@@ -33,10 +41,10 @@ class SupervisorConfig:
     recovery_ramp_s: float = 0.5
 
     def __post_init__(self) -> None:
-        for name, lo, hi in (("authority", 0.0, 1.0), ("slew_rate", 0.0, 1e6),
+        for name, lo, hi in (("authority", 0.0, 1.0), ("slew_rate", SLEW_RATE_MIN, 1e6),
                              ("recovery_hold_s", 0.0, 60.0), ("recovery_ramp_s", 0.0, 60.0)):
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and lo <= v <= hi):
+            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and lo <= v <= hi):
                 raise ValueError(f"{name}: {v!r}: must lie in [{lo}, {hi}]")
 
 
@@ -50,6 +58,21 @@ def input_fault(name: str, value: float, age: float, timeout: float, lo: float, 
         return f"{name}: NaN"
     if not lo <= value <= hi:
         return f"{name}: {value:.4g} out of range [{lo:.4g}, {hi:.4g}]"
+    return None
+
+
+def stamp_fault(name: str, stamp: float, now: float, last: float, timeout: float, skew: float) -> str | None:
+    """Why a message's header stamp (s) makes it unusable at ``now`` (s, the same clock: the ROS
+    clock, which is the sensors' clock on the machine and /clock in a simulation), None if it is
+    usable: older than ``timeout`` (delivered late, or stamped by a clock far behind: 1970), more
+    than ``skew`` ahead of ``now`` (a clock ahead, or a replayed future), or before the last sample's
+    ``last`` (a clock that jumped back, a second source on the topic)."""
+    if stamp > now + skew:
+        return f"{name}: stamped {(stamp - now) * 1e3:.0f} ms in the future (skew bound {skew * 1e3:.0f} ms)"
+    if now - stamp > timeout:
+        return f"{name}: stamp {now - stamp:.3g} s old (timeout {timeout * 1e3:.0f} ms)"
+    if stamp < last:
+        return f"{name}: stamp jumped back {(last - stamp) * 1e3:.1f} ms"
     return None
 
 
@@ -95,9 +118,10 @@ class SectionSupervisor:
             self._factor = 1.0 if ramp <= 0.0 else min(1.0, self._factor + self.dt / ramp)
             if self._factor >= 1.0:
                 self.mode, self.reason = Mode.DAMPING, "damping"
-        u = min(max(correction, -cfg.authority), cfg.authority)
-        du = cfg.slew_rate * self.dt
-        self._u += min(max(u - self._u, -du), du)
+        a = cfg.authority
+        u = min(max(correction, -a), a)
+        du = max(cfg.slew_rate, SLEW_RATE_MIN) * self.dt
+        self._u = min(max(self._u + min(max(u - self._u, -du), du), -a), a)
         return self._factor * self._u
 
     @property

@@ -10,12 +10,13 @@ import pytest
 from conftest import CONFIG, REPO, Inbox, spin_until
 
 rclpy = pytest.importorskip("rclpy")
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
-from rcl_interfaces.srv import SetParameters
+from rcl_interfaces.srv import GetParameters, SetParameters
 from sensor_msgs.msg import FluidPressure, JointState, Joy
 from std_msgs.msg import Float64, Float64MultiArray
+
+from hydrodamp_common.ros_runtime import stamp_of
 
 SECTIONS = ("main_boom", "outer_boom")
 TOPICS = [f"/hydrodamp/{s}/pressure/{side}" for side in ("raise", "lower") for s in SECTIONS]
@@ -59,7 +60,7 @@ def test_supervisor_paths_and_live_parameters(processes, ros_node):
         while time.monotonic() < end:
             k[0] += 1
             t = k[0] * 0.002
-            stamp = Time(sec=k[0] // 500, nanosec=(k[0] % 500) * 2_000_000)
+            stamp = ros_node.get_clock().now().to_msg()     # the sensors stamp on the machine clock
             ring = 100e5 + 30e5 * math.sin(2 * math.pi * 3.0 * t)    # ringing on the raise side
             # TOPICS order: raise main, raise outer, lower...; the lower sides carry a transducer's
             # noise, or the plausibility check would rightly call them frozen: +-0.3 bar, beyond the
@@ -199,7 +200,7 @@ def test_commissioning_takes_live_gains_inside_the_bounds_only_while_the_enable_
         while time.monotonic() < end:
             k[0] += 1
             t = k[0] * 0.002
-            stamp = Time(sec=k[0] // 500, nanosec=(k[0] % 500) * 2_000_000)
+            stamp = ros_node.get_clock().now().to_msg()     # the sensors stamp on the machine clock
             ring = 100e5 + 30e5 * math.sin(2 * math.pi * 3.0 * t)
             noise = 0.3e5 * math.sin(977.0 * t)          # live sensors, not frozen ones
             for pub, v in zip(pubs, [ring, ring, 20e5 + noise, 20e5 - noise]):
@@ -234,4 +235,123 @@ def test_commissioning_takes_live_gains_inside_the_bounds_only_while_the_enable_
     assert values(st)["tuning_enabled"] == "false" and "released" in values(st)["last_live_change"] or \
         "released" in " ".join(values(s).get("last_live_change", "") for s in ctl_status(diag)[-5:])
     assert all(m.data[1] == pytest.approx(0.5, abs=1e-6) for m in cmd[-100:])     # withdrawn: the operator's lever again
+    assert processes.stop(proc) == 0, processes.log(proc)
+
+
+def test_the_envelope_floors_live_settings_keeps_the_clock_and_sets_atomically(processes, ros_node):
+    """Floors as well as ceilings (a slew rate of zero froze a correction with the valve open at rest;
+    recovery times of zero brought damping back at full strength on the first healthy sample), the
+    clock fixed at start-up, an atomic set applied whole or not at all: each refusal names the
+    parameter, and nothing refused changes what the node reports."""
+    from rcl_interfaces.srv import SetParametersAtomically
+    proc = processes.node("hydrodamp_controller.controller_node", "controller_e", {})
+    client = ros_node.create_client(SetParameters, "/hydrodamp_controller/set_parameters")
+    atomic = ros_node.create_client(SetParametersAtomically, "/hydrodamp_controller/set_parameters_atomically")
+    diag = Inbox()
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 200)
+    assert client.wait_for_service(timeout_sec=30.0) and atomic.wait_for_service(timeout_sec=10.0), processes.log(proc)
+
+    def call(cli, req):
+        fut = cli.call_async(req)
+        assert spin_until(ros_node, fut.done, 10.0)
+        return fut.result()
+
+    def request(kind, **params):
+        req = kind.Request()
+        for k, v in params.items():
+            pv = (ParameterValue(type=ParameterType.PARAMETER_BOOL, bool_value=v) if isinstance(v, bool)
+                  else ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=float(v)))
+            req.parameters.append(Parameter(name=k, value=pv))
+        return req
+
+    for name, value in (("slew_rate", 0.0), ("slew_rate", 0.5), ("recovery_hold_s", 0.0), ("recovery_ramp_s", 0.0),
+                        ("authority", float("nan")), ("slew_rate", float("inf"))):
+        res = call(client, request(SetParameters, **{name: value})).results[0]
+        assert not res.successful and name in res.reason, (name, value, res.reason)
+    res = call(client, request(SetParameters, use_sim_time=True)).results[0]
+    assert not res.successful and "use_sim_time is read at start-up only" in res.reason
+
+    # atomic: authority 0.1 is fine, slew_rate 1000 is above its ceiling: neither is applied
+    res = call(atomic, request(SetParametersAtomically, authority=0.1, slew_rate=1000.0)).result
+    assert not res.successful and "slew_rate 1000 above its ceiling" in res.reason
+    get = ros_node.create_client(GetParameters, "/hydrodamp_controller/get_parameters")
+    assert get.wait_for_service(timeout_sec=10.0)
+    vals = call(get, GetParameters.Request(names=["authority", "slew_rate", "use_sim_time"])).values
+    assert (vals[0].double_value, vals[1].double_value, vals[2].bool_value) == (0.3, 20.0, False)
+    spin_until(ros_node, lambda: ctl_status(diag), 5.0)
+    assert values(ctl_status(diag)[-1])["authority"] == "0.3"
+    assert call(atomic, request(SetParametersAtomically, authority=0.1, slew_rate=10.0)).result.successful
+    assert spin_until(ros_node, lambda: values(ctl_status(diag)[-1])["authority"] == "0.1", 5.0)
+    assert processes.stop(proc) == 0, processes.log(proc)
+
+
+@pytest.mark.parametrize("case,expect", [
+    ("old", "stamp"),                 # 1970: the sender's clock, or a delivery far behind
+    ("future", "in the future"),
+    ("back", "jumped back"),
+    ("supply_low", "supply pressure"),
+])
+def test_a_bad_stamp_or_a_dead_supply_sends_the_sample_to_fallback(processes, ros_node, case, expect):
+    """The stamps are checked against the node's clock: a sample older than the staleness window,
+    ahead of the clock beyond the skew bound, or before the last one goes to pass-through and says
+    why; a supply pressure below what damping needs (the pump off: a correction could only lower)
+    too. The lever is at rest; the pass-through is a command of exactly zero."""
+    proc = processes.node("hydrodamp_controller.controller_node", f"controller_{case}",
+                          {"machine": "excavator", "schedule": "gain_schedule_excavator",
+                           "recovery_hold_s": 0.1, "recovery_ramp_s": 0.1, "input_timeout_s": 0.1})
+    pubs = [ros_node.create_publisher(FluidPressure, f"/hydrodamp/boom/pressure/{side}", 10) for side in ("raise", "lower")]
+    supply = ros_node.create_publisher(FluidPressure, "/hydrodamp/supply/pressure", 10)
+    joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
+    load = ros_node.create_publisher(Float64, "/hydrodamp/estimator/load_mass", 10)
+    est = ros_node.create_publisher(JointState, "/hydrodamp/estimator/joint_states", 10)
+    cmd, diag = Inbox(), Inbox()
+    ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 500)
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 200)
+    k = [0]
+
+    def send(seconds, bad=False):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            k[0] += 1
+            t = k[0] * 0.002
+            now = ros_node.get_clock().now().nanoseconds * 1e-9
+            stamp = now
+            if bad and case == "old":
+                stamp = 1.0 + t
+            elif bad and case == "future":
+                stamp = now + 5.0
+            elif bad and case == "back":
+                stamp = now - 0.02 if k[0] % 2 else now       # every other sample jumps 20 ms back
+            noise = 0.3e5 * math.sin(977.0 * t)
+            for pub, v in zip(pubs, (90e5 + 20e5 * math.sin(2 * math.pi * 2.0 * t), 30e5 + noise)):
+                m = FluidPressure(fluid_pressure=float(v))
+                m.header.stamp = stamp_of(stamp)
+                pub.publish(m)
+            s = FluidPressure(fluid_pressure=(1e5 if bad and case == "supply_low" else 25e5) + noise)
+            s.header.stamp = stamp_of(now)
+            supply.publish(s)
+            joy.publish(Joy(axes=[0.0]))
+            if k[0] % 5 == 0:
+                load.publish(Float64(data=500.0))
+                est.publish(JointState(name=["boom_cylinder", "boom"], position=[0.5, math.radians(40)]))
+            rclpy.spin_once(ros_node, timeout_sec=0.002)
+
+    def boom():
+        return [s for d in diag for s in d.status if s.name == "hydrodamp_controller: boom"]
+
+    deadline = time.monotonic() + 30
+    while not cmd and time.monotonic() < deadline:
+        send(0.2)
+    send(1.5)
+    assert values(boom()[-1])["mode"] == "damping", (boom()[-1].message, processes.log(proc))
+    assert any(m.data[0] != 0.0 for m in cmd[-500:])                # the ringing is damped with the lever at rest
+    n = len(cmd)
+    send(0.8, bad=True)
+    bad = [s for s in boom() if values(s)["mode"] == "fallback"]
+    assert bad and expect in bad[-1].message, [s.message for s in boom()[-3:]]
+    late = cmd[n + 50:]
+    assert len(late) > 50 and all(m.data[0] == 0.0 for m in late)   # pass-through of the lever at rest: no current
+    send(1.0)
+    assert spin_until(ros_node, lambda: values(boom()[-1])["mode"] == "damping", 3.0) or \
+        values(boom()[-1])["mode"] in ("damping", "recovering")
     assert processes.stop(proc) == 0, processes.log(proc)

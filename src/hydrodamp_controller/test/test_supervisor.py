@@ -183,3 +183,53 @@ def test_a_frozen_sensor_sends_the_section_to_fallback_and_it_recovers_when_it_m
     for i in range(800, 1100):
         step(i, False)
     assert ctl.status[1].mode is Mode.DAMPING
+
+
+def test_the_slew_rate_has_a_floor_so_a_correction_cannot_freeze_open():
+    """A slew rate of 0 froze the correction where it was: the valve stayed open with the lever at
+    rest and the signal gone. It is refused, and the floor's correction returns to zero within 1 s."""
+    with pytest.raises(ValueError, match="slew_rate"):
+        SupervisorConfig(slew_rate=0.0)
+    from hydrodamp_controller.supervisor import SLEW_RATE_MIN, SectionSupervisor
+    sup = SectionSupervisor(SupervisorConfig(authority=0.3, recovery_hold_s=0.0, recovery_ramp_s=0.0), DT)
+    for _ in range(200):
+        sup.limited(0.3, None)
+    assert sup.limited(0.3, None) == pytest.approx(0.3)
+    sup.cfg.slew_rate = 0.0                                # even if someone writes the config by hand
+    out = [sup.limited(0.0, None) for _ in range(int(0.3 / (SLEW_RATE_MIN * DT)) + 2)]
+    assert out[-1] == 0.0 and all(b <= a for a, b in zip(out, out[1:]))
+
+
+def test_a_cut_of_authority_acts_in_the_same_sample():
+    from hydrodamp_controller.supervisor import SectionSupervisor
+    sup = SectionSupervisor(SupervisorConfig(authority=0.3, slew_rate=1.0, recovery_hold_s=0.0, recovery_ramp_s=0.0), DT)
+    for _ in range(400):
+        sup.limited(0.3, None)
+    assert sup.limited(0.3, None) == pytest.approx(0.3)
+    sup.cfg.authority = 0.05
+    assert sup.limited(0.3, None) == pytest.approx(0.05)   # not slewed down at 1 /s over 0.25 s
+
+
+def test_the_current_never_steps_more_than_the_overlap_jump_per_sample():
+    """With the lever at rest a correction must jump the valve's overlap to act; a reversal from one
+    metering edge to the other in one sample (2 x overlap) is cut at the hard limit, which no
+    supervisor setting raises: the current passes one sample inside the overlap. Removing the
+    correction (fallback) stays immediate."""
+    from hydrodamp_controller.controller import STEP_BEYOND_OVERLAP
+    from hydrodamp_controller.valve_command import MeteringMap
+    sched = constant_schedule(SECTIONS, {s: {"raise": (-5.0, 0.0, 0.0), "lower": (-5.0, 0.0, 0.0)} for s in SECTIONS})
+    maps = [MeteringMap.linear(0.4, 0.9) for _ in SECTIONS]
+    ctl = DampingController(SECTIONS, DT, sched, SupervisorConfig(authority=1.0, slew_rate=1e6, recovery_hold_s=0.0,
+                                                                  recovery_ramp_s=0.0), deadband=0.0, maps=maps)
+    limit = 0.4 + STEP_BEYOND_OVERLAP
+    assert ctl.step_limit == [pytest.approx(limit)] * 2
+    out = []
+    for i in range(600):                                   # a square ringing of +-50 bar: reversals every 50 ms
+        p = 100e5 + (50e5 if (i // 25) % 2 else -50e5)
+        out.append(ctl.step(np.zeros(2), np.array([p, p]), np.array([20e5, 20e5]), np.zeros(2)))
+    out = np.array(out)
+    steps = np.abs(np.diff(out[:, 1]))
+    assert steps.max() <= limit + 1e-12
+    assert out[:, 1].max() > 0.6 and out[:, 1].min() < -0.6          # it does reverse, edge to edge
+    n = ctl.step(np.zeros(2), np.array([p, p]), np.array([20e5, 20e5]), np.array([1.0, 1.0]))   # stale
+    assert np.all(n == 0.0)

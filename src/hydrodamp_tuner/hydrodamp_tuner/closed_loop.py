@@ -69,7 +69,7 @@ def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSc
             stroke = np.array([s.stroke for s in tr.sections])
             a = float(rd.accelerometers[0, 1]) if len(rd.accelerometers) else float("nan")
             u = ctl.step(c, rd.p_wr, rd.p_wl, ages, load, 0.0, stroke, 0.0, True, a, 0.0,
-                         angles=[s.angle for s in tr.sections])
+                         angles=[s.angle for s in tr.sections], p_supply=rd.p_supply)
         if delay_samples:
             pending.append(u)
             u = pending.pop(0)

@@ -26,7 +26,7 @@ from hydrodamp_controller.gain_schedule import (
     parse_angle_hold,
     parse_lowering_balance,
 )
-from hydrodamp_controller.supervisor import SupervisorConfig
+from hydrodamp_controller.supervisor import SLEW_RATE_MIN, SupervisorConfig
 
 from .costs import COST_KINDS, CostSpec
 from .episode import DIRECTIONS, MOVING, TARGETS, Episode, is_target, scale_lever, with_start
@@ -142,7 +142,7 @@ def load_plan(path: str | Path) -> TuningPlan:
     if not isinstance(sup_d, dict):
         raise ConfigError("supervisor", sup_d, "must be a mapping", src)
     sup = SupervisorConfig(authority=_num(sup_d, "authority", 0.3, 0.0, 1.0, "supervisor.", src),
-                           slew_rate=_num(sup_d, "slew_rate", 20.0, 0.0, 1e6, "supervisor.", src),
+                           slew_rate=_num(sup_d, "slew_rate", 20.0, SLEW_RATE_MIN, 1e6, "supervisor.", src),
                            recovery_hold_s=0.0, recovery_ramp_s=0.0)
 
     gains_d = d.get("gains")
