@@ -305,12 +305,12 @@ class ControllerNode(Node):
             self._log_change("accepted: " + ", ".join(accepted))
 
     def on_tuner_joy(self, msg: Joy) -> None:
-        ok, self.last_tuner_stamp = self._joy_usable(msg, self.last_tuner_stamp)
-        if not ok:
+        t, self.last_tuner_stamp = self._lever_time(msg, self.last_tuner_stamp)
+        if t is None:
             return
         ax = list(msg.axes)[:len(self.names)]
         self.tuner_command[:] = ax + [0.0] * (len(self.names) - len(ax))
-        self.t_tuner = self.now()
+        self.t_tuner = t
 
     def on_enable(self, msg: Bool) -> None:
         self.enable_value, self.t_enable = bool(msg.data), self.now()
@@ -333,27 +333,31 @@ class ControllerNode(Node):
     def on_supply(self, msg: FluidPressure) -> None:
         self.p_supply, self.t_supply = msg.fluid_pressure, self.now()
 
-    def _joy_usable(self, msg: Joy, last: float) -> tuple[bool, float]:
-        """A lever whose stamp is bad is ignored (the last good one ages into neutral); an unstamped
-        Joy (0: a CLI publisher) goes by its arrival alone."""
+    def _lever_time(self, msg: Joy, last: float) -> tuple[float | None, float]:
+        """When a lever was issued, on the node's own clock (``self.now``), and the newest stamp so far;
+        None when its stamp is bad (the last good lever ages into neutral). A stamped lever counts
+        from its stamp, so one that waited in a queue is never held longer than
+        ``command_timeout_s`` after it was issued; an unstamped Joy (0: a CLI publisher) counts from
+        its arrival."""
         st = msg.header.stamp
+        now = self.now()
         if st.sec == 0 and st.nanosec == 0:
-            return True, last
-        stamp = st.sec + 1e-9 * st.nanosec
-        why = stamp_fault("lever (Joy)", stamp, self.clock_s(), last, self.command_timeout, self.stamp_skew)
+            return now, last
+        stamp, clock = st.sec + 1e-9 * st.nanosec, self.clock_s()
+        why = stamp_fault("lever (Joy)", stamp, clock, last, self.command_timeout, self.stamp_skew)
         if why:
             self.counts["stamps_refused"] += 1
             self.last_stamp_refusal = why
-            return False, last
-        return True, stamp
+            return None, last
+        return now - max(clock - stamp, 0.0), stamp
 
     def on_joy(self, msg: Joy) -> None:
-        ok, self.last_joy_stamp = self._joy_usable(msg, self.last_joy_stamp)
-        if not ok:
+        t, self.last_joy_stamp = self._lever_time(msg, self.last_joy_stamp)
+        if t is None:
             return
         ax = list(msg.axes)[:len(self.names)]
         self.command[:] = ax + [0.0] * (len(self.names) - len(ax))
-        self.t_command = self.now()
+        self.t_command = t
 
     def on_estimate(self, msg: JointState) -> None:
         n = len(self.names)
