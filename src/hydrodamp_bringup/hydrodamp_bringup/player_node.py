@@ -5,6 +5,11 @@ divided by ``rate``; ``topics`` (a regular expression) selects what is played, s
 replay only the operator's commands (``^/hydrodamp/operator/joy$``) into a live graph. With
 ``clock:=true`` it also publishes /clock with the bag's time for nodes run with use_sim_time.
 ``loop`` repeats; ``exit_when_done`` ends the process after the last message.
+
+A bag's levers and pressures drive whatever listens: the player refuses to play into a graph where a
+damping controller runs (a node named ``hydrodamp_controller``, checked before the first message
+and every second while playing) and ends with exit 1, unless started with ``into_live_graph:=true``;
+then it says so on /diagnostics (WARN) for as long as it plays.
 """
 from __future__ import annotations
 
@@ -14,6 +19,7 @@ import time
 from pathlib import Path
 
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader
@@ -33,7 +39,12 @@ PARAMETERS = (
      "(0: do not wait)", 0, 100, 1, integer=True)),
     ("loop", False, describe("repeat the bag")),
     ("exit_when_done", True, describe("end the process after the last message (when not looping)")),
+    ("into_live_graph", False, describe("play even while a damping controller runs in the graph (its levers and "
+     "pressures then drive the controller, and the machine if it is on); said on /diagnostics",
+                                        read_only=True)),
 )
+CONTROLLER_NODE = "hydrodamp_controller"
+GRAPH_CHECK_S = 1.0       # s: how often the graph is looked at again while playing
 
 
 class PlayerNode(Node):
@@ -53,6 +64,9 @@ class PlayerNode(Node):
         self.rate, self.clock = gp("rate").value, gp("clock").value
         self.delay, self.loop, self.exit_when_done = gp("start_delay_s").value, gp("loop").value, gp("exit_when_done").value
         self.min_subscribers = gp("min_subscribers").value
+        self.into_live_graph = gp("into_live_graph").value
+        self.failed = False
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.reader = AnyReader([self.bag])
         self.reader.open()
         self.conns = [c for c in self.reader.connections if self.pattern.search(c.topic)]
@@ -86,11 +100,16 @@ class PlayerNode(Node):
         while self.running.is_set() and any(pub.get_subscription_count() < self.min_subscribers
                                             for pub in self.pubs.values()):
             time.sleep(0.05)
+        t_check = -GRAPH_CHECK_S
         while self.running.is_set():
             t_bag0 = t_wall0 = None
             for conn, t_ns, raw in self.reader.messages(connections=self.conns):
                 if not self.running.is_set():
                     return
+                if time.monotonic() - t_check >= GRAPH_CHECK_S:
+                    t_check = time.monotonic()
+                    if not self._graph_allows_playing():
+                        return
                 if t_bag0 is None:
                     t_bag0, t_wall0 = t_ns, time.monotonic()
                 due = t_wall0 + (t_ns - t_bag0) * 1e-9 / self.rate
@@ -107,6 +126,29 @@ class PlayerNode(Node):
         if self.exit_when_done and not self.loop:
             self.get_logger().info(f"played {self.played} messages")
             rclpy.try_shutdown()
+
+
+    def _graph_allows_playing(self) -> bool:
+        """False (and the process ends, exit 1) when a controller runs and ``into_live_graph`` is off."""
+        live = CONTROLLER_NODE in self.get_node_names()
+        if not live:
+            return True
+        st = DiagnosticStatus(name="hydrodamp_player", hardware_id=str(self.bag), level=DiagnosticStatus.WARN)
+        if self.into_live_graph:
+            st.message = f"playing {self.bag.name} into a live graph: {CONTROLLER_NODE} takes its levers and pressures"
+        else:
+            st.level = DiagnosticStatus.ERROR
+            st.message = (f"refused to play {self.bag.name}: {CONTROLLER_NODE} runs in this graph and would act on "
+                          "the bag's levers and pressures (into_live_graph:=true to play anyway)")
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
+        if self.into_live_graph:
+            return True
+        self.get_logger().fatal(st.message)
+        self.failed = True
+        rclpy.try_shutdown()
+        return False
 
 
 def main(argv: list[str] | None = None) -> int:

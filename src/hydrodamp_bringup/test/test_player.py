@@ -65,3 +65,34 @@ def test_a_bag_without_metadata_is_refused(tmp_path):
     r = subprocess.run([sys.executable, "-m", "hydrodamp_bringup.player_node", "--ros-args", "-p", f"bag:={tmp_path / 'broken'}"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "bag_recover" in r.stderr
+
+
+def test_the_player_refuses_to_drive_a_running_controller_unless_told(processes, ros_node, tmp_path):
+    """A bag's levers into a graph where a damping controller runs would move the machine: the player
+    refuses (exit 1, ERROR on /diagnostics, no message played) unless into_live_graph:=true, and then
+    it plays and says so (WARN)."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from rclpy.node import Node
+    bag = tmp_path / "ep"
+    make_bag(bag, n=1500)                              # 3 s: the WARN repeats every second while it plays
+    controller = Node("hydrodamp_controller")          # what the player looks for in the graph
+    try:
+        joy, diag = Inbox(), Inbox()
+        ros_node.create_subscription(Joy, "/hydrodamp/operator/joy", joy, 2000)
+        ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+        params = {"bag": str(bag), "topics": "^/hydrodamp/operator/joy$", "start_delay_s": 2.0, "min_subscribers": 1}
+        proc = processes.node("hydrodamp_bringup.player_node", "player_refused", params)
+        assert spin_until(ros_node, lambda: proc.poll() is not None, 30.0), processes.log(proc)
+        spin_until(ros_node, lambda: False, 0.5)
+        assert proc.returncode == 1, processes.log(proc)
+        assert not joy
+        st = [s for d in diag for s in d.status if s.name == "hydrodamp_player"]
+        assert st and st[-1].level == DiagnosticStatus.ERROR and "into_live_graph" in st[-1].message
+        told = processes.node("hydrodamp_bringup.player_node", "player_told", {**params, "into_live_graph": True})
+        assert spin_until(ros_node, lambda: told.poll() is not None, 30.0), processes.log(told)
+        spin_until(ros_node, lambda: False, 0.5)
+        assert told.returncode == 0 and len(joy) >= 50, processes.log(told)
+        st = [s for d in diag for s in d.status if s.name == "hydrodamp_player"]
+        assert st[-1].level == DiagnosticStatus.WARN and "live graph" in st[-1].message
+    finally:
+        controller.destroy_node()
