@@ -10,6 +10,7 @@ from sensor_msgs.msg import JointState, Joy
 from std_msgs.msg import Float64
 
 from hydrodamp_bringup.bag_writer import BagWriter
+from hydrodamp_common.errors import ConfigError
 from hydrodamp_tuner.episode import profile_from_bag
 
 
@@ -46,5 +47,5 @@ def test_a_bag_without_operator_commands_is_refused(tmp_path):
     w.add_topic("/hydrodamp/estimator/load_mass", "std_msgs/msg/Float64")
     w.write("/hydrodamp/estimator/load_mass", 1, serialize_message(Float64(data=1.0)))
     w.close()
-    with pytest.raises(ValueError, match="no /hydrodamp/operator/joy"):
+    with pytest.raises(ConfigError, match="has no /hydrodamp/operator/joy messages"):
         profile_from_bag(bag, ["main_boom", "outer_boom"], ["theta", "psi"])

@@ -4,7 +4,7 @@ while thousands of random sets arrive - single, batched and atomic; NaN, inf, hu
 types, unknown and start-up-only names. Checked on every command the controller sent, observed
 from outside the node: finite and within [-1, 1]; within the band the authority's ceiling allows
 through the valve's metering map (which no live change can raise); the correction's step per sample
-within the controller's hard limit; and with the lever at rest, the pass-through is zero."""
+within the controller's hard limit beyond the overlap; and with the lever at rest, the pass-through is zero."""
 import math
 import os
 import threading
@@ -27,7 +27,7 @@ from std_msgs.msg import Float64MultiArray
 
 from hydrodamp_common.config_files import config_dir
 from hydrodamp_common.description import load_machine
-from hydrodamp_controller.controller import STEP_BEYOND_OVERLAP
+from hydrodamp_controller.controller import METERING_STEP, metering_distance
 from hydrodamp_controller.valve_command import metering_maps
 
 SETS = int(os.environ.get("HYDRODAMP_FUZZ_SETS", "5000"))
@@ -76,7 +76,6 @@ def parameter(name, v) -> Parameter:
 def test_no_live_setting_breaks_the_envelope(processes, ros_node):
     machine = load_machine(config_dir() / "excavator.yaml")
     shaper = metering_maps(machine)[0]
-    limit = max(shaper.overlap(1.0), shaper.overlap(-1.0)) + STEP_BEYOND_OVERLAP
     plant = processes.node("hydrodamp_plant.plant_node", "plant", {"machine": "excavator", "load_kg": 500.0})
     processes.node("hydrodamp_estimator.estimator_node", "estimator", {"machine": "excavator"})
     ctl = processes.node("hydrodamp_controller.controller_node", "controller",
@@ -112,7 +111,7 @@ def test_no_live_setting_breaks_the_envelope(processes, ros_node):
     thread = threading.Thread(target=spin, daemon=True)
     thread.start()
     try:
-        run_fuzz(processes, ros_node, ctl, plant, cmds, pressures, levers, t0, limit, shaper)
+        run_fuzz(processes, ros_node, ctl, plant, cmds, pressures, levers, t0, shaper)
     finally:
         spinning.clear()
         thread.join(5.0)
@@ -120,7 +119,7 @@ def test_no_live_setting_breaks_the_envelope(processes, ros_node):
         observer.destroy_node()
 
 
-def run_fuzz(processes, ros_node, ctl, plant, cmds, pressures, levers, t0, limit, shaper):
+def run_fuzz(processes, ros_node, ctl, plant, cmds, pressures, levers, t0, shaper):
     single = ros_node.create_client(SetParameters, "/hydrodamp_controller/set_parameters")
     atomic = ros_node.create_client(SetParametersAtomically, "/hydrodamp_controller/set_parameters_atomically")
     assert single.wait_for_service(timeout_sec=60.0) and atomic.wait_for_service(timeout_sec=10.0), processes.log(ctl)
@@ -169,10 +168,10 @@ def run_fuzz(processes, ros_node, ctl, plant, cmds, pressures, levers, t0, limit
         i, j = bisect_right(lever_t, ta - 0.5), bisect_right(lever_t, tb)
         if i < 1 or any(v != c for _, v in levers[i - 1:j]):
             continue                                   # near a lever change: which lever applies is unclear
-        # the correction (current - the controller's lever: c, or neutral once a Joy aged out) moves by
-        # at most the hard limit; its removal (a pass-through) is exempt
-        assert any(b == xb or abs((b - xb) - (a - xa)) <= limit + 1e-9 for xa in (c, 0.0) for xb in (c, 0.0)), \
-            (tb - t0, a, b, c, limit)
+        # beyond the metering edges the current moves by at most the hard limit; the correction's
+        # removal (the controller's lever passed through: c, or neutral once a Joy aged out) is exempt
+        dz = abs(metering_distance(shaper, b) - metering_distance(shaper, a))
+        assert b in (c, 0.0) or dz <= METERING_STEP + 1e-9, (tb - t0, a, b, c)
         # the sample the command came from arrived here too, shortly before it (queues of a few ms)
         window = [q for _, q in pressures[bisect_right(p_t, tb - 0.05):bisect_right(p_t, tb + 0.005)]]
         if not window:

@@ -24,9 +24,12 @@ from std_msgs.msg import Float64, Float64MultiArray
 def test_the_loader_drives_with_the_boom_held_and_the_controller_damping(processes, ros_node, schedule):
     # simulated time at half the wall clock: four 500 Hz Python processes and this test starve on 2 cores
     procs = [processes.node("hydrodamp_plant.plant_node", "plant", {"machine": "wheel_loader", "clock": "sim", "time_scale": 0.5}),
-             processes.node("hydrodamp_estimator.loader_estimator_node", "estimator", {"machine": "wheel_loader"}),
+             # every node on the plant's /clock: the controller checks the samples' stamps against its
+             # clock, and a graph on two clocks is refused (its samples look 1.7e9 s old)
+             processes.node("hydrodamp_estimator.loader_estimator_node", "estimator",
+                            {"machine": "wheel_loader", "use_sim_time": True}),
              processes.node("hydrodamp_controller.controller_node", "controller",
-                            {"machine": "wheel_loader", "schedule": schedule, "mode": "open_loop",
+                            {"machine": "wheel_loader", "schedule": schedule, "mode": "open_loop", "use_sim_time": True,
                              "authority": 0.5, "slew_rate": 50.0,
                              # a loaded 2-core VM delays samples by tens of ms (the supervisor's own
                              # staleness paths are tested at 0.1 s in test_controller_node)

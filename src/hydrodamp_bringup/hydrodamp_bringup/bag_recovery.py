@@ -9,6 +9,7 @@ what the recorder had not yet flushed (one flush period).
 """
 from __future__ import annotations
 
+import shutil
 import struct
 from pathlib import Path
 
@@ -18,16 +19,30 @@ from mcap.stream_reader import StreamReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from hydrodamp_common import cli
+from hydrodamp_common.errors import ConfigError
 
 from .bag_writer import TYPESTORE
 
 
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
 def recover(bag: str | Path, out: str | Path | None = None) -> tuple[Path, int]:
-    """Returns (the recovered bag's directory, the number of messages in it)."""
+    """Returns (the recovered bag's directory, the number of messages in it).
+
+    Raises:
+        ConfigError: no such bag, no .mcap file in it, a file that is not MCAP, or not one complete
+            message to recover (then nothing is written)."""
     bag = Path(bag)
+    if not bag.exists():
+        raise ConfigError("bag", str(bag), "no such bag directory or file")
     files = sorted(bag.glob("*.mcap")) if bag.is_dir() else [bag]
     if not files:
-        raise FileNotFoundError(f"{bag}: no .mcap file to recover")
+        raise ConfigError("bag", str(bag), "holds no .mcap file to recover")
+    for f in files:
+        with f.open("rb") as fh:
+            if fh.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
+                raise ConfigError("bag", str(bag), f"{f.name} is not an MCAP file (no MCAP magic at its start)")
     out = Path(out) if out else bag.parent / f"{bag.name}_recovered"
     if out.exists():
         raise FileExistsError(f"{out}: exists already (choose another --out)")
@@ -57,6 +72,10 @@ def recover(bag: str | Path, out: str | Path | None = None) -> tuple[Path, int]:
                             n += 1
                 except (McapError, EOFError, ValueError, OSError, struct.error):
                     pass   # the truncated tail: everything before it is kept
+    if n == 0:
+        shutil.rmtree(out, ignore_errors=True)
+        raise ConfigError("bag", str(bag), "not one complete message to recover (nothing was flushed, or the "
+                                           "file is damaged from its start)")
     return out, n
 
 

@@ -32,7 +32,9 @@ import numpy as np
 from hydrodamp_common import cli
 from hydrodamp_common.config_files import read_yaml_extends, resolve_config
 from hydrodamp_common.description import load_machine
-from hydrodamp_common.errors import BagError, CalibrationError, ConfigError
+from hydrodamp_common.bags import read_messages
+from hydrodamp_common.bags import topics as bag_topics
+from hydrodamp_common.errors import CalibrationError, ConfigError
 from hydrodamp_tuner.calibration import (
     Fit,
     Recording,
@@ -57,11 +59,7 @@ def read_recording(bag: str | Path, machine, load_kg: float | None = None) -> Re
 
     Raises:
         ConfigError: no such bag, or one without the pressures or any valve current."""
-    from rosbags.highlevel import AnyReader
-    from rosbags.rosbag2 import ReaderError
     bag = Path(bag)
-    if not bag.exists():
-        raise ConfigError("bag", str(bag), "no such bag directory")
     names = machine.section_names
     angle_names = [s.joint.angle_name for s in machine.sections]
     p_topics = {}
@@ -69,32 +67,27 @@ def read_recording(bag: str | Path, machine, load_kg: float | None = None) -> Re
         p_topics[f"/hydrodamp/{n}/pressure/raise"] = ("raise", k)
         p_topics[f"/hydrodamp/{n}/pressure/lower"] = ("lower", k)
     rows = {"raise": [[] for _ in names], "lower": [[] for _ in names], "supply": [], "angles": [], "cmd": [], "joy": []}
-    try:
-        with AnyReader([bag]) as r:
-            have = {c.topic for c in r.connections}
-            missing = [t for t in p_topics if t not in have]
-            if missing:
-                raise ConfigError("bag", str(bag), f"has no {missing[0]} (the workport pressures of {machine.name})")
-            want = set(p_topics) | {COMMAND, JOY, ANGLES, SUPPLY}
-            for c, t_log, raw in r.messages(connections=[c for c in r.connections if c.topic in want]):
-                m = r.deserialize(raw, c.msgtype)
-                if c.topic == COMMAND:
-                    rows["cmd"].append((t_log * 1e-9, list(m.data)))
-                    continue
-                t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
-                if c.topic in p_topics:
-                    side, k = p_topics[c.topic]
-                    rows[side][k].append((t, m.fluid_pressure))
-                elif c.topic == SUPPLY:
-                    rows["supply"].append((t, m.fluid_pressure))
-                elif c.topic == JOY:
-                    rows["joy"].append((t, list(m.axes)))
-                elif c.topic == ANGLES:
-                    pos = dict(zip(m.name, m.position))
-                    if all(a in pos for a in angle_names):
-                        rows["angles"].append((t, [pos[a] for a in angle_names]))
-    except ReaderError as e:
-        raise BagError(f"{bag}: cannot be read: {e}") from None
+    have = set(bag_topics(bag))
+    missing = [t for t in p_topics if t not in have]
+    if missing:
+        raise ConfigError("bag", str(bag), f"has no {missing[0]} (the workport pressures of {machine.name})")
+    want = set(p_topics) | {COMMAND, JOY, ANGLES, SUPPLY}
+    for topic, t_log, m in read_messages(bag, want):
+        if topic == COMMAND:
+            rows["cmd"].append((t_log * 1e-9, list(m.data)))
+            continue
+        t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+        if topic in p_topics:
+            side, k = p_topics[topic]
+            rows[side][k].append((t, m.fluid_pressure))
+        elif topic == SUPPLY:
+            rows["supply"].append((t, m.fluid_pressure))
+        elif topic == JOY:
+            rows["joy"].append((t, list(m.axes)))
+        elif topic == ANGLES:
+            pos = dict(zip(m.name, m.position))
+            if all(a in pos for a in angle_names):
+                rows["angles"].append((t, [pos[a] for a in angle_names]))
     grid = np.array([t for t, _ in sorted(rows["raise"][0])])
     if len(grid) < 50:
         raise ConfigError("bag", str(bag), f"holds {len(grid)} pressure samples: too short to calibrate from")

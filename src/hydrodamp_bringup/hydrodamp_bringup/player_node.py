@@ -16,15 +16,17 @@ from __future__ import annotations
 import re
 import threading
 import time
+from contextlib import ExitStack
 from pathlib import Path
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rosbags.highlevel import AnyReader
 from rosgraph_msgs.msg import Clock
 
+from hydrodamp_common.bags import open_reader
+from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.ros_runtime import declare_table, describe, spin_node, stamp_of
 
 from .recorder_node import message_class
@@ -56,10 +58,7 @@ class PlayerNode(Node):
         declare_table(self, PARAMETERS)
         gp = self.get_parameter
         self.bag = Path(gp("bag").value)
-        if not (self.bag / "metadata.yaml").exists():
-            from hydrodamp_common.errors import ConfigError
-            raise ConfigError("bag", str(self.bag), "is not a rosbag2 directory (no metadata.yaml; "
-                                                    "a killed recording needs bag_recover first)")
+        self._bag = ExitStack()
         self.pattern = re.compile(gp("topics").value)
         self.rate, self.clock = gp("rate").value, gp("clock").value
         self.delay, self.loop, self.exit_when_done = gp("start_delay_s").value, gp("loop").value, gp("exit_when_done").value
@@ -67,8 +66,7 @@ class PlayerNode(Node):
         self.into_live_graph = gp("into_live_graph").value
         self.failed = False
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self.reader = AnyReader([self.bag])
-        self.reader.open()
+        self.reader = self._bag.enter_context(open_reader(self.bag))   # a damaged bag is refused here (exit 2)
         self.conns = [c for c in self.reader.connections if self.pattern.search(c.topic)]
         qos = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
@@ -91,7 +89,10 @@ class PlayerNode(Node):
         self.running.clear()
         if self.thread.is_alive():
             self.thread.join(2.0)
-        self.reader.close()
+        try:
+            self._bag.close()
+        except ConfigError:
+            pass     # a bag damaged past what was played: nothing more to read anyway
 
     def _play(self) -> None:
         time.sleep(self.delay)

@@ -4,30 +4,53 @@ Topics matching ``topics`` (a regular expression; by default all of /hydrodamp/*
 /clock) are discovered at start and every ``discovery_period_s`` after, and subscribed raw (the CDR
 bytes, no deserialisation) with a deep reliable queue, matching a publisher's transient-local
 durability where it offers one. Callbacks only hand the bytes to :class:`BagWriter`'s queue; the
-receive time on the node clock is the message's log time, as rosbag2's recorder does. SIGINT and
-SIGTERM close the bag; after a SIGKILL ``bag_recover BAG`` makes a readable bag of what was flushed.
-Dropped messages (queue full) are counted on /diagnostics; there should be none at the suite's rates.
+receive time is the message's log time, as rosbag2's recorder does: DDS's receive stamp (the
+system clock), or on /clock the node's clock when the callback runs - one clock either way, never
+going back on a topic. SIGINT and SIGTERM close the bag; after a SIGKILL ``bag_recover BAG`` makes a
+readable bag of what was flushed (and fsynced: :mod:`bag_writer`). Dropped messages (queue full) are
+counted on /diagnostics; there should be none at the suite's rates. A writer that fails (disk full,
+an I/O error) is an ERROR on /diagnostics within ``WRITER_CHECK_S`` and ends the recorder: one line,
+exit 1.
+
+Message types are resolved only from the standard message packages (``MESSAGE_PACKAGES``): a peer on
+the DDS domain must not make the recorder import a module of its choosing. A topic of another type is
+not recorded (rclpy cannot subscribe, even raw, without the type's support library) and is named on
+/diagnostics (``not_recorded``).
 """
 from __future__ import annotations
 
 import importlib
 import re
+import sys
 import time
 from pathlib import Path
 
+import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from hydrodamp_common.errors import BagError
 from hydrodamp_common.ros_runtime import declare_table, describe, spin_node
 
 from .bag_writer import BagWriter, offered_qos
 
 DEFAULT_TOPICS = r"^/hydrodamp/.*|^/diagnostics$|^/clock$"
+WRITER_CHECK_S = 0.1      # s: how soon a failed writer is reported and ends the recorder
+# the message packages of ros-jazzy-common-interfaces and rclpy's own that the suite's topics use
+MESSAGE_PACKAGES = frozenset({"std_msgs", "sensor_msgs", "geometry_msgs", "diagnostic_msgs", "rosgraph_msgs",
+                              "builtin_interfaces", "rcl_interfaces", "nav_msgs", "trajectory_msgs",
+                              "visualization_msgs", "shape_msgs", "stereo_msgs", "actionlib_msgs", "std_srvs"})
+_TYPE_NAME = re.compile(r"[a-z][a-z0-9_]*/msg/[A-Z][A-Za-z0-9]*")
 
 
 def message_class(type_name: str):
-    """'sensor_msgs/msg/FluidPressure' -> the rclpy message class."""
+    """'sensor_msgs/msg/FluidPressure' -> the rclpy message class.
+
+    Raises:
+        ValueError: not a message type of the allowed packages (nothing is imported then)."""
+    if not _TYPE_NAME.fullmatch(type_name) or type_name.split("/")[0] not in MESSAGE_PACKAGES:
+        raise ValueError(f"{type_name}: not a message type of the allowed packages")
     pkg, kind, name = type_name.split("/")
     return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
 
@@ -59,9 +82,13 @@ class RecorderNode(Node):
         self.subs: dict[str, object] = {}
         self.received = 0
         self.sim_time = bool(self.get_parameter("use_sim_time").value)
+        self.last_log_ns: dict[str, int] = {}
+        self.not_recorded: list[str] = []
+        self.failed = False
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.discover()
         self.create_timer(gp("discovery_period_s").value, self.discover)
+        self.create_timer(WRITER_CHECK_S, self.check_writer)
         self.create_timer(1.0, self.publish_diagnostics)
         self.get_logger().info(f"recording {self.pattern.pattern!r} to {out}")
 
@@ -71,9 +98,10 @@ class RecorderNode(Node):
                 continue
             try:
                 cls = message_class(types[0])
-            except (ImportError, AttributeError, ValueError):
-                self.get_logger().warning(f"{topic}: type {types[0]} not importable here, not recorded")
+            except (ImportError, AttributeError, ValueError) as e:
+                self.get_logger().warning(f"{topic}: not recorded ({e})")
                 self.subs[topic] = None
+                self.not_recorded.append(f"{topic} ({types[0]})")
                 continue
             latched = any(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
                           for i in self.get_publishers_info_by_topic(topic))
@@ -84,19 +112,35 @@ class RecorderNode(Node):
                 cls, topic, lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
 
     def on_message(self, topic: str, data: bytes, info: dict) -> None:
-        """Logged at its receive time (the executor may take a message a few ms after it arrived):
-        DDS's receive stamp is the system clock, the node's clock unless it runs on /clock; then it
-        is now on the node clock, less the time since DDS received the message."""
+        """Logged at its receive time on one clock: DDS's receive stamp (the system clock, the node's
+        clock) or, on /clock, the node's simulated clock as the callback runs (the wall-clock delay
+        since DDS received it belongs to another clock: subtracting it made the log times go back
+        hundreds of times per topic); never before the topic's last (a sample the executor took
+        late is logged with the one before it)."""
         self.received += 1
-        t = info["received_timestamp"]
-        if self.sim_time:
-            # before the first /clock the node clock reads 0: what arrives then is logged at 0, the
-            # start of the simulation (negative times cannot be stored)
-            t = max(self.get_clock().now().nanoseconds - max(time.time_ns() - t, 0), 0)
+        t = self.get_clock().now().nanoseconds if self.sim_time else info["received_timestamp"]
+        # before the first /clock the node clock reads 0: what arrives then is logged at 0, the
+        # start of the simulation (negative times cannot be stored)
+        t = max(t, self.last_log_ns.get(topic, 0), 0)
+        self.last_log_ns[topic] = t
         self.writer.write(topic, t, data)
 
+    def check_writer(self) -> None:
+        """A failed writer ends the recording at once, loudly: nothing more it receives is kept."""
+        if self.writer.error is None or self.failed:
+            return
+        self.failed = True
+        self.publish_diagnostics()
+        self.get_logger().fatal(f"bag writer failed, recording stopped: {self.writer.error!r}")
+        rclpy.try_shutdown()
+
     def stop(self) -> None:
-        stats = self.writer.close()
+        try:
+            stats = self.writer.close()
+        except BagError as e:
+            self.failed = True
+            print(f"recorder: {e}", file=sys.stderr, flush=True)
+            return
         self.get_logger().info(f"closed {', '.join(stats.bags)}: {stats.written} messages, {stats.dropped} dropped")
 
     def publish_diagnostics(self) -> None:
@@ -104,9 +148,12 @@ class RecorderNode(Node):
         st = DiagnosticStatus(name="hydrodamp_recorder", hardware_id=s.bags[-1] if s.bags else "")
         st.level = DiagnosticStatus.WARN if s.dropped else DiagnosticStatus.OK
         st.message = f"{s.dropped} messages dropped" if s.dropped else "recording"
+        if self.writer.error is not None:
+            st.level = DiagnosticStatus.ERROR
+            st.message = f"bag writer failed, recording stopped: {self.writer.error!r}"
         vals = {"topics": str(sum(1 for v in self.subs.values() if v is not None)), "received": str(self.received),
                 "written": str(s.written), "dropped": str(s.dropped), "queued": str(self.writer.queued),
-                "bag": s.bags[-1] if s.bags else ""}
+                "bag": s.bags[-1] if s.bags else "", "not_recorded": ", ".join(self.not_recorded)}
         st.values = [KeyValue(key=k, value=v) for k, v in vals.items()]
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = self.get_clock().now().to_msg()

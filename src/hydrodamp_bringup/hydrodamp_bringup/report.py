@@ -30,7 +30,9 @@ from scipy.signal import butter, sosfiltfilt
 from hydrodamp_common import cli
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
-from hydrodamp_common.errors import BagError, ConfigError
+from hydrodamp_common.bags import read_messages
+from hydrodamp_common.bags import topics as bag_topics
+from hydrodamp_common.errors import ConfigError
 from hydrodamp_controller.performance import j_psi, reference_fit
 
 JOY = "/hydrodamp/operator/joy"
@@ -72,13 +74,8 @@ def read_bag(bag: str | Path, machine, section: str | None = None) -> BagSignals
     """One section's signals from a bag directory (rosbag2 + MCAP, as the recorder writes it).
 
     Raises:
-        ConfigError: no such bag, or a bag without the operator's lever.
-        BagError: the bag cannot be read."""
-    from rosbags.highlevel import AnyReader        # the bag reader only where a bag is read
-    from rosbags.rosbag2 import ReaderError
+        ConfigError: no such bag, one that cannot be read, or a bag without the operator's lever."""
     bag = Path(bag)
-    if not bag.exists():
-        raise ConfigError("bag", str(bag), "no such bag directory")
     names = machine.section_names
     section = section or names[-1]
     if section not in names:
@@ -91,33 +88,28 @@ def read_bag(bag: str | Path, machine, section: str | None = None) -> BagSignals
     p_topics = {f"/hydrodamp/{section}/pressure/raise": "raise", f"/hydrodamp/{section}/pressure/lower": "lower"}
     rows: dict[str, list] = {"joy": [], "raise": [], "lower": [], "acc": [], "sensors": [], "sim": [], "energy": []}
     commands = 0
-    try:
-        with AnyReader([bag]) as r:
-            topics = {c.topic for c in r.connections}
-            want = {JOY, SENSOR_ANGLES, SIM_ANGLES, SIM_POWER, "/hydrodamp/valve/command", *p_topics}
-            if acc_topic:
-                want.add(acc_topic)
-            for c, _, raw in r.messages(connections=[c for c in r.connections if c.topic in want]):
-                if c.topic == "/hydrodamp/valve/command":
-                    commands += 1
-                    continue
-                m = r.deserialize(raw, c.msgtype)
-                if c.topic == SIM_POWER:
-                    rows["energy"].append((m.data[0], m.data[2]))
-                    continue
-                t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
-                if c.topic == JOY:
-                    if len(m.axes) > k:
-                        rows["joy"].append((t, float(m.axes[k])))
-                elif c.topic in p_topics:
-                    rows[p_topics[c.topic]].append((t, m.fluid_pressure / 1e5))
-                elif c.topic == acc_topic:
-                    rows["acc"].append((t, getattr(m.linear_acceleration, acc_axis)))
-                elif angle_name in m.name:
-                    key = "sensors" if c.topic == SENSOR_ANGLES else "sim"
-                    rows[key].append((t, math.degrees(m.position[list(m.name).index(angle_name)])))
-    except ReaderError as e:
-        raise BagError(f"{bag}: cannot be read ({e})") from None
+    topics = set(bag_topics(bag))
+    want = {JOY, SENSOR_ANGLES, SIM_ANGLES, SIM_POWER, "/hydrodamp/valve/command", *p_topics}
+    if acc_topic:
+        want.add(acc_topic)
+    for topic, _, m in read_messages(bag, want):
+        if topic == "/hydrodamp/valve/command":
+            commands += 1
+            continue
+        if topic == SIM_POWER:
+            rows["energy"].append((m.data[0], m.data[2]))
+            continue
+        t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+        if topic == JOY:
+            if len(m.axes) > k:
+                rows["joy"].append((t, float(m.axes[k])))
+        elif topic in p_topics:
+            rows[p_topics[topic]].append((t, m.fluid_pressure / 1e5))
+        elif topic == acc_topic:
+            rows["acc"].append((t, getattr(m.linear_acceleration, acc_axis)))
+        elif angle_name in m.name:
+            key = "sensors" if topic == SENSOR_ANGLES else "sim"
+            rows[key].append((t, math.degrees(m.position[list(m.name).index(angle_name)])))
 
     def series(key: str) -> Series | None:
         if not rows[key]:

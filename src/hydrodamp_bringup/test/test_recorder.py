@@ -98,6 +98,8 @@ def test_recorded_messages_equal_the_published_ones(processes, ros_node, tmp_pat
     with (bag / "bag.mcap").open("rb") as f:
         n = sum(1 for _s, _c, _m, dec in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages(topics=[TOPIC]))
     assert n == len(in_bag)
+    for topic, ts in check_mcap_independently(bag / "bag.mcap").items():     # CRCs; log time per topic
+        assert all(b >= a for a, b in zip(ts, ts[1:])), topic
 
 
 def test_a_killed_recorder_leaves_a_recoverable_bag(processes, ros_node, tmp_path):
@@ -141,3 +143,82 @@ def test_ctrl_c_pressed_again_while_the_bag_closes_keeps_the_bag(processes, ros_
     _, msgs = recorded(bag)          # closed: read with its metadata, the 500 Hz pressure in it
     assert len(msgs) > 100
     processes.stop(plant)
+
+
+def check_mcap_independently(mcap_path: Path) -> dict[str, list[int]]:
+    """The bag's MCAP file read record by record with the mcap package (not rosbags): every chunk
+    carries the CRC32 of its records and it matches, none is empty or has a placeholder time range;
+    the log times per topic, in the order they were written."""
+    from binascii import crc32
+
+    from mcap.reader import make_reader
+    from mcap.records import Chunk
+    from mcap.stream_reader import StreamReader
+    with mcap_path.open("rb") as f:
+        chunks = [r for r in StreamReader(f, emit_chunks=True).records if isinstance(r, Chunk)]
+    assert chunks
+    for c in chunks:
+        assert c.compression == "" and c.uncompressed_crc != 0 and crc32(c.data) == c.uncompressed_crc
+        assert c.message_start_time <= c.message_end_time < 2**63 - 1
+    times: dict[str, list[int]] = {}
+    with mcap_path.open("rb") as f:
+        for _schema, channel, message in make_reader(f, validate_crcs=True).iter_messages(log_time_order=False):
+            times.setdefault(channel.topic, []).append(message.log_time)
+    return times
+
+
+def test_on_the_simulated_clock_log_times_are_one_clock_monotonic_and_near_the_stamps(processes, ros_node, tmp_path):
+    """The recorder on /clock logs each message at its receive time on the simulated clock: per
+    topic never going back, and within a few ms of the sample's own stamp (the wall-clock delay
+    subtracted from the simulated clock made them go back hundreds of times per topic)."""
+    plant = processes.node("hydrodamp_plant.plant_node", "plant", {"clock": "sim", "time_scale": 0.5})
+    got = Inbox()
+    ros_node.create_subscription(FluidPressure, TOPIC, got, 1000)
+    assert spin_until(ros_node, lambda: len(got) > 50, 40.0), processes.log(plant)
+    bag = tmp_path / "sim"
+    diag = Inbox()
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder_sim", {"output": str(bag), "use_sim_time": True})
+    assert spin_until(ros_node, lambda: recording(diag) > 5000, 40.0), processes.log(rec)
+    assert processes.stop(rec) == 0, processes.log(rec)
+    times = check_mcap_independently(bag / "sim.mcap")
+    for topic, ts in times.items():
+        assert all(b >= a for a, b in zip(ts, ts[1:])), topic
+    _, msgs, logged = recorded(bag, with_log_times=True)
+    import numpy as np
+    lag = np.array(logged[100:], float) - np.array([stamp(m) for m in msgs[100:]], float)
+    assert np.percentile(np.abs(lag), 99) < 20e6, np.percentile(lag, [1, 50, 99])    # ns: within 20 ms
+    processes.stop(plant)
+
+
+def test_a_failing_writer_is_an_error_at_once_and_ends_the_recorder(processes, ros_node, tmp_path):
+    """The disk refuses the bag's writes (a file size limit: EFBIG on the MCAP file): the recorder
+    says ERROR on /diagnostics within a second and ends with one line and exit 1, instead of
+    staying 'OK' until Ctrl-C."""
+    import resource
+    plant = processes.node("hydrodamp_plant.plant_node", "plant")
+    diag = Inbox()
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 200)
+    bag = tmp_path / "full"
+    limit = 256 * 1024
+
+    def small_disk():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)         # a write past the limit fails with EFBIG
+    log = (tmp_path / "rec.log").open("wb")
+    rec = subprocess.Popen([sys.executable, "-m", "hydrodamp_bringup.recorder_node", "--ros-args", "-p",
+                            f"output:={bag}", "-p", "flush_period_s:=0.2"], stdout=log, stderr=subprocess.STDOUT,
+                           preexec_fn=small_disk, start_new_session=True, cwd=REPO)
+    try:
+        ended = time.monotonic() + 60
+        while rec.poll() is None and time.monotonic() < ended:
+            rclpy.spin_once(ros_node, timeout_sec=0.05)
+        text = (tmp_path / "rec.log").read_text()
+        assert rec.returncode == 1, text
+        errors = [st for d in diag for st in d.status if st.name == "hydrodamp_recorder" and st.level == b"\x02"]
+        assert errors and "bag writer failed" in errors[-1].message, text
+        assert "File too large" in text and "Traceback" not in text, text
+    finally:
+        from conftest import stop_tree
+        stop_tree(rec)
+        processes.stop(plant)

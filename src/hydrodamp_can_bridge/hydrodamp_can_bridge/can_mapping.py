@@ -5,6 +5,8 @@ message or signal the DBC does not have, is refused with the key and the reason 
 """
 from __future__ import annotations
 
+import math
+
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -79,8 +81,13 @@ def load_dbc(path: Path) -> cantools.database.can.Database:
         raise ConfigError("dbc", str(path), "file not found", str(path)) from None
     except OSError as e:
         raise ConfigError("dbc", str(path), f"cannot be read ({e.strerror})", str(path)) from None
+    except UnicodeDecodeError:
+        raise ConfigError("dbc", str(path), "is not text: not a DBC file", str(path)) from None
     except cantools.database.errors.Error as e:   # UnsupportedDatabaseFormatError and the strict checks' errors
-        raise ConfigError("dbc", str(path), f"is not a valid DBC ({type(e).__name__}: {e})", str(path)) from None
+        # cantools quotes the offending input, which may span lines or be binary: its first line, shortened
+        text = (str(e).splitlines() or [""])[0]
+        text = "".join(ch if ch.isprintable() else "?" for ch in text)[:160]
+        raise ConfigError("dbc", str(path), f"is not a valid DBC ({type(e).__name__}: {text})", str(path)) from None
 
 
 def _num(d: dict, key: str, where: str, default: float | None = None, positive: bool = False) -> float:
@@ -89,21 +96,24 @@ def _num(d: dict, key: str, where: str, default: float | None = None, positive: 
         raise ConfigError(f"{where}.{key}", None, "is required")
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise ConfigError(f"{where}.{key}", v, "must be a number")
+    if not math.isfinite(v):
+        raise ConfigError(f"{where}.{key}", v, "must be finite (a NaN scale turns every reading into NaN)")
     if positive and not v > 0:
         raise ConfigError(f"{where}.{key}", v, "must be positive")
     return float(v)
 
 
-def _message(db, name, where: str):
+def _message(db, name, where: str, dbc: str):
     try:
         return db.get_message_by_name(str(name))
     except KeyError:
-        raise ConfigError(f"{where}.message", name, "no such message in the DBC") from None
+        raise ConfigError(f"{where}.message", name, f"no such message in the DBC {dbc}") from None
 
 
-def _signal(msg, name, where: str, key: str = "signal"):
+def _signal(msg, name, where: str, dbc: str, key: str = "signal"):
+    # the DBC named: a damaged or another DBC shows as a mapping that does not fit it
     if name not in [s.name for s in msg.signals]:
-        raise ConfigError(f"{where}.{key}", name, f"no such signal in DBC message {msg.name}")
+        raise ConfigError(f"{where}.{key}", name, f"no such signal in DBC message {msg.name} of {dbc}")
     return name
 
 
@@ -119,6 +129,7 @@ def load_mapping(path: str | Path) -> Mapping:
             raise ConfigError("dbc", data.get("dbc"), "must name the DBC file (relative to the mapping)")
         dbc_path = (path.parent / data["dbc"]).resolve()
         db = load_dbc(dbc_path)
+        dbc = dbc_path.name
         sensors: list[SensorField] = []
         for i, s in enumerate(data.get("sensors") or []):
             where = f"sensors[{i}]"
@@ -133,8 +144,8 @@ def load_mapping(path: str | Path) -> Mapping:
                 raise ConfigError(f"{where}.field", fld, f"is not a field of {typ} this bridge fills")
             if not str(s.get("topic", "")).startswith("/"):
                 raise ConfigError(f"{where}.topic", s.get("topic"), "must be an absolute topic name")
-            msg = _message(db, s.get("message"), where)
-            _signal(msg, s.get("signal"), where)
+            msg = _message(db, s.get("message"), where, dbc)
+            _signal(msg, s.get("signal"), where, dbc)
             if typ == "JointState" and not s.get("name"):
                 raise ConfigError(f"{where}.name", s.get("name"), "a JointState field needs the joint's name")
             sensors.append(SensorField(
@@ -151,13 +162,13 @@ def load_mapping(path: str | Path) -> Mapping:
             where = f"valves[{i}]"
             if not isinstance(v, dict) or not v.get("section"):
                 raise ConfigError(where, v, "must be a mapping with a section")
-            msg = _message(db, v.get("message"), where)
+            msg = _message(db, v.get("message"), where, dbc)
             counter = v.get("counter")
             valves.append(ValveChannel(
                 section=str(v["section"]), message=msg.name, frame_id=msg.frame_id,
-                raise_signal=_signal(msg, v.get("raise_signal"), where, "raise_signal"),
-                lower_signal=_signal(msg, v.get("lower_signal"), where, "lower_signal"),
-                counter=_signal(msg, counter, where, "counter") if counter else None,
+                raise_signal=_signal(msg, v.get("raise_signal"), where, dbc, "raise_signal"),
+                lower_signal=_signal(msg, v.get("lower_signal"), where, dbc, "lower_signal"),
+                counter=_signal(msg, counter, where, dbc, "counter") if counter else None,
                 period_s=_num(v, "period_s", where, 0.01, positive=True)))
         if not sensors and not valves:
             raise ConfigError("sensors", None, "the mapping maps nothing")

@@ -33,6 +33,26 @@ def deep_merge(base: Any, over: Any, key: str = "") -> Any:
     return over
 
 
+class StrictLoader(yaml.SafeLoader):
+    """PyYAML's safe loader that refuses a key given twice in one mapping (PyYAML keeps the last,
+    so the first of two ``authority:`` lines would be dropped without a word)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue      # '<<: *anchor': the merged keys may be overridden, that is what it is for
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r}", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
+StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, StrictLoader.construct_mapping)
+
+
 def read_yaml(path: str | Path) -> dict:
     """A YAML file's top-level mapping.
 
@@ -44,8 +64,10 @@ def read_yaml(path: str | Path) -> dict:
         text = path.read_text()
     except OSError as e:
         raise ConfigError("file", str(path), f"cannot be read ({e.strerror})", str(path)) from None
+    except UnicodeDecodeError:
+        raise ConfigError("file", str(path), "is not text (not UTF-8): not a YAML file", str(path)) from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=StrictLoader)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"

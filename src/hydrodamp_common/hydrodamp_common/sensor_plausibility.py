@@ -18,6 +18,22 @@ tens of microseconds):
   then the closed centre builds p_P up to the relief) and p_P <= p_W + dp_open + tol, where dp_open
   is the drop of the pump's whole flow across the fully open edge, rho/2 (Q_P / (c_d A_max))^2.
 
+- **stuck at a range limit**: a reading at full scale (within a step of ``range_max``) for
+  ``window_s`` (a 4-20 mA transducer with a broken wire reads over range; no workport of the suite's
+  machines reaches its sensor's full scale, the reliefs lie far below it); a reading at the range's
+  floor for ``window_s`` while the valve meters *into* that workport (the supply then builds its
+  pressure above tank; at rest a workport behind a counterbalance valve may well read zero, so
+  that alone is no fault);
+- **flicker**: ``flicker_count`` jumps of more than ``flicker_pa`` from one sample to the next within
+  ``flicker_window_s``, alternating in sign (a loose connector between two values). The fastest
+  hydraulic ringing of these machines (a few Hz at tens of bar) moves a reading by a few bar per
+  2 ms sample: a 20 bar jump back and forth is no pressure;
+- **the held load drifts**: with the valve closed (|i_n| inside the overlap) for ``hold_settle_s``,
+  the load force the two workports hold, p_WR A_R - p_WL A_L low-passed over ``hold_tau_s``, must
+  stay where it settled; a slow offset drift of one transducer against the other moves it (by more
+  than ``drift_pa`` on the raise side's area: the pair is named, which one drifted cannot be told).
+  Only for sections whose workports are the cylinder's chambers (no counterbalance valves, whose
+  pilot chambers trap the workports' oil at rest); ``drift_pa`` 0 switches it off.
 - **supply too low for damping**: below ``supply_min_pa``, half the supply's pressure with every
   section at rest (the load-sensing standby, or the constant flow's drop across the open centres):
   the pump is off or unloaded. The valve can then still let oil out of the raise chamber but not in,
@@ -30,7 +46,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .machine import piston_areas
+
 MIN_RESOLUTION_PA = 1e3     # 0.01 bar: what "unchanged" means for a sensor without quantisation
+DRIFT_PA = 15e5             # the held load's tolerance: 50 sigma of the low-passed 0.3 bar noise, a few
+                            # times the low-passed tail of a stop's ringing 2 s after the valve closed
 
 
 @dataclass(kw_only=True)
@@ -43,6 +63,13 @@ class PlausibilityConfig:
     open_drop_pa: float = 10e5      # dp_open: the pump's flow across the fully open edge
     supply_tolerance_pa: float = 20e5
     supply_min_pa: float = 0.0      # Pa: below this the supply cannot feed a raising correction
+    flicker_pa: float = 20e5        # a jump between two samples larger than this is no pressure
+    flicker_count: int = 6
+    flicker_window_s: float = 0.1
+    drift_pa: float = 0.0           # Pa on the raise side: the held load may move this much; 0 = no check
+    area_ratio: float = 1.0         # A_L / A_R: the load force in raise-side pressure, p_WR - ratio p_WL
+    hold_settle_s: float = 2.0      # valve closed this long before the held load counts as settled
+    hold_tau_s: float = 1.0         # its low-pass (the ringing after a stop dies out meanwhile)
     range_pa: tuple[float, float] = (-math.inf, math.inf)   # a reading at a range limit is clipped, not frozen
 
     def __post_init__(self) -> None:
@@ -74,16 +101,67 @@ class FrozenReading:
         return False
 
 
+class Flicker:
+    """One signal: the recent jumps beyond ``flicker_pa``, alternating in sign."""
+
+    def __init__(self, cfg: PlausibilityConfig):
+        self.cfg = cfg
+        self.last = math.nan
+        self.count, self.sign, self.since = 0, 0.0, 0.0
+
+    def update(self, value: float, dt: float) -> bool:
+        cfg = self.cfg
+        jump = value - self.last
+        self.last = value
+        self.since += dt
+        if self.since > cfg.flicker_window_s:
+            self.count = 0
+        if abs(jump) > cfg.flicker_pa:          # False for the first (NaN) sample
+            sign = math.copysign(1.0, jump)
+            self.count = self.count + 1 if sign != self.sign or self.count == 0 else 1
+            self.sign, self.since = sign, 0.0
+        return self.count >= cfg.flicker_count
+
+
+class HeldLoad:
+    """The load force the closed valve holds, p_WR - ratio p_WL, low-passed; where it settled."""
+
+    def __init__(self, cfg: PlausibilityConfig):
+        self.cfg = cfg
+        self.reset()
+
+    def reset(self) -> None:
+        self.closed_s, self.filtered, self.settled = 0.0, math.nan, math.nan
+
+    def update(self, p_raise: float, p_lower: float, closed: bool, dt: float) -> float:
+        """The drift from where it settled, Pa (0 until it has)."""
+        cfg = self.cfg
+        if not closed:
+            self.reset()
+            return 0.0
+        f = p_raise - cfg.area_ratio * p_lower
+        self.filtered = f if self.filtered != self.filtered else self.filtered + (f - self.filtered) * dt / cfg.hold_tau_s
+        self.closed_s += dt
+        if self.closed_s < cfg.hold_settle_s:
+            return 0.0
+        if self.settled != self.settled:
+            self.settled = self.filtered
+        return self.filtered - self.settled
+
+
 class SectionPlausibility:
-    """The frozen check of one section's two workport readings, and the supply check on them."""
+    """The checks of one section's two workport readings and the supply (module docstring)."""
 
     def __init__(self, cfg: PlausibilityConfig, labels: tuple[str, str] = ("raise pressure", "lower pressure")):
         self.cfg = cfg
         self.labels = labels
         self.readings = (FrozenReading(cfg.step_pa), FrozenReading(cfg.step_pa))
+        self.flicker = (Flicker(cfg), Flicker(cfg))
+        self.held = HeldLoad(cfg)
         self.other_at_anchor = [math.nan, math.nan]   # the other workport when this one last moved
         self.metering_s = 0.0
         self.open_s = [0.0, 0.0]                      # fully open into raise / lower this long
+        self.feed_s = [0.0, 0.0]                      # metering into raise / lower this long
 
     def step(self, p_raise: float, p_lower: float, current: float, dt: float,
              p_supply: float | None = None) -> str | None:
@@ -94,7 +172,18 @@ class SectionPlausibility:
         into = 0 if current > 0.0 else 1
         self.open_s[into] = self.open_s[into] + dt if a >= cfg.saturation else 0.0
         self.open_s[1 - into] = 0.0
+        self.feed_s[into] = self.feed_s[into] + dt if a > cfg.overlap else 0.0
+        self.feed_s[1 - into] = 0.0
         values = (p_raise, p_lower)
+        for k in (0, 1):
+            if self.flicker[k].update(values[k], dt):
+                return (f"{self.labels[k]}: flickers ({self.flicker[k].count} jumps of more than "
+                        f"{cfg.flicker_pa / 1e5:.0f} bar back and forth within {cfg.flicker_window_s * 1e3:.0f} ms)")
+        if cfg.drift_pa > 0.0:
+            drift = self.held.update(p_raise, p_lower, a <= cfg.overlap, dt)
+            if abs(drift) > cfg.drift_pa:
+                return (f"{self.labels[0]} and {self.labels[1]} drift apart with the valve closed: the load they "
+                        f"hold moved {drift / 1e5:+.1f} bar (raise side) since it settled")
         if p_supply is not None and p_supply < cfg.supply_min_pa:
             return (f"supply pressure {p_supply / 1e5:.1f} bar below the {cfg.supply_min_pa / 1e5:.1f} bar damping "
                     "needs (pump off or unloaded: a correction could only lower)")
@@ -103,7 +192,14 @@ class SectionPlausibility:
                 self.other_at_anchor[k] = values[1 - k]
         for k in (0, 1):
             r = self.readings[k]
-            if r.unchanged_s < cfg.window_s or not cfg.range_pa[0] + cfg.step_pa < r.anchor < cfg.range_pa[1] - cfg.step_pa:
+            if r.unchanged_s < cfg.window_s:
+                continue
+            if r.anchor >= cfg.range_pa[1] - cfg.step_pa:
+                return f"{self.labels[k]}: stuck at full scale ({r.anchor / 1e5:.1f} bar) for {r.unchanged_s:.2f} s"
+            if r.anchor <= cfg.range_pa[0] + cfg.step_pa:
+                if self.feed_s[k] >= cfg.window_s:
+                    return (f"{self.labels[k]}: stuck at zero ({r.anchor / 1e5:.2f} bar) for {r.unchanged_s:.2f} s "
+                            f"while the valve meters into it (|i_n| {a:.2f})")
                 continue
             if self.metering_s >= cfg.window_s:
                 return (f"{self.labels[k]}: frozen at {r.anchor / 1e5:.2f} bar for {r.unchanged_s:.2f} s "
@@ -126,8 +222,11 @@ class SectionPlausibility:
     def reset(self) -> None:
         for r in self.readings:
             r.anchor, r.unchanged_s = math.nan, 0.0
+        self.flicker = (Flicker(self.cfg), Flicker(self.cfg))
+        self.held.reset()
         self.metering_s = 0.0
         self.open_s = [0.0, 0.0]
+        self.feed_s = [0.0, 0.0]
 
 
 def config_for(machine, section_index: int, **overrides) -> PlausibilityConfig:
@@ -146,6 +245,11 @@ def config_for(machine, section_index: int, **overrides) -> PlausibilityConfig:
     pr = machine.sensors.pressure
     kw = dict(resolution_pa=pr.resolution, overlap=overlap, saturation=saturation, open_drop_pa=drop,
               range_pa=(pr.range_min, pr.range_max), supply_min_pa=0.5 * idle_supply_pressure(machine))
+    cyl = getattr(s, "cylinder", None)
+    if cyl is not None and getattr(s, "counterbalance", None) is None:
+        # the workports are the chambers: the load they hold is p_WR - (A_L / A_R) p_WL
+        a_bore, a_rod = piston_areas(cyl)
+        kw.update(drift_pa=DRIFT_PA, area_ratio=a_rod / a_bore)
     kw.update(overrides)
     return PlausibilityConfig(**kw)
 

@@ -84,3 +84,70 @@ def test_the_settings_come_from_the_description():
     with pytest.raises(ValueError, match="window_s"):
         PlausibilityConfig(window_s=0.0)
 
+
+
+def test_a_reading_stuck_at_full_scale_is_found_at_rest_too():
+    n = 500
+    why, i = run(SectionPlausibility(CFG), np.full(n, 500e5), noisy(20e5, n, 1), np.zeros(n))
+    assert why is not None and "raise pressure: stuck at full scale (500.0 bar)" in why and 0.24 <= i * DT <= 0.27
+
+
+def test_a_reading_stuck_at_zero_is_found_only_while_the_valve_feeds_its_workport():
+    """A workport behind a counterbalance valve may read zero at rest: no fault. Fed by the valve,
+    its pressure must rise above tank: zero for the window is a fault."""
+    n = 1000
+    why, _ = run(SectionPlausibility(CFG), np.zeros(n), noisy(20e5, n, 1), np.zeros(n))
+    assert why is None
+    why, i = run(SectionPlausibility(CFG), np.zeros(n), noisy(20e5, n, 1), np.full(n, 0.6))
+    assert why is not None and "raise pressure: stuck at zero" in why and "meters into it" in why
+    assert 0.24 <= i * DT <= 0.27
+
+
+def test_a_flickering_reading_is_found_and_a_hard_ringing_is_not():
+    n = 1000
+    t = np.arange(n) * DT
+    flicker = np.where(np.arange(n) % 2 == 0, 100e5, 60e5)            # a loose connector, 40 bar apart
+    why, i = run(SectionPlausibility(CFG), noisy(20e5, n), flicker, np.zeros(n))
+    assert why is not None and "lower pressure: flickers" in why and i * DT < 0.02
+    ringing = 100e5 + 50e5 * np.sin(2 * np.pi * 10.0 * t)              # +-50 bar at 10 Hz: 3 bar per sample
+    why, _ = run(SectionPlausibility(CFG), ringing, noisy(20e5, n, 1), np.zeros(n))
+    assert why is None
+
+
+def drifting(n, rate_pa_s, start_s=3.0, seed=0):
+    t = np.arange(n) * DT
+    return noisy(100e5, n, seed) + np.where(t > start_s, rate_pa_s * (t - start_s), 0.0)
+
+
+def test_a_slow_offset_drift_against_the_other_workport_is_found_with_the_valve_closed():
+    cfg = PlausibilityConfig(resolution_pa=0.12e5, overlap=0.42, saturation=0.87, range_pa=(0.0, 500e5),
+                             drift_pa=15e5, area_ratio=0.5)
+    n = int(30.0 / DT)
+    why, i = run(SectionPlausibility(cfg), drifting(n, 2e5), noisy(30e5, n, 1), np.zeros(n))   # 2 bar/s from 3 s
+    assert why is not None and "drift apart with the valve closed" in why
+    assert 3.0 + 7.5 < i * DT < 3.0 + 9.5             # 15 bar at 2 bar/s, behind the 1 s low-pass
+    # without drift, a minute at rest is fine; so is the ringing after a stop (both sides ring, the
+    # held load with them, dying out over a second)
+    n = int(60.0 / DT)
+    why, _ = run(SectionPlausibility(cfg), drifting(n, 0.0), noisy(30e5, n, 1), np.zeros(n))
+    assert why is None
+    t = np.arange(n) * DT
+    ring = 40e5 * np.exp(-t / 1.0) * np.sin(2 * np.pi * 2.5 * t)
+    why, _ = run(SectionPlausibility(cfg), noisy(100e5, n) + ring, noisy(30e5, n, 1) - 0.3 * ring, np.zeros(n))
+    assert why is None
+    # the valve open: the load moves with the motion, nothing is held, nothing checked
+    why, _ = run(SectionPlausibility(cfg), drifting(int(30.0 / DT), 2e5), noisy(30e5, int(30.0 / DT), 1),
+                 np.full(int(30.0 / DT), 0.6))
+    assert why is None or "drift" not in why
+
+
+def test_a_supply_below_what_damping_needs_is_found():
+    m = load_machine(config_dir() / "excavator.yaml")
+    cfg = config_for(m, 0)
+    assert cfg.supply_min_pa == pytest.approx(0.5 * 25e5)               # half the load-sensing standby
+    assert cfg.drift_pa > 0.0                                           # the workports are its chambers
+    n = 100
+    why, i = run(SectionPlausibility(cfg), noisy(80e5, n), noisy(20e5, n, 1), np.zeros(n), np.full(n, 2e5))
+    assert why is not None and "supply pressure 2.0 bar below the 12.5 bar damping needs" in why and i == 0
+    crane = load_machine(config_dir() / "crane.yaml")
+    assert config_for(crane, 0).drift_pa == 0.0                          # behind counterbalance valves: no check

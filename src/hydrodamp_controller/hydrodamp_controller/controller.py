@@ -65,16 +65,29 @@ SPOOL_OVERSHOOT = 0.015
 QUIET_S = 0.3
 RESTART_DEADBANDS = 3.0
 
-# Hard limit on the correction's current (valve current minus lever) from one sample to the next,
-# fixed by the valve and no parameter: the jump over the larger overlap, plus STEP_BEYOND_OVERLAP.
-# The correction must jump the overlap to act at rest, but a reversal from one metering edge to the
-# other in one sample (seen at 1.17 of full current with a live authority and slew far above the
-# shipped ones) would slam the spool across; limited, it spends one sample inside the overlap.
-# 0.1 per sample is 50 /s at 500 Hz, over twice the current the shipped slew rate (20 /s of
-# opening) asks for through the steepest metering map (for_machine). Exempt is only the removal of
-# the correction (the lever's own current: a fault's pass-through, open loop), which must act in
-# the sample it is decided in, and is what the valve gets without the controller.
-STEP_BEYOND_OVERLAP = 0.1
+# Hard limit on the valve current's step per sample with the lever held, fixed in the code and raised
+# by no parameter: beyond the metering edges the current moves by at most METERING_STEP of full
+# current from one sample to the next (metering_distance: the overlap, where the spool meters
+# nothing, counts as no distance, so a correction may still jump it at rest and reverse from one
+# edge to the other in one sample, which the stop needs). What it cuts is a slam from deep in one
+# direction to deep in the other (seen at 1.17 of full current in one sample with a live authority
+# and slew far above the shipped ones). Shipped settings never reach it: 20 /s of opening is 0.04
+# of opening per 2 ms sample. A limit of the raw current instead (the overlap plus 0.1) delayed the
+# open-centre crane's raising corrections at rest, whose current must first close the centre
+# bypass, behind its lowering ones, and the boom crept 0.13 deg after a stop (0.05 without).
+# Exempt: the lever's own move, and the correction's removal (a fault's pass-through, open loop),
+# which must act in the sample it is decided in.
+METERING_STEP = 0.5
+
+
+def metering_distance(shaper: MeteringMap, i: float) -> float:
+    """The current beyond the metering edge it is on (signed): 0 inside the overlap, where the spool
+    meters nothing; |i| - start beyond it."""
+    if i > shaper.raise_edge.start:
+        return i - shaper.raise_edge.start
+    if i < -shaper.lower_edge.start:
+        return i + shaper.lower_edge.start
+    return 0.0
 
 
 @dataclass(kw_only=True)
@@ -152,8 +165,7 @@ class DampingController:
         self._quiet_s = np.zeros(n)            # how long the demand has been zero with the lever at rest
         self._restart = db * RESTART_DEADBANDS
         self._min_demand = [SPOOL_OVERSHOOT * max(m.overlap(1.0), m.overlap(-1.0)) for m in self.maps]
-        self.step_limit = [max(m.overlap(1.0), m.overlap(-1.0)) + STEP_BEYOND_OVERLAP for m in self.maps]
-        self._correction = [0.0] * n           # the current sent minus the lever, last sample
+        self._previous = [(0.0, 0.0)] * n      # (lever, current sent), last sample
         self.feedback = schedule.feedback
         self.scale = FEEDBACK_SCALE[self.feedback]
         # load the compiled lookup now: its first call reads numba's cache (up to a second in a new
@@ -201,15 +213,17 @@ class DampingController:
         return u
 
     def _limit_step(self, k: int, lever: float, current: float) -> float:
-        """The current sent: its correction (current - lever) moved by at most ``step_limit`` from
-        the last sample's (see STEP_BEYOND_OVERLAP) unless it is removed, the sum in [-1, 1]."""
-        last, lim = self._correction[k], self.step_limit[k]
-        if current == lever:
-            self._correction[k] = 0.0
-            return current
-        u = min(max(current - lever, last - lim), last + lim)
-        out = min(max(lever + u, -1.0), 1.0)
-        self._correction[k] = out - lever
+        """The current sent: with the lever held, at most METERING_STEP from the last sample's in
+        :func:`metering_distance`, unless the correction is removed (the current is the lever's)."""
+        last_lever, last = self._previous[k]
+        out = current
+        if current != lever and lever == last_lever:
+            m = self.maps[k]
+            z0, z1 = metering_distance(m, last), metering_distance(m, current)
+            if abs(z1 - z0) > METERING_STEP:
+                z = z0 + math.copysign(METERING_STEP, z1 - z0)
+                out = m.raise_edge.start + z if z > 0.0 else (-m.lower_edge.start + z if z < 0.0 else lever)
+        self._previous[k] = (lever, out)
         return out
 
     def leaves_zero(self, command) -> bool:

@@ -210,26 +210,25 @@ def test_a_cut_of_authority_acts_in_the_same_sample():
     assert sup.limited(0.3, None) == pytest.approx(0.05)   # not slewed down at 1 /s over 0.25 s
 
 
-def test_the_current_never_steps_more_than_the_overlap_jump_per_sample():
-    """With the lever at rest a correction must jump the valve's overlap to act; a reversal from one
-    metering edge to the other in one sample (2 x overlap) is cut at the hard limit, which no
-    supervisor setting raises: the current passes one sample inside the overlap. Removing the
-    correction (fallback) stays immediate."""
-    from hydrodamp_controller.controller import STEP_BEYOND_OVERLAP
+def test_beyond_the_overlap_the_current_never_steps_more_than_the_hard_limit_per_sample():
+    """With the lever at rest a correction must jump the valve's overlap to act and may reverse from
+    one metering edge to the other; beyond the edges its current moves by at most METERING_STEP per
+    sample, whatever the supervisor allows (here authority 1 and slew 1e6: edge-to-edge slams at
+    saturation, 1.8 of full current, without the limit). Removing the correction stays immediate."""
+    from hydrodamp_controller.controller import METERING_STEP, metering_distance
     from hydrodamp_controller.valve_command import MeteringMap
     sched = constant_schedule(SECTIONS, {s: {"raise": (-5.0, 0.0, 0.0), "lower": (-5.0, 0.0, 0.0)} for s in SECTIONS})
     maps = [MeteringMap.linear(0.4, 0.9) for _ in SECTIONS]
     ctl = DampingController(SECTIONS, DT, sched, SupervisorConfig(authority=1.0, slew_rate=1e6, recovery_hold_s=0.0,
                                                                   recovery_ramp_s=0.0), deadband=0.0, maps=maps)
-    limit = 0.4 + STEP_BEYOND_OVERLAP
-    assert ctl.step_limit == [pytest.approx(limit)] * 2
     out = []
     for i in range(600):                                   # a square ringing of +-50 bar: reversals every 50 ms
         p = 100e5 + (50e5 if (i // 25) % 2 else -50e5)
         out.append(ctl.step(np.zeros(2), np.array([p, p]), np.array([20e5, 20e5]), np.zeros(2)))
     out = np.array(out)
-    steps = np.abs(np.diff(out[:, 1]))
-    assert steps.max() <= limit + 1e-12
-    assert out[:, 1].max() > 0.6 and out[:, 1].min() < -0.6          # it does reverse, edge to edge
+    z = np.array([metering_distance(maps[1], i) for i in out[:, 1]])
+    assert np.abs(np.diff(z)).max() <= METERING_STEP + 1e-12
+    assert out[:, 1].max() >= 0.9 and out[:, 1].min() <= -0.9           # it does reach saturation both ways
+    assert np.abs(np.diff(out[:, 1])).max() > 0.8                       # the overlap is jumped, edge to edge
     n = ctl.step(np.zeros(2), np.array([p, p]), np.array([20e5, 20e5]), np.array([1.0, 1.0]))   # stale
     assert np.all(n == 0.0)

@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from hydrodamp_common.bags import read_messages
+from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.operator_profile import OperatorProfile
 
 from .costs import TARGET_ALIASES, CostSpec
@@ -135,29 +137,25 @@ def profile_from_bag(bag: str | Path, sections: list[str], angle_names: list[str
     runs from the first message. The initial angles are the first ``/hydrodamp/sim/joint_states``
     (simulator) or ``/hydrodamp/joint_states`` (machine angle sensors) sample, the load the last
     ``/hydrodamp/estimator/load_mass`` if recorded. ``angle_names``: the sections' joint names
-    (the machine description's ``joint.angle_name``)."""
-    from rosbags.highlevel import (
-        AnyReader,  # only this entry point needs the bag reader
-    )
+    (the machine description's ``joint.angle_name``).
 
+    Raises:
+        ConfigError: the bag cannot be read, or holds no lever to replay."""
     bag = Path(bag)
     joy, first_angles, load = [], None, None
-    with AnyReader([bag]) as r:
-        want = {joy_topic, "/hydrodamp/sim/joint_states", "/hydrodamp/joint_states", "/hydrodamp/estimator/load_mass"}
-        conns = [c for c in r.connections if c.topic in want]
-        for c, t_ns, raw in r.messages(connections=conns):
-            m = r.deserialize(raw, c.msgtype)
-            if c.topic == joy_topic:
-                ax = list(m.axes)[:len(sections)]
-                joy.append([t_ns * 1e-9] + ax + [0.0] * (len(sections) - len(ax)))
-            elif c.topic.endswith("joint_states") and first_angles is None:
-                names = list(m.name)
-                first_angles = {s: m.position[names.index(a)] for s, a in zip(sections, angle_names)
-                                if a in names}
-            elif c.topic == "/hydrodamp/estimator/load_mass":
-                load = float(m.data)
+    want = {joy_topic, "/hydrodamp/sim/joint_states", "/hydrodamp/joint_states", "/hydrodamp/estimator/load_mass"}
+    for topic, t_ns, m in read_messages(bag, want):
+        if topic == joy_topic:
+            ax = list(m.axes)[:len(sections)]
+            joy.append([t_ns * 1e-9] + ax + [0.0] * (len(sections) - len(ax)))
+        elif topic.endswith("joint_states") and first_angles is None:
+            names = list(m.name)
+            first_angles = {s: m.position[names.index(a)] for s, a in zip(sections, angle_names)
+                            if a in names}
+        elif topic == "/hydrodamp/estimator/load_mass":
+            load = float(m.data)
     if not joy:
-        raise ValueError(f"{bag}: no {joy_topic} messages recorded, nothing to replay")
+        raise ConfigError("bag", str(bag), f"has no {joy_topic} messages, nothing to replay")
     arr = np.array(joy)
     arr[:, 0] -= arr[0, 0]
     keep = np.concatenate([[True], np.any(np.diff(arr[:, 1:], axis=0) != 0.0, axis=1)])   # changes only
