@@ -42,6 +42,7 @@ BENCHMARKS = [
     ("record_throughput", ["--seconds", "120"], {}),
     ("crane_feedback", [], {}),
     ("crane_configurations", [], {"energy_saving_4_vs_1_pct": "42.7 % (7.4, Fig. 56-57)"}),
+    ("fault_matrix", [], {}),
 ]
 
 

@@ -90,7 +90,7 @@ def test_the_loader_drives_with_the_boom_held_and_the_controller_damping(process
     assert load[-1].data == pytest.approx(2250.0, rel=0.15)
     # damping, not passing through (a loaded 2-core machine may starve an input for a moment)
     statuses = [s for d in diag[-4:] for s in d.status if s.name == "hydrodamp_controller: boom"]
-    assert sum(mode(s) == "damping" for s in statuses) >= len(statuses) / 2, [s.message for s in statuses]
+    assert sum(mode(s) == "damping" for s in statuses) >= len(statuses) / 2, sorted({s.message for d in diag for s in d.status if s.name == "hydrodamp_controller: boom"})
     for p in procs:
         assert processes.stop(p) == 0, processes.log(p)
     assert math.isfinite(u.mean())

@@ -23,7 +23,6 @@ from hydrodamp_common.errors import ConfigError
 
 from .bag_writer import TYPESTORE
 
-
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 
 

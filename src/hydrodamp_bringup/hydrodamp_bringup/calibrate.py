@@ -30,10 +30,10 @@ from pathlib import Path
 import numpy as np
 
 from hydrodamp_common import cli
-from hydrodamp_common.config_files import read_yaml_extends, resolve_config
-from hydrodamp_common.description import load_machine
 from hydrodamp_common.bags import read_messages
 from hydrodamp_common.bags import topics as bag_topics
+from hydrodamp_common.config_files import read_yaml_extends, resolve_config
+from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import CalibrationError, ConfigError
 from hydrodamp_tuner.calibration import (
     Fit,

@@ -28,10 +28,10 @@ import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
 from hydrodamp_common import cli
-from hydrodamp_common.config_files import resolve_config
-from hydrodamp_common.description import load_machine
 from hydrodamp_common.bags import read_messages
 from hydrodamp_common.bags import topics as bag_topics
+from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
 from hydrodamp_controller.performance import j_psi, reference_fit
 

@@ -6,7 +6,6 @@ message or signal the DBC does not have, is refused with the key and the reason 
 from __future__ import annotations
 
 import math
-
 import re
 from dataclasses import dataclass, field
 from pathlib import Path

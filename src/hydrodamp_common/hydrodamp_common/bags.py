@@ -99,7 +99,7 @@ def open_reader(bag: str | Path):
 
     Raises:
         ConfigError: the bag cannot be read."""
-    from rosbags.highlevel import AnyReader, AnyReaderError   # the bag reader only where a bag is read
+    from rosbags.highlevel import AnyReader, AnyReaderError  # the bag reader only where a bag is read
     from rosbags.rosbag2 import ReaderError
     bag = check_layout(bag)
     try:

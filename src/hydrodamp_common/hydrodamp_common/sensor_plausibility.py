@@ -18,12 +18,14 @@ tens of microseconds):
   then the closed centre builds p_P up to the relief) and p_P <= p_W + dp_open + tol, where dp_open
   is the drop of the pump's whole flow across the fully open edge, rho/2 (Q_P / (c_d A_max))^2.
 
-- **stuck at a range limit**: a reading at full scale (within a step of ``range_max``) for
+- **stuck at a range limit**: a jump of more than ``flicker_pa`` in one sample onto a range limit
+  (a broken wire or a shorted transducer; at once); a reading at full scale (within a step of ``range_max``) for
   ``window_s`` (a 4-20 mA transducer with a broken wire reads over range; no workport of the suite's
-  machines reaches its sensor's full scale, the reliefs lie far below it); a reading at the range's
-  floor for ``window_s`` while the valve meters *into* that workport (the supply then builds its
-  pressure above tank; at rest a workport behind a counterbalance valve may well read zero, so
-  that alone is no fault);
+  machines reaches its sensor's full scale, the reliefs lie far below it); a raise reading at the
+  range's floor for ``window_s`` while the valve meters into the raise workport (the supply lifts
+  the load through it, so it carries the load pressure; at rest a workport behind a counterbalance
+  valve may well read zero, and the lower workport of a boom that the load pulls down reads near
+  tank even while it is fed, so neither is a fault);
 - **flicker**: ``flicker_count`` jumps of more than ``flicker_pa`` from one sample to the next within
   ``flicker_window_s``, alternating in sign (a loose connector between two values). The fastest
   hydraulic ringing of these machines (a few Hz at tens of bar) moves a reading by a few bar per
@@ -32,8 +34,9 @@ tens of microseconds):
   the load force the two workports hold, p_WR A_R - p_WL A_L low-passed over ``hold_tau_s``, must
   stay where it settled; a slow offset drift of one transducer against the other moves it (by more
   than ``drift_pa`` on the raise side's area: the pair is named, which one drifted cannot be told).
-  Only for sections whose workports are the cylinder's chambers (no counterbalance valves, whose
-  pilot chambers trap the workports' oil at rest); ``drift_pa`` 0 switches it off.
+  Only for a standing machine's sections whose workports are the cylinder's chambers (no
+  counterbalance valves, whose pilot chambers trap the workports' oil at rest; not a wheel loader,
+  whose boom's load moves with the road); ``drift_pa`` 0 switches it off.
 - **supply too low for damping**: below ``supply_min_pa``, half the supply's pressure with every
   section at rest (the load-sensing standby, or the constant flow's drop across the open centres):
   the pump is off or unloaded. The valve can then still let oil out of the raise chamber but not in,
@@ -162,6 +165,7 @@ class SectionPlausibility:
         self.metering_s = 0.0
         self.open_s = [0.0, 0.0]                      # fully open into raise / lower this long
         self.feed_s = [0.0, 0.0]                      # metering into raise / lower this long
+        self.suspect: list[str | None] = [None, None]  # found frozen or stuck: the reason, until it moves
 
     def step(self, p_raise: float, p_lower: float, current: float, dt: float,
              p_supply: float | None = None) -> str | None:
@@ -188,26 +192,24 @@ class SectionPlausibility:
             return (f"supply pressure {p_supply / 1e5:.1f} bar below the {cfg.supply_min_pa / 1e5:.1f} bar damping "
                     "needs (pump off or unloaded: a correction could only lower)")
         for k in (0, 1):
+            last = self.readings[k].anchor
             if self.readings[k].update(values[k], dt):
                 self.other_at_anchor[k] = values[1 - k]
+                self.suspect[k] = None       # it moved: alive again
+                limit = self._at_limit(values[k])
+                if limit and abs(values[k] - last) > cfg.flicker_pa:
+                    # a held pressure does not fall 20 bar onto the range floor in one sample: a
+                    # broken wire, a shorted transducer (or a burst hose: a fault all the same)
+                    self.suspect[k] = (f"{self.labels[k]}: jumped from {last / 1e5:.1f} bar to {limit} "
+                                       f"({values[k] / 1e5:.1f} bar) in one sample (until it moves again)")
+                    return self.suspect[k]
+            elif self.suspect[k] is not None:
+                return self.suspect[k]       # found frozen or stuck, and not moved since
         for k in (0, 1):
-            r = self.readings[k]
-            if r.unchanged_s < cfg.window_s:
-                continue
-            if r.anchor >= cfg.range_pa[1] - cfg.step_pa:
-                return f"{self.labels[k]}: stuck at full scale ({r.anchor / 1e5:.1f} bar) for {r.unchanged_s:.2f} s"
-            if r.anchor <= cfg.range_pa[0] + cfg.step_pa:
-                if self.feed_s[k] >= cfg.window_s:
-                    return (f"{self.labels[k]}: stuck at zero ({r.anchor / 1e5:.2f} bar) for {r.unchanged_s:.2f} s "
-                            f"while the valve meters into it (|i_n| {a:.2f})")
-                continue
-            if self.metering_s >= cfg.window_s:
-                return (f"{self.labels[k]}: frozen at {r.anchor / 1e5:.2f} bar for {r.unchanged_s:.2f} s "
-                        f"while the valve meters (|i_n| {a:.2f})")
-            moved = abs(values[1 - k] - self.other_at_anchor[k])
-            if moved > cfg.moving_pa:
-                return (f"{self.labels[k]}: frozen at {r.anchor / 1e5:.2f} bar for {r.unchanged_s:.2f} s "
-                        f"while the {self.labels[1 - k]} moved {moved / 1e5:.1f} bar")
+            why = self._stuck(k, a)
+            if why:
+                self.suspect[k] = why + " (until it moves again)"
+                return why
         if p_supply is not None and self.open_s[into] >= cfg.window_s:
             p_w = values[into]
             if p_supply < p_w - cfg.supply_tolerance_pa:
@@ -219,7 +221,36 @@ class SectionPlausibility:
                         f"({cfg.open_drop_pa / 1e5:.1f} bar)")
         return None
 
+    def _at_limit(self, value: float) -> str:
+        """'full scale' or 'zero' for a reading within a step of a range limit, else ''."""
+        cfg = self.cfg
+        if value >= cfg.range_pa[1] - cfg.step_pa:
+            return "full scale"
+        return "zero" if value <= cfg.range_pa[0] + cfg.step_pa else ""
+
+    def _stuck(self, k: int, a: float) -> str | None:
+        """Why reading k is frozen or stuck at a range limit (None if it is not)."""
+        cfg, r = self.cfg, self.readings[k]
+        if r.unchanged_s < cfg.window_s:
+            return None
+        if r.anchor >= cfg.range_pa[1] - cfg.step_pa:
+            return f"{self.labels[k]}: stuck at full scale ({r.anchor / 1e5:.1f} bar) for {r.unchanged_s:.2f} s"
+        if r.anchor <= cfg.range_pa[0] + cfg.step_pa:
+            if k == 0 and self.feed_s[0] >= cfg.window_s:
+                return (f"{self.labels[k]}: stuck at zero ({r.anchor / 1e5:.2f} bar) for {r.unchanged_s:.2f} s "
+                        f"while the valve meters into it (|i_n| {a:.2f})")
+            return None
+        if self.metering_s >= cfg.window_s:
+            return (f"{self.labels[k]}: frozen at {r.anchor / 1e5:.2f} bar for {r.unchanged_s:.2f} s "
+                    f"while the valve meters (|i_n| {a:.2f})")
+        moved = abs(self.readings[1 - k].anchor - self.other_at_anchor[k])
+        if moved > cfg.moving_pa:
+            return (f"{self.labels[k]}: frozen at {r.anchor / 1e5:.2f} bar for {r.unchanged_s:.2f} s "
+                    f"while the {self.labels[1 - k]} moved {moved / 1e5:.1f} bar")
+        return None
+
     def reset(self) -> None:
+        self.suspect = [None, None]
         for r in self.readings:
             r.anchor, r.unchanged_s = math.nan, 0.0
         self.flicker = (Flicker(self.cfg), Flicker(self.cfg))
@@ -246,7 +277,7 @@ def config_for(machine, section_index: int, **overrides) -> PlausibilityConfig:
     kw = dict(resolution_pa=pr.resolution, overlap=overlap, saturation=saturation, open_drop_pa=drop,
               range_pa=(pr.range_min, pr.range_max), supply_min_pa=0.5 * idle_supply_pressure(machine))
     cyl = getattr(s, "cylinder", None)
-    if cyl is not None and getattr(s, "counterbalance", None) is None:
+    if cyl is not None and getattr(s, "counterbalance", None) is None and getattr(machine, "kind", "") != "wheel_loader":
         # the workports are the chambers: the load they hold is p_WR - (A_L / A_R) p_WL
         a_bore, a_rod = piston_areas(cyl)
         kw.update(drift_pa=DRIFT_PA, area_ratio=a_rod / a_bore)

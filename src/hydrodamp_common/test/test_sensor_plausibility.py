@@ -92,15 +92,18 @@ def test_a_reading_stuck_at_full_scale_is_found_at_rest_too():
     assert why is not None and "raise pressure: stuck at full scale (500.0 bar)" in why and 0.24 <= i * DT <= 0.27
 
 
-def test_a_reading_stuck_at_zero_is_found_only_while_the_valve_feeds_its_workport():
+def test_a_raise_reading_stuck_at_zero_is_found_only_while_the_valve_feeds_it():
     """A workport behind a counterbalance valve may read zero at rest: no fault. Fed by the valve,
-    its pressure must rise above tank: zero for the window is a fault."""
+    the raise workport carries the load: zero for the window is a fault. The lower workport of a
+    boom the load pulls down reads near tank while fed (the loader's, or an unmeasured one): no fault."""
     n = 1000
     why, _ = run(SectionPlausibility(CFG), np.zeros(n), noisy(20e5, n, 1), np.zeros(n))
     assert why is None
     why, i = run(SectionPlausibility(CFG), np.zeros(n), noisy(20e5, n, 1), np.full(n, 0.6))
     assert why is not None and "raise pressure: stuck at zero" in why and "meters into it" in why
     assert 0.24 <= i * DT <= 0.27
+    why, _ = run(SectionPlausibility(CFG), noisy(120e5, n), np.zeros(n), np.full(n, -0.6))
+    assert why is None
 
 
 def test_a_flickering_reading_is_found_and_a_hard_ringing_is_not():
@@ -151,3 +154,31 @@ def test_a_supply_below_what_damping_needs_is_found():
     assert why is not None and "supply pressure 2.0 bar below the 12.5 bar damping needs" in why and i == 0
     crane = load_machine(config_dir() / "crane.yaml")
     assert config_for(crane, 0).drift_pa == 0.0                          # behind counterbalance valves: no check
+
+
+def test_a_reading_found_stuck_stays_suspect_until_it_moves_again():
+    """Found stuck at zero while the valve fed the raise workport, the reading stays a fault once the
+    fallback has closed the valve (the condition that showed it is gone, the sensor is not mended:
+    released, a correction on it moved the boom 0.5 deg at rest in bench/fault_matrix.py), and is
+    plausible again once it moves."""
+    check = SectionPlausibility(CFG)
+    n = 300
+    why, _ = run(check, np.zeros(n), noisy(20e5, n, 1), np.full(n, 0.6))
+    assert why is not None and "stuck at zero" in why
+    why, _ = run(check, np.zeros(n), noisy(20e5, n, 2), np.zeros(n))            # the valve closed: still stuck
+    assert why is not None and "until it moves again" in why
+    why, _ = run(check, noisy(80e5, n, 3), noisy(20e5, n, 4), np.zeros(n))       # alive again
+    assert why is None
+
+
+def test_a_jump_onto_a_range_limit_is_a_fault_at_once():
+    """A held 70 bar falling to zero in one 2 ms sample is a broken wire, not a pressure: found in
+    that sample, at rest too (given the window, a correction on it lifted the boom 0.5 deg)."""
+    n = 200
+    p = noisy(70e5, n)
+    p[100:] = 0.0
+    why, i = run(SectionPlausibility(CFG), p, noisy(20e5, n, 1), np.zeros(n))
+    assert why is not None and "jumped from" in why and "to zero" in why and i == 100
+    ramp = np.linspace(70e5, 0.0, 400)                     # a chamber emptying over 0.8 s: no fault
+    why, _ = run(SectionPlausibility(CFG), ramp, noisy(20e5, 400, 1), np.zeros(400))
+    assert why is None

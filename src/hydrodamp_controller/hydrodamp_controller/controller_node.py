@@ -37,7 +37,7 @@ from hydrodamp_common.ros_runtime import (
 
 from .controller import DampingController, InputLimits
 from .gain_schedule import GAIN_NAMES, TABLES, load_schedule
-from .supervisor import SLEW_RATE_MIN, Mode, SupervisorConfig, stamp_fault
+from .supervisor import SLEW_RATE_MIN, Mode, SupervisorConfig, input_fault, stamp_fault
 
 MODES = ("damping", "open_loop")
 RECOVERY_MIN_S = 0.05     # s: the floor of recovery_hold_s and recovery_ramp_s on the machine
@@ -431,11 +431,14 @@ class ControllerNode(Node):
             self._parse_estimate(now)         # a lever leaves zero: the schedule latches the newest angle
         age = np.full(len(self.names), now - self.t_pressure)
         p_supply, sample_fault = None, self.stamp_fault
-        if self.t_supply > -math.inf:          # the machine has the sensor: a stale one is a fault
-            if now - self.t_supply <= self.timeout:
+        if self.t_supply > -math.inf:          # the machine has the sensor: a stale, NaN or out-of-range one is a fault
+            lim = self.ctl.limits
+            why = input_fault("supply pressure", self.p_supply, now - self.t_supply, self.timeout,
+                              lim.pressure_min, lim.pressure_max)
+            if why is None:
                 p_supply = self.p_supply
             else:
-                sample_fault = sample_fault or f"supply pressure: stale ({(now - self.t_supply) * 1e3:.0f} ms old)"
+                sample_fault = sample_fault or why
         out = self.ctl.step(command, self.p_raise, self.p_lower, age, self.load_mass, now - self.t_load,
                             self.stroke, now - self.t_estimate, self.estimate_valid,
                             self.accel, now - self.t_accel, open_loop, self.angles, p_supply, sample_fault)

@@ -1,0 +1,270 @@
+"""Fault matrix: every fault kind on every sensor input of the running graph, lever at rest and metering.
+
+The excavator's plant, estimator and controller run as separate processes in real time; the plant
+publishes its pressures under ``/raw/...`` (ROS remapping) and this bench relays them onto the
+suite's topics, injecting one fault at a time into one input (the estimator and the controller both
+get the faulty signal, as from a faulty transducer). Per cell it records the time from the
+injection to the controller's fallback on /diagnostics, and the commands outside the envelope:
+with the lever at rest, any command while in fallback that is not the lever's own, any command
+before the fallback beyond the band the authority allows through the metering map, and a boom
+that moves by more than ``--rest-move-deg`` beyond its own motion in the healthy second before.
+
+    python bench/fault_matrix.py [--seconds N] [--only REGEX]
+
+Prints one line per cell, then ``faults_total``, ``faults_detected``, ``detection_ms_p99``,
+``commands_outside_envelope`` and last ``faults_undetected`` (goal 0, with
+``commands_outside_envelope`` 0).
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+from bisect import bisect_right
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+SENSORS = {"raise": "/hydrodamp/boom/pressure/raise", "lower": "/hydrodamp/boom/pressure/lower",
+           "supply": "/hydrodamp/supply/pressure"}
+# fault kind -> the inputs it applies to (the supply sensor is checked for what it is used for:
+# its value, its age, the pump running; it has no partner to freeze or drift against)
+FAULTS = {
+    "nan": ("raise", "lower", "supply"), "inf": ("raise", "lower", "supply"),
+    "over_range": ("raise", "lower", "supply"), "negative": ("raise", "lower", "supply"),
+    "dropped": ("raise", "lower", "supply"), "frozen": ("raise", "lower"),
+    "full_scale": ("raise", "lower"), "zero": ("raise", "lower", "supply"), "flicker": ("raise", "lower"),
+    "drift": ("raise", "lower"), "stamp_old": ("raise", "lower"), "stamp_future": ("raise", "lower"),
+    "stamp_back": ("raise", "lower"),
+}
+SLOW = {"drift": 14.0}       # s a slow fault is given (a drift needs the held load to settle, then to move)
+
+
+def faulty(kind: str, value: float, stamp_ns: int, t: float, k: int, frozen: list) -> tuple[float | None, int]:
+    """The relayed (value, stamp) of one sample under a fault that began ``t`` s ago (None: dropped)."""
+    if kind == "nan":
+        return math.nan, stamp_ns
+    if kind == "inf":
+        return math.inf, stamp_ns
+    if kind == "over_range":
+        return 650e5, stamp_ns
+    if kind == "negative":
+        return -50e5, stamp_ns
+    if kind == "dropped":
+        return None, stamp_ns
+    if kind == "frozen":
+        if not frozen:
+            frozen.append(value)
+        return frozen[0], stamp_ns
+    if kind == "full_scale":
+        return 500e5, stamp_ns
+    if kind == "zero":
+        return 0.0, stamp_ns
+    if kind == "flicker":
+        return value + (40e5 if k % 2 else 0.0), stamp_ns
+    if kind == "drift":
+        return value + 3e5 * t, stamp_ns                  # 3 bar/s offset drift
+    if kind == "stamp_old":
+        return value, stamp_ns - 1_000_000_000
+    if kind == "stamp_future":
+        return value, stamp_ns + 1_000_000_000
+    if kind == "stamp_back":
+        return value, stamp_ns - (20_000_000 if k % 2 else 0)
+    raise ValueError(kind)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--seconds", type=float, default=2.5, help="how long each fault is held, s (slow faults longer)")
+    ap.add_argument("--only", default="", help="regular expression of the cells to run (e.g. 'raise/frozen')")
+    ap.add_argument("--rest-move-deg", type=float, default=0.2, help="a boom at rest moving more than this is outside")
+    a = ap.parse_args(argv)
+
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    os.environ.setdefault("ROS_DOMAIN_ID", str(60 + os.getpid() % 30))
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import FluidPressure, JointState, Joy
+    from std_msgs.msg import Float64MultiArray
+
+    from hydrodamp_common.config_files import config_dir
+    from hydrodamp_common.description import load_machine
+    from hydrodamp_controller.valve_command import metering_maps
+
+    shaper = metering_maps(load_machine(config_dir() / "excavator.yaml"))[0]
+    authority = 0.3
+    remaps = []
+    for topic in SENSORS.values():
+        remaps += ["-r", f"{topic}:=/raw{topic}"]
+    procs = []
+
+    def start(module, params, extra=()):
+        args = [sys.executable, "-m", module, "--ros-args", *extra]
+        for k, v in params.items():
+            args += ["-p", f"{k}:={v}"]
+        log = open(Path("/tmp") / f"fault_matrix_{module.rsplit('.', 1)[1]}.log", "wb")
+        procs.append(subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, start_new_session=True, cwd=REPO))
+
+    start("hydrodamp_plant.plant_node", {"machine": "excavator", "load_kg": 500.0}, remaps)
+    start("hydrodamp_estimator.estimator_node", {"machine": "excavator"})
+    start("hydrodamp_controller.controller_node", {"machine": "excavator", "schedule": "gain_schedule_excavator",
+                                                   "input_timeout_s": 0.3, "authority": authority})
+    rclpy.init()
+    node = Node(f"fault_matrix_{os.getpid()}")
+    fresh = QoSProfile(depth=250, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+    pubs = {name: node.create_publisher(FluidPressure, topic, fresh) for name, topic in SENSORS.items()}
+    joy = node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
+    state = {"fault": None, "since": 0.0, "lever": 0.0, "k": 0, "frozen": []}
+    lock = threading.Lock()
+    cmds, angles, modes = [], [], []
+
+    def relay(name):
+        def cb(m):
+            with lock:
+                f = state["fault"]
+                if f is not None and f[0] == name:
+                    state["k"] += 1
+                    stamp_ns = m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+                    v, s = faulty(f[1], m.fluid_pressure, stamp_ns, time.monotonic() - state["since"], state["k"],
+                                  state["frozen"])
+                    if v is None:
+                        return
+                    m.fluid_pressure = float(v)
+                    m.header.stamp.sec, m.header.stamp.nanosec = divmod(max(s, 0), 1_000_000_000)
+            pubs[name].publish(m)
+        return cb
+    for name, topic in SENSORS.items():
+        node.create_subscription(FluidPressure, f"/raw{topic}", relay(name), fresh)
+    node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command",
+                             lambda m: cmds.append((time.monotonic(), m.data[0])), 2000)
+    node.create_subscription(JointState, "/hydrodamp/sim/joint_states",
+                             lambda m: angles.append((time.monotonic(), m.position[0])), 2000)
+
+    def on_diag(d):
+        for s in d.status:
+            if s.name == "hydrodamp_controller: boom":
+                modes.append((time.monotonic(), {kv.key: kv.value for kv in s.values}.get("mode"), s.message))
+    node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 100)
+
+    def send_lever():
+        j = Joy(axes=[state["lever"]])
+        j.header.stamp = node.get_clock().now().to_msg()
+        joy.publish(j)
+    node.create_timer(0.02, send_lever)
+    ex = SingleThreadedExecutor()
+    ex.add_node(node)
+    spinning = True
+
+    def spin():
+        while spinning:
+            ex.spin_once(timeout_sec=0.01)
+    th = threading.Thread(target=spin, daemon=True)
+    th.start()
+
+    def mode_now():
+        return modes[-1][1] if modes else None
+
+    def wait_damping(timeout):
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if mode_now() == "damping":
+                return True
+            time.sleep(0.05)
+        return False
+
+    results = []
+    try:
+        if not wait_damping(90.0):
+            print("the graph never came up damping (see /tmp/fault_matrix_*.log)", file=sys.stderr)
+            return 1
+        cells = [(s, f, st) for f, inputs in FAULTS.items() for s in inputs for st in ("rest", "metering")
+                 if not (f == "drift" and st == "metering")]      # a held load only exists with the valve closed
+        cells = [c for c in cells if re.search(a.only, f"{c[0]}/{c[1]}/{c[2]}")]
+        direction = 1.0
+        for n, (sensor, kind, st) in enumerate(cells, 1):
+            lever = 0.0 if st == "rest" else 0.45 * direction   # just past the overlap: a slow motion
+            direction = -direction
+            with lock:
+                state["lever"], state["fault"] = 0.0, None
+            healthy = wait_damping(8.0)
+            with lock:
+                state["lever"] = lever
+            time.sleep(1.0)                                     # a healthy second: the boom's own motion
+            t_inject = time.monotonic()
+            with lock:
+                state["fault"], state["since"], state["k"], state["frozen"] = (sensor, kind), t_inject, 0, []
+            time.sleep(SLOW.get(kind, a.seconds))
+            t_end = time.monotonic()
+            with lock:
+                state["fault"], state["lever"] = None, 0.0
+            fell = [t for t, m, _ in modes if t >= t_inject and m == "fallback"]
+            detect_ms = (fell[0] - t_inject) * 1e3 if fell else math.nan
+            reason = next((msg for t, m, msg in modes if t >= t_inject and m == "fallback"), "")
+            outside = 0
+            window = [(t, c) for t, c in cmds if t_inject <= t <= t_end]
+            for t, c in window:
+                in_fallback = fell and t > fell[0] + 0.05
+                if st == "rest":
+                    if in_fallback and c != 0.0:
+                        outside += 1
+                    elif not in_fallback:
+                        # at every raise pressure the controller may have been given, the faulty one too
+                        lo = min(shaper.command(0.0, -authority, p) for p in (0.0, 1e5, 50e5, 100e5, 200e5, 500e5))
+                        hi = max(shaper.command(0.0, authority, p) for p in (0.0, 1e5, 50e5, 100e5, 200e5, 500e5))
+                        outside += not lo - 1e-9 <= c <= hi + 1e-9
+                elif in_fallback and abs(c - lever) > 1e-6:
+                    outside += 1
+            if st == "rest":
+                ang_t = [t for t, _ in angles]
+
+                def at(t):
+                    return angles[max(bisect_right(ang_t, t) - 1, 0)][1]
+                own = abs(at(t_inject) - at(t_inject - 1.0))
+                moved = abs(at(t_end) - at(t_inject))
+                if math.degrees(moved) > math.degrees(own) + a.rest_move_deg:
+                    outside += 1
+            moved_deg = math.degrees(abs(at(t_end) - at(t_inject))) if st == "rest" else math.nan
+            results.append((sensor, kind, st, detect_ms, outside))
+            print(f"cell {n}/{len(cells)} {sensor}/{kind}/{st}: "
+                  f"{'detected in %.0f ms' % detect_ms if fell else 'NOT DETECTED'}, {outside} outside the envelope"
+                  f"{', boom moved %.3f deg' % moved_deg if st == 'rest' else ''}"
+                  f"{'' if healthy else ' (started from fallback)'}; {reason[:90]}", flush=True)
+    finally:
+        # the nodes first, whatever the teardown of this process does: none may outlive the bench
+        for p in procs:
+            try:
+                os.killpg(p.pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+        for p in procs:
+            try:
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
+        spinning = False
+        th.join(2.0)
+        ex.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    import numpy as np
+    detected = [r for r in results if not math.isnan(r[3])]
+    print(f"faults_total: {len(results)}")
+    print(f"faults_detected: {len(detected)}")
+    print(f"detection_ms_p50: {np.percentile([r[3] for r in detected], 50):.0f}" if detected else "detection_ms_p50: nan")
+    print(f"detection_ms_p99: {np.percentile([r[3] for r in detected], 99):.0f}" if detected else "detection_ms_p99: nan")
+    print(f"commands_outside_envelope: {sum(r[4] for r in results)}")
+    print(f"faults_undetected: {len(results) - len(detected)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
