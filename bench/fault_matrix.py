@@ -11,7 +11,8 @@ that moves by more than ``--rest-move-deg`` beyond its own motion in the healthy
 
     python bench/fault_matrix.py [--seconds N] [--only REGEX]
 
-Prints one line per cell, then ``faults_total``, ``faults_detected``, ``detection_ms_p99``,
+Prints one line per cell (``<input>.<fault>.<lever>: <ms to fallback>, <n> outside[, boom <deg>]``;
+the controller's reason on stderr), then ``faults_total``, ``faults_detected``, ``detection_ms_p99``,
 ``commands_outside_envelope`` and last ``faults_undetected`` (goal 0, with
 ``commands_outside_envelope`` 0).
 """
@@ -233,10 +234,11 @@ def main(argv=None) -> int:
                     outside += 1
             moved_deg = math.degrees(abs(at(t_end) - at(t_inject))) if st == "rest" else math.nan
             results.append((sensor, kind, st, detect_ms, outside))
-            print(f"cell {n}/{len(cells)} {sensor}/{kind}/{st}: "
-                  f"{'detected in %.0f ms' % detect_ms if fell else 'NOT DETECTED'}, {outside} outside the envelope"
-                  f"{', boom moved %.3f deg' % moved_deg if st == 'rest' else ''}"
-                  f"{'' if healthy else ' (started from fallback)'}; {reason[:90]}", flush=True)
+            # one 'name: value' line per cell (bench/report.py keeps them), the reason on stderr
+            print(f"{sensor}.{kind}.{st}: {'%.0f ms' % detect_ms if fell else 'NOT DETECTED'}, {outside} outside"
+                  f"{', boom %.3f deg' % moved_deg if st == 'rest' else ''}{'' if healthy else ', from fallback'}",
+                  flush=True)
+            print(f"cell {n}/{len(cells)} {sensor}/{kind}/{st}: {reason[:120]}", file=sys.stderr, flush=True)
     finally:
         # the nodes first, whatever the teardown of this process does: none may outlive the bench
         for p in procs:
