@@ -102,6 +102,11 @@ def main(argv=None) -> int:
 
     shaper = metering_maps(load_machine(config_dir() / "excavator.yaml"))[0]
     authority = 0.3
+    # the band of currents the authority allows at rest, at every raise pressure the controller may
+    # have been given (the faulty reading too)
+    pressures = (0.0, 1e5, 50e5, 100e5, 200e5, 500e5)
+    rest_lo = min(shaper.command(0.0, -authority, p) for p in pressures)
+    rest_hi = max(shaper.command(0.0, authority, p) for p in pressures)
     remaps = []
     for topic in SENSORS.values():
         remaps += ["-r", f"{topic}:=/raw{topic}"]
@@ -217,22 +222,18 @@ def main(argv=None) -> int:
                     if in_fallback and c != 0.0:
                         outside += 1
                     elif not in_fallback:
-                        # at every raise pressure the controller may have been given, the faulty one too
-                        lo = min(shaper.command(0.0, -authority, p) for p in (0.0, 1e5, 50e5, 100e5, 200e5, 500e5))
-                        hi = max(shaper.command(0.0, authority, p) for p in (0.0, 1e5, 50e5, 100e5, 200e5, 500e5))
-                        outside += not lo - 1e-9 <= c <= hi + 1e-9
+                        outside += not rest_lo - 1e-9 <= c <= rest_hi + 1e-9
                 elif in_fallback and abs(c - lever) > 1e-6:
                     outside += 1
+            moved_deg = math.nan
             if st == "rest":
                 ang_t = [t for t, _ in angles]
 
                 def at(t):
                     return angles[max(bisect_right(ang_t, t) - 1, 0)][1]
-                own = abs(at(t_inject) - at(t_inject - 1.0))
-                moved = abs(at(t_end) - at(t_inject))
-                if math.degrees(moved) > math.degrees(own) + a.rest_move_deg:
-                    outside += 1
-            moved_deg = math.degrees(abs(at(t_end) - at(t_inject))) if st == "rest" else math.nan
+                own_deg = math.degrees(abs(at(t_inject) - at(t_inject - 1.0)))
+                moved_deg = math.degrees(abs(at(t_end) - at(t_inject)))
+                outside += moved_deg > own_deg + a.rest_move_deg
             results.append((sensor, kind, st, detect_ms, outside))
             # one 'name: value' line per cell (bench/report.py keeps them), the reason on stderr
             print(f"{sensor}.{kind}.{st}: {'%.0f ms' % detect_ms if fell else 'NOT DETECTED'}, {outside} outside"

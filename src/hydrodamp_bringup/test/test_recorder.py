@@ -37,6 +37,17 @@ def recorded(bag: Path, with_log_times: bool = False):
     return (set(conns), msgs, [t for t, _ in rows]) if with_log_times else (set(conns), msgs)
 
 
+def running_plant(processes, ros_node, params: dict):
+    """A plant node publishing (its raise workport seen here), and this test's inbox of /diagnostics:
+    (the plant's process, the raise messages, the diagnostics)."""
+    plant = processes.node("hydrodamp_plant.plant_node", "plant", params)
+    got, diag = Inbox(), Inbox()
+    ros_node.create_subscription(FluidPressure, TOPIC, got, 1000)
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    assert spin_until(ros_node, lambda: len(got) > 50, 40.0), processes.log(plant)
+    return plant, got, diag
+
+
 def message_stamp(topic: str, m) -> int:
     """A message's sample stamp in ns: the header's, the supply power's own stamp field."""
     if topic == "/hydrodamp/sim/supply_power":
@@ -50,13 +61,8 @@ def test_recorded_messages_equal_the_published_ones(processes, ros_node, tmp_pat
     sample each topic's subscription got to the last one the plant says it sent (its final
     /diagnostics). Half the real-time pace: the plant, the recorder and this test's subscriber share
     two cores."""
-    plant = processes.node("hydrodamp_plant.plant_node", "plant", {"clock": "sim", "time_scale": 0.5})
-    got = Inbox()
-    ros_node.create_subscription(FluidPressure, TOPIC, got, 1000)
-    assert spin_until(ros_node, lambda: len(got) > 50, 40.0), processes.log(plant)
+    plant, got, diag = running_plant(processes, ros_node, {"clock": "sim", "time_scale": 0.5})
     bag = tmp_path / "bag"
-    diag = Inbox()
-    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
     rec = processes.node("hydrodamp_bringup.recorder_node", "recorder", {"output": str(bag)})
     assert spin_until(ros_node, lambda: recording(diag) > 5000, 40.0), processes.log(rec)
     spin_until(ros_node, lambda: False, 2.0)
@@ -103,13 +109,8 @@ def test_recorded_messages_equal_the_published_ones(processes, ros_node, tmp_pat
 
 
 def test_a_killed_recorder_leaves_a_recoverable_bag(processes, ros_node, tmp_path):
-    plant = processes.node("hydrodamp_plant.plant_node", "plant")
-    got = Inbox()
-    ros_node.create_subscription(FluidPressure, TOPIC, got, 1000)
-    assert spin_until(ros_node, lambda: len(got) > 50, 40.0), processes.log(plant)
+    plant, got, diag = running_plant(processes, ros_node, {})
     bag = tmp_path / "killed"
-    diag = Inbox()
-    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
     rec = processes.node("hydrodamp_bringup.recorder_node", "recorder", {"output": str(bag), "flush_period_s": 0.5})
     assert spin_until(ros_node, lambda: recording(diag) > 1000, 30.0), processes.log(rec)
     spin_until(ros_node, lambda: False, 3.0)                             # 3 s more of 500 Hz on TOPIC
@@ -171,13 +172,8 @@ def test_on_the_simulated_clock_log_times_are_one_clock_monotonic_and_near_the_s
     """The recorder on /clock logs each message at its receive time on the simulated clock: per
     topic never going back, and within a few ms of the sample's own stamp (the wall-clock delay
     subtracted from the simulated clock made them go back hundreds of times per topic)."""
-    plant = processes.node("hydrodamp_plant.plant_node", "plant", {"clock": "sim", "time_scale": 0.5})
-    got = Inbox()
-    ros_node.create_subscription(FluidPressure, TOPIC, got, 1000)
-    assert spin_until(ros_node, lambda: len(got) > 50, 40.0), processes.log(plant)
+    plant, got, diag = running_plant(processes, ros_node, {"clock": "sim", "time_scale": 0.5})
     bag = tmp_path / "sim"
-    diag = Inbox()
-    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
     rec = processes.node("hydrodamp_bringup.recorder_node", "recorder_sim", {"output": str(bag), "use_sim_time": True})
     assert spin_until(ros_node, lambda: recording(diag) > 5000, 40.0), processes.log(rec)
     assert processes.stop(rec) == 0, processes.log(rec)

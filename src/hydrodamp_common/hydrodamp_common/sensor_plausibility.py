@@ -233,9 +233,10 @@ class SectionPlausibility:
         cfg, r = self.cfg, self.readings[k]
         if r.unchanged_s < cfg.window_s:
             return None
-        if r.anchor >= cfg.range_pa[1] - cfg.step_pa:
+        limit = self._at_limit(r.anchor)
+        if limit == "full scale":
             return f"{self.labels[k]}: stuck at full scale ({r.anchor / 1e5:.1f} bar) for {r.unchanged_s:.2f} s"
-        if r.anchor <= cfg.range_pa[0] + cfg.step_pa:
+        if limit == "zero":
             if k == 0 and self.feed_s[0] >= cfg.window_s:
                 return (f"{self.labels[k]}: stuck at zero ({r.anchor / 1e5:.2f} bar) for {r.unchanged_s:.2f} s "
                         f"while the valve meters into it (|i_n| {a:.2f})")
