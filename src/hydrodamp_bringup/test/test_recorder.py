@@ -196,7 +196,10 @@ def test_a_failing_writer_is_an_error_at_once_and_ends_the_recorder(processes, r
     diag = Inbox()
     ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 200)
     bag = tmp_path / "full"
-    limit = 256 * 1024
+    # 4 MiB: several seconds of the plant's topics, so the recorder's diagnostics reach this test
+    # before it fails; the limit binds DDS's shared-memory segments too (256 KiB was too small for
+    # them: the transport fell back to UDP and the ERROR left before discovery matched this test)
+    limit = 4 * 1024 * 1024
 
     def small_disk():
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
