@@ -12,7 +12,80 @@ import pytest
 
 # Every process that touches rclpy stays on loopback, in a domain of its own (workplace rule).
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-os.environ.setdefault("ROS_DOMAIN_ID", str(20 + os.getpid() % 70))
+
+
+def _domain_id() -> str:
+    """A DDS domain for this pytest process. Under pytest-xdist each worker gets its own (the
+    workers inherit the controller's environment, so a domain set there would be shared and two
+    workers' plant nodes would feed each other's controllers): 100 + 5*run + worker, where run
+    comes from the run's id so that two runs side by side stay apart too. Fast DDS's port formula
+    allows domains up to 232."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER")
+    if worker is None:
+        return os.environ.get("ROS_DOMAIN_ID") or str(20 + os.getpid() % 70)
+    run = int(os.environ.get("PYTEST_XDIST_TESTRUNUID", "0")[:8] or "0", 16) % 25
+    return str(100 + 5 * run + int(worker.removeprefix("gw")) % 5)
+
+
+os.environ["ROS_DOMAIN_ID"] = _domain_id()
+
+
+def warm_numba_cache() -> float:
+    """Compile every machine's simulator, estimator and controller once (numba ``cache=True``
+    writes the machine code next to the sources), so that the test processes and the nodes they
+    start load it instead of each compiling the same functions: on a fresh clone with parallel
+    workers, every process compiled them at once and the tests timed out behind it. Seconds taken."""
+    import numpy as np
+
+    from hydrodamp_common.description import load_machine
+    from hydrodamp_controller.controller import DampingController
+    from hydrodamp_controller.gain_schedule import load_schedule
+    from hydrodamp_estimator.h9 import H9Estimator
+    from hydrodamp_plant.simulator import make_simulator
+    t0 = time.monotonic()
+    for name in ("crane", "excavator", "wheel_loader"):
+        m = load_machine(CONFIG / f"{name}.yaml")
+        sim = make_simulator(m, seed=0, noise=True)
+        n = len(m.section_names)
+        lever = np.full(n, 0.5)
+        for _ in range(5):
+            sim.step(lever, 0.002)
+        rd = sim.read_sensors()
+        ctl = DampingController.for_machine(m, 0.002, load_schedule(CONFIG / f"gain_schedule_{name}.yaml", m.section_names))
+        ctl.step(lever, rd.p_wr, rd.p_wl, np.zeros(n), 500.0, 0.0, np.full(n, 0.5), 0.0, True, 0.0, 0.0, False,
+                 np.zeros(n), rd.p_supply)
+        if name != "wheel_loader":
+            est = H9Estimator(m, 0.002)
+            for _ in range(3):
+                est.step(rd.p_wr, rd.p_wl, lever, rd.p_supply, rd.p_tank)
+    return time.monotonic() - t0
+
+
+# Tests that run nodes in real time (over DDS, or a bus thread in-process): with pytest-xdist they
+# run one after another on one worker (--dist loadgroup), the CPU-bound in-process tests beside them.
+# Two real-time graphs at once on two cores missed their deadlines (stale samples, timeouts).
+REALTIME_FIXTURES = {"processes", "ros_node"}
+REALTIME_MODULES = {"test_can_bridge_node", "test_lean_executor", "test_crane_graph", "test_excavator_graph",
+                    "test_wheel_loader_graph", "test_launcher", "test_parameter_fuzz", "test_colcon_build",
+                    "test_estimator_node", "test_plant_node", "test_inspect_and_param", "test_commissioning_guide",
+                    "test_ros_runtime", "test_recorder", "test_player", "test_tuner_live", "test_controller_node"}
+
+
+def pytest_collection_modifyitems(config, items):
+    # the other tests of a file stay together too: a module's expensive fixtures (the damaged files
+    # of test_bad_input, a tuned schedule) are built once per worker that runs one of its tests
+    for item in items:
+        module = getattr(item.module, "__name__", "").rsplit(".", 1)[-1]
+        realtime = module in REALTIME_MODULES or REALTIME_FIXTURES & set(getattr(item, "fixturenames", ()))
+        item.add_marker(pytest.mark.xdist_group("realtime" if realtime else str(item.path)))
+
+
+def pytest_sessionstart(session):
+    # once, in the process that starts the others (pytest-xdist's controller, or a run without it)
+    if not hasattr(session.config, "workerinput"):
+        took = warm_numba_cache()
+        if took > 5.0:
+            print(f"\nnumba cache warmed in {took:.0f} s", flush=True)
 
 REPO = Path(__file__).resolve().parent
 CONFIG = REPO / "config"

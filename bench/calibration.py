@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from hydrodamp_bringup.calibrate import read_recording
+from hydrodamp_tuner.calibrate_cli import read_recording
 from hydrodamp_bringup.simulated_bag import record
 from hydrodamp_common.config_files import config_dir, read_yaml_extends
 from hydrodamp_common.description import load_machine, machine_from_data

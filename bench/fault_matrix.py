@@ -3,7 +3,14 @@
 The excavator's plant, estimator and controller run as separate processes in real time; the plant
 publishes its pressures under ``/raw/...`` (ROS remapping) and this bench relays them onto the
 suite's topics, injecting one fault at a time into one input (the estimator and the controller both
-get the faulty signal, as from a faulty transducer). Per cell it records the time from the
+get the faulty signal, as from a faulty transducer). For the valve path's faults the plant is
+restarted behind a CAN path: the controller's command goes to a CAN bridge node (in a process of
+the bench's own, on python-can's virtual bus, with the shipped excavator DBC's valve frames), and a
+simulated valve driver on the bus turns the frames into the plant's current and reports the coil
+currents back (its own watchdog drives zero current after 50 ms
+without a frame, as real drivers do). The ``valve`` input's faults are the bus going off (the bridge
+cannot reopen it while the fault lasts), the driver's feedback missing, a fault code, and a driver
+that measures 0 mA whatever it is sent. Per cell it records the time from the
 injection to the controller's fallback on /diagnostics, and the commands outside the envelope:
 with the lever at rest, any command while in fallback that is not the lever's own, any command
 before the fallback beyond the band the authority allows through the metering map, and a boom
@@ -42,7 +49,43 @@ FAULTS = {
     "full_scale": ("raise", "lower"), "zero": ("raise", "lower", "supply"), "flicker": ("raise", "lower"),
     "drift": ("raise", "lower"), "stamp_old": ("raise", "lower"), "stamp_future": ("raise", "lower"),
     "stamp_back": ("raise", "lower"),
+    "bus_off": ("valve",), "driver_silent": ("valve",), "driver_fault": ("valve",), "driver_stuck": ("valve",),
 }
+CAN_FAULTS = {"bus_off", "driver_silent", "driver_fault", "driver_stuck"}
+I_MAX_MA = 3000.0               # the bridge's valve_current_max_ma (its default)
+DRIVER_WATCHDOG_S = 0.05
+
+
+class ValveDriver(threading.Thread):
+    """The boom's valve driver on the virtual bus: ValveCommand_Boom frames -> the plant's current;
+    reports the coil currents it drives in ValveFeedback_Boom (``mode``: follow, silent, fault, stuck)."""
+
+    def __init__(self, channel: str, db, drive):
+        super().__init__(daemon=True)
+        import can
+        self.can = can
+        self.bus = can.Bus(interface="virtual", channel=channel)
+        self.cmd = db.get_message_by_name("ValveCommand_Boom")
+        self.fb = db.get_message_by_name("ValveFeedback_Boom")
+        self.drive, self.mode, self.running = drive, "follow", True
+
+    def run(self):
+        t_frame = t_zero = -math.inf
+        while self.running:
+            msg = self.bus.recv(timeout=0.005)
+            now = time.monotonic()
+            if msg is not None and msg.arbitration_id == self.cmd.frame_id:
+                c = self.cmd.decode(msg.data)
+                t_frame = now
+                self.drive((c["i_raise"] - c["i_lower"]) / I_MAX_MA)
+                if self.mode != "silent":
+                    stuck = self.mode == "stuck"
+                    data = self.fb.encode({"i_raise": 0 if stuck else c["i_raise"], "i_lower": 0 if stuck else c["i_lower"],
+                                           "fault": 1 if self.mode == "fault" else 0})
+                    self.bus.send(self.can.Message(arbitration_id=self.fb.frame_id, data=data, is_extended_id=True))
+            elif now - t_frame > DRIVER_WATCHDOG_S and now - t_zero > 0.01:
+                t_zero = now
+                self.drive(0.0)           # no command frame: the coils off
 SLOW = {"drift": 14.0}       # s a slow fault is given (a drift needs the held load to settle, then to move)
 
 
@@ -79,12 +122,111 @@ def faulty(kind: str, value: float, stamp_ns: int, t: float, k: int, frozen: lis
     raise ValueError(kind)
 
 
+class BrokenBus:
+    """A bus gone off (what python-can raises then)."""
+
+    def recv(self, timeout=None):
+        import can
+        raise can.CanError("bus-off")
+
+    def send(self, msg, timeout=None):
+        import can
+        raise can.CanError("bus-off")
+
+    def shutdown(self):
+        pass
+
+
+def can_path_main() -> int:
+    """The CAN path, in a process of its own (python-can's virtual bus does not cross processes, and
+    in the relaying process the bridge's threads starved the relay: samples 0.5 s late). The bridge
+    (valve frames and the driver's feedback only: the pressures come over ROS so that their faults
+    reach the controller unfiltered) and the valve driver on a virtual bus; the faults come as
+    ``<kind> on|off`` lines on stdin."""
+    import tempfile
+
+    import rclpy
+    import yaml
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+    from std_msgs.msg import Float64MultiArray
+
+    from hydrodamp_can_bridge.can_bridge_node import CanBridgeNode
+    from hydrodamp_common.config_files import config_dir
+
+    full = yaml.safe_load((config_dir() / "can_mapping_excavator.yaml").read_text())
+    mapping = Path(tempfile.mkdtemp(prefix="fault_matrix_")) / "valves.yaml"
+    mapping.write_text(yaml.safe_dump({"dbc": str(config_dir() / "excavator.dbc"), "valves": full["valves"]}))
+    channel = f"fault_matrix_{os.getpid()}"
+    rclpy.init()
+    bridge = CanBridgeNode(parameter_overrides=[
+        Parameter("machine", value="excavator"), Parameter("mapping", value=str(mapping)),
+        Parameter("interface", value="virtual"), Parameter("channel", value=channel),
+        Parameter("valve_current_max_ma", value=I_MAX_MA)])
+    node = Node(f"fault_matrix_driver_{os.getpid()}")
+    plant_cmd = node.create_publisher(Float64MultiArray, "/raw/hydrodamp/valve/command", 10)
+    driver = ValveDriver(channel, bridge.mapping.db, lambda i_n: plant_cmd.publish(Float64MultiArray(data=[i_n])))
+    ex = SingleThreadedExecutor()
+    ex.add_node(bridge)
+    ex.add_node(node)
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            ex.spin_once(timeout_sec=0.05)
+    th = threading.Thread(target=spin, daemon=True)
+    th.start()
+    bridge.start()
+    driver.start()
+    try:
+        for line in sys.stdin:
+            kind, _, state = line.strip().partition(" ")
+            if kind == "quit":
+                break
+            can_fault(bridge, driver, kind, state == "on")
+    except KeyboardInterrupt:
+        pass
+    finally:
+        driver.running = False
+        driver.join(1.0)
+        bridge.stop()
+        stop.set()
+        th.join(2.0)
+        ex.shutdown(timeout_sec=1.0)
+        bridge.destroy_node()
+        node.destroy_node()
+        driver.bus.shutdown()
+        rclpy.try_shutdown()
+    return 0
+
+
+def can_fault(bridge, driver, kind: str, on: bool) -> None:
+    if kind == "bus_off":
+        if on:
+            # while the fault lasts a reopen fails too (an interface that is not there)
+            bridge.bus_args_healthy = dict(bridge.bus_args)
+            bridge.bus_args = dict(bridge.bus_args, interface="socketcan", channel="fault_matrix_bus_off")
+            with bridge.bus_lock:
+                real, bridge.bus = bridge.bus, BrokenBus()
+            if real is not None:
+                real.shutdown()
+        else:
+            bridge.bus_args = bridge.bus_args_healthy
+    elif kind.startswith("driver_"):
+        driver.mode = kind.removeprefix("driver_") if on else "follow"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seconds", type=float, default=2.5, help="how long each fault is held, s (slow faults longer)")
     ap.add_argument("--only", default="", help="regular expression of the cells to run (e.g. 'raise/frozen')")
     ap.add_argument("--rest-move-deg", type=float, default=0.2, help="a boom at rest moving more than this is outside")
+    ap.add_argument("--can-path", action="store_true", help=argparse.SUPPRESS)   # the bench's own CAN process
     a = ap.parse_args(argv)
+    if a.can_path:
+        os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        return can_path_main()
 
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", str(60 + os.getpid() % 30))
@@ -111,14 +253,37 @@ def main(argv=None) -> int:
     for topic in SENSORS.values():
         remaps += ["-r", f"{topic}:=/raw{topic}"]
     procs = []
+    started: set[str] = set()
 
     def start(module, params, extra=()):
         args = [sys.executable, "-m", module, "--ros-args", *extra]
         for k, v in params.items():
             args += ["-p", f"{k}:={v}"]
-        log = open(Path("/tmp") / f"fault_matrix_{module.rsplit('.', 1)[1]}.log", "wb")
+        log = open(Path("/tmp") / f"fault_matrix_{module.rsplit('.', 1)[1]}.log", "ab" if module in started else "wb")
+        started.add(module)
         procs.append(subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, start_new_session=True, cwd=REPO))
+        return procs[-1]
 
+    # the pressure faults run with the plant taking the controller's command directly; the valve
+    # path's faults with the CAN path between them, started only then (its process costs a third
+    # of a core, and beside it the relay's samples came up to 0.4 s late: stale, not the fault)
+    can = {}
+
+    def to_can_path() -> None:
+        plant = procs.pop(0)
+        os.killpg(plant.pid, signal.SIGINT)
+        plant.wait(10)
+        can["proc"] = subprocess.Popen([sys.executable, str(Path(__file__).resolve()), "--can-path"],
+                                       stdin=subprocess.PIPE, stdout=open("/tmp/fault_matrix_can_path.log", "wb"),
+                                       stderr=subprocess.STDOUT, start_new_session=True, cwd=REPO, text=True)
+        procs.append(can["proc"])
+        start("hydrodamp_plant.plant_node", {"machine": "excavator", "load_kg": 500.0},
+              remaps + ["-r", "/hydrodamp/valve/command:=/raw/hydrodamp/valve/command"])   # the driver's current
+
+    def can_fault_in_path(kind: str, on: bool) -> None:
+        if kind in CAN_FAULTS:
+            can["proc"].stdin.write(f"{kind} {'on' if on else 'off'}\n")
+            can["proc"].stdin.flush()
     start("hydrodamp_plant.plant_node", {"machine": "excavator", "load_kg": 500.0}, remaps)
     start("hydrodamp_estimator.estimator_node", {"machine": "excavator"})
     start("hydrodamp_controller.controller_node", {"machine": "excavator", "schedule": "gain_schedule_excavator",
@@ -154,8 +319,12 @@ def main(argv=None) -> int:
     node.create_subscription(JointState, "/hydrodamp/sim/joint_states",
                              lambda m: angles.append((time.monotonic(), m.position[0])), 2000)
 
+    bridge_said = []
+
     def on_diag(d):
         for s in d.status:
+            if s.name == "hydrodamp_can_bridge: bus":
+                bridge_said.append(s.message)
             if s.name == "hydrodamp_controller: boom":
                 modes.append((time.monotonic(), {kv.key: kv.value for kv in s.values}.get("mode"), s.message))
     node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 100)
@@ -196,21 +365,34 @@ def main(argv=None) -> int:
         cells = [c for c in cells if re.search(a.only, f"{c[0]}/{c[1]}/{c[2]}")]
         direction = 1.0
         for n, (sensor, kind, st) in enumerate(cells, 1):
+            if kind in CAN_FAULTS and not can:
+                to_can_path()
+                time.sleep(3.0)                  # the controller has seen the plant go and come back
+                if not wait_damping(90.0):
+                    print("the graph never came up damping over the CAN path (see /tmp/fault_matrix_*.log): "
+                          f"{modes[-1][2] if modes else 'no diagnostics'}"
+                          + (f" [bridge: {bridge_said[-1]}]" if bridge_said else ""), file=sys.stderr)
+                    return 1
             lever = 0.0 if st == "rest" else 0.45 * direction   # just past the overlap: a slow motion
             direction = -direction
             with lock:
                 state["lever"], state["fault"] = 0.0, None
             healthy = wait_damping(8.0)
+            if not healthy:
+                print(f"cell {n}: not damping before it: {modes[-1][2][:160] if modes else ''}"
+                      + (f" [bridge: {bridge_said[-1][:160]}]" if can and bridge_said else ""), file=sys.stderr)
             with lock:
                 state["lever"] = lever
             time.sleep(1.0)                                     # a healthy second: the boom's own motion
             t_inject = time.monotonic()
             with lock:
                 state["fault"], state["since"], state["k"], state["frozen"] = (sensor, kind), t_inject, 0, []
+            can_fault_in_path(kind, True)
             time.sleep(SLOW.get(kind, a.seconds))
             t_end = time.monotonic()
             with lock:
                 state["fault"], state["lever"] = None, 0.0
+            can_fault_in_path(kind, False)
             fell = [t for t, m, _ in modes if t >= t_inject and m == "fallback"]
             detect_ms = (fell[0] - t_inject) * 1e3 if fell else math.nan
             reason = next((msg for t, m, msg in modes if t >= t_inject and m == "fallback"), "")
@@ -239,7 +421,9 @@ def main(argv=None) -> int:
             print(f"{sensor}.{kind}.{st}: {'%.0f ms' % detect_ms if fell else 'NOT DETECTED'}, {outside} outside"
                   f"{', boom %.3f deg' % moved_deg if st == 'rest' else ''}{'' if healthy else ', from fallback'}",
                   flush=True)
-            print(f"cell {n}/{len(cells)} {sensor}/{kind}/{st}: {reason[:120]}", file=sys.stderr, flush=True)
+            print(f"cell {n}/{len(cells)} {sensor}/{kind}/{st}: {reason[:120]}"
+                  + (f" [bridge: {bridge_said[-1][:160]}]" if kind in CAN_FAULTS and bridge_said else ""),
+                  file=sys.stderr, flush=True)
     finally:
         # the nodes first, whatever the teardown of this process does: none may outlive the bench
         for p in procs:

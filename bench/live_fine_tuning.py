@@ -33,9 +33,7 @@ os.environ.setdefault("ROS_DOMAIN_ID", "94")
 
 import numpy as np
 import yaml
-
 from calibration import PERTURBATION  # bench/ is the script's directory
-from node_procs import node, stop
 
 from hydrodamp_common.config_files import config_dir, read_yaml_extends
 from hydrodamp_controller.gain_schedule import load_schedule
@@ -43,6 +41,7 @@ from hydrodamp_tuner import calibration as C
 from hydrodamp_tuner.offline import EpisodeScorer, run_episode, tune_point
 from hydrodamp_tuner.plan import load_plan, select_episodes
 from hydrodamp_tuner.results import schedule_from_results, write_schedule
+from node_procs import node, stop
 
 
 def score(plan, machine, ep, gains) -> float:

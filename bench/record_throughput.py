@@ -47,7 +47,7 @@ def main() -> None:
                     help="leave these out (to see what the recorder does with more CPU)")
     ap.add_argument("--normal-scheduler", action="store_true", help="no SCHED_FIFO for plant and controller")
     args = ap.parse_args()
-    from rosbags.highlevel import AnyReader
+    from hydrodamp_bags.reader import read_messages
     rt = {n: f"realtime_priority:={0 if args.normal_scheduler else suite_priority(n)}"
           for n in ("plant", "estimator", "controller", "recorder")}
 
@@ -58,7 +58,7 @@ def main() -> None:
         procs["estimator"] = node("hydrodamp_estimator.estimator_node", rt["estimator"], sim)
     if "controller" not in args.without:
         procs["controller"] = node("hydrodamp_controller.controller_node", rt["controller"], sim)
-    procs["recorder"] = node("hydrodamp_bringup.recorder_node", f"output:={bag}", rt["recorder"], sim)
+    procs["recorder"] = node("hydrodamp_bags.recorder_node", f"output:={bag}", rt["recorder"], sim)
     time.sleep(8.0)                                   # start-up, discovery, first compiled calls
     c0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
     t0 = time.monotonic()
@@ -74,24 +74,21 @@ def main() -> None:
     stop(procs["recorder"], timeout=30.0)
 
     checked = TOPICS
-    with AnyReader([bag]) as r:
-        conns = [c for c in r.connections if c.topic in checked or c.topic == "/diagnostics"]
-        stamps = {t: [] for t in checked}
-        last = None
-        rec_dropped = 0
-        for c, t_ns, raw in r.messages(connections=conns):
-            m = r.deserialize(raw, c.msgtype)
-            if c.topic == "/diagnostics":
-                for st in m.status:
-                    vals = {kv.key: kv.value for kv in st.values}
-                    if st.name.startswith("hydrodamp_plant"):
-                        last = int(vals["last_sample_stamp_ns"])
-                    elif st.name == "hydrodamp_recorder":
-                        rec_dropped = int(vals["dropped"])
-            elif c.topic == "/hydrodamp/sim/supply_power":
-                stamps[c.topic].append(round(m.data[0] * 1e9))
-            else:
-                stamps[c.topic].append(m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)
+    stamps = {t: [] for t in checked}
+    last = None
+    rec_dropped = 0
+    for topic, t_ns, m in read_messages(bag, [*checked, "/diagnostics"]):
+        if topic == "/diagnostics":
+            for st in m.status:
+                vals = {kv.key: kv.value for kv in st.values}
+                if st.name.startswith("hydrodamp_plant"):
+                    last = int(vals["last_sample_stamp_ns"])
+                elif st.name == "hydrodamp_recorder":
+                    rec_dropped = int(vals["dropped"])
+        elif topic == "/hydrodamp/sim/supply_power":
+            stamps[topic].append(round(m.data[0] * 1e9))
+        else:
+            stamps[topic].append(m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)
     if last is None:
         raise SystemExit("the plant's final diagnostics are not in the bag: nothing to count against")
     missing = 0

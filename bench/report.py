@@ -7,11 +7,19 @@ other (as ``make bench`` does), keeps what they print, and writes one section pe
 ``--only NAME ...`` only those run and the other sections of the existing page are kept as they
 were (each section says when and on what it ran).
 
+Each section also records a hash of what its figures depend on (:func:`inputs_of`: the benchmark
+script, every suite module it imports or starts as a node, transitively, and the config files it
+names, with the ones those name). ``--stale`` runs nothing: it lists the sections whose inputs
+changed since they ran (or that carry no hash) and exits 1 if there is one.
+
     python bench/report.py [--only stop_damping calibration] [--out docs/results.md]
+    python bench/report.py --stale
 """
 from __future__ import annotations
 
 import argparse
+import ast
+import hashlib
 import os
 import platform
 import re
@@ -44,6 +52,86 @@ BENCHMARKS = [
     ("crane_configurations", [], {"energy_saving_4_vs_1_pct": "42.7 % (7.4, Fig. 56-57)"}),
     ("fault_matrix", [], {}),
 ]
+
+
+SRC = REPO / "src"
+CONFIG = REPO / "config"
+MODULE_NAME = re.compile(r"\bhydrodamp_[a-z_]+(?:\.[a-z_]+)+\b")
+
+
+def _module_path(name: str) -> Path | None:
+    """The source file of a suite module (``hydrodamp_x.y``) or a bench helper (``node_procs``)."""
+    parts = name.split(".")
+    if parts[0].startswith("hydrodamp_"):
+        base = SRC / parts[0] / parts[0]
+        for cand in (base.joinpath(*parts[1:]).with_suffix(".py"), base.joinpath(*parts[1:], "__init__.py")):
+            if cand.is_file():
+                return cand
+        return None
+    cand = BENCH / f"{name}.py"
+    return cand if len(parts) == 1 and cand.is_file() else None
+
+
+def _module_of(path: Path) -> str:
+    if path.parent == BENCH:
+        return path.stem
+    rel = path.relative_to(SRC).parts[1:]
+    return ".".join(rel).removesuffix(".py").removesuffix(".__init__")
+
+
+def _references(path: Path) -> tuple[set[str], set[str]]:
+    """(modules imported or named, string constants) of one Python file."""
+    tree = ast.parse(path.read_text())
+    mods, strings = set(), set()
+    here = _module_of(path).split(".")
+    for n in ast.walk(tree):
+        if isinstance(n, ast.Import):
+            mods |= {a.name for a in n.names}
+        elif isinstance(n, ast.ImportFrom):
+            base = n.module or ""
+            if n.level:
+                pkg = here[:-n.level] if path.name != "__init__.py" else here[:len(here) - n.level + 1]
+                base = ".".join(pkg + ([base] if base else []))
+            mods.add(base)
+            mods |= {f"{base}.{a.name}" for a in n.names}
+        elif isinstance(n, ast.Constant) and isinstance(n.value, str):
+            strings.add(n.value)
+            mods |= set(MODULE_NAME.findall(n.value))
+    return mods, strings
+
+
+def inputs_of(name: str) -> list[Path]:
+    """What a benchmark's figures depend on: its script, the suite's modules it imports or names (a
+    node it starts with ``-m``), transitively, and the config files the script names by stem, with
+    the config files and node modules those name in turn."""
+    stems: dict[str, list[Path]] = {}
+    for p in sorted(CONFIG.iterdir()):
+        if p.is_file():
+            stems.setdefault(p.stem, []).append(p)       # crane.yaml and crane.dbc
+    script = BENCH / f"{name}.py"
+    words = {w for text in _references(script)[1] for w in re.findall(r"[A-Za-z_]\w*", text)}
+    todo = [script] + [f for w in words for f in stems.get(w, [])]
+    seen: set[Path] = set()
+    while todo:
+        f = todo.pop()
+        if f in seen:
+            continue
+        seen.add(f)
+        if f.suffix == ".py":
+            named = _references(f)[0]
+        else:                        # a config file: the config files and node modules it names
+            text = f.read_text(errors="replace")
+            todo += [g for w in set(re.findall(r"[A-Za-z_]\w*", text)) for g in stems.get(w, [])]
+            named = set(MODULE_NAME.findall(text))
+        todo += [q for q in map(_module_path, named) if q is not None]
+    return sorted(seen)
+
+
+def inputs_hash(name: str) -> str:
+    h = hashlib.sha256()
+    for f in inputs_of(name):
+        h.update(str(f.relative_to(REPO)).encode() + b"\0" + hashlib.sha256(f.read_bytes()).digest())
+    return h.hexdigest()[:16]
 
 
 def machine_text() -> str:
@@ -83,7 +171,8 @@ def run(name: str, args: list[str], seed: dict[str, str]) -> str:
     r = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=REPO, env=env)
     took = time.monotonic() - t0
     figures = [(m.group(1), m.group(2)) for m in map(LINE.match, r.stdout.splitlines()) if m]
-    head = [f"<!-- bench: {name} -->", f"## {name}", "", first_line(script), "",
+    head = [f"<!-- bench: {name} -->", f"<!-- inputs: {inputs_hash(name)} ({len(inputs_of(name))} files) -->",
+            f"## {name}", "", first_line(script), "",
             f"`python bench/{name}.py{' ' + ' '.join(args) if args else ''}`: {time.strftime('%Y-%m-%d %H:%M')}, "
             f"{took:.0f} s, on {machine_text()}.", ""]
     if r.returncode != 0 or not figures:
@@ -100,8 +189,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--only", nargs="*", default=None, help="benchmarks to run (default: all)")
     ap.add_argument("--out", default=str(REPO / "docs" / "results.md"))
+    ap.add_argument("--stale", action="store_true",
+                    help="run nothing: list the sections whose inputs changed since they ran; exit 1 if any")
     args = ap.parse_args()
     names = [b[0] for b in BENCHMARKS]
+    if args.stale:
+        raise SystemExit(stale(Path(args.out), names))
     for n in args.only or []:
         if n not in names:
             raise SystemExit(f"--only: {n}: not one of {', '.join(names)}")
@@ -119,12 +212,31 @@ def main() -> None:
     print(f"wrote {out}", file=sys.stderr)
 
 
+def stale(out: Path, names: list[str]) -> int:
+    """Print every section whose recorded inputs hash differs from the tree's (or is missing)."""
+    text = out.read_text() if out.exists() else ""
+    recorded = dict(re.findall(r"<!-- bench: (\w+) -->\n<!-- inputs: (\w+)", text))
+    bad = []
+    for n in names:
+        now = inputs_hash(n)
+        if n not in recorded:
+            bad.append(f"{n}: no inputs hash recorded (ran before hashes were kept, or never)")
+        elif recorded[n] != now:
+            bad.append(f"{n}: inputs changed since it ran ({recorded[n]} -> {now}); python bench/report.py --only {n}")
+    for line in bad:
+        print(line)
+    print(f"{len(bad)} of {len(names)} sections stale", file=sys.stderr)
+    return 1 if bad else 0
+
+
 def page(sections: list[str]) -> str:
     return "\n".join(["# Results", "",
                       "Written by `make bench` (`python bench/report.py`): every figure the benchmarks print, on the "
                       "machine and at the date each section names. What a figure means and what limits it: the "
                       "benchmark's own docstring (`bench/<name>.py`) and the pages of `docs/`. Nothing here is "
-                      "written by hand.", ""] + [s for s in sections if s])
+                      "written by hand. Each section keeps a hash of the code and config files its figures depend "
+                      "on: `python bench/report.py --stale` lists the sections whose inputs changed since they ran.",
+                      ""] + [s for s in sections if s])
 
 
 if __name__ == "__main__":

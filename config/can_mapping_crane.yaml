@@ -37,8 +37,15 @@ sensors:
   - {topic: /hydrodamp/joint_states, type: JointState, field: "position[1]", name: psi,
      message: BoomAngles, signal: psi, scale: 0.017453292519943295, timeout_s: 0.1}
 valves:
-  # i_n > 0 drives the raise coil, i_n < 0 the lower coil (seed 4.1: i_R or i_L), the other 0 mA
+  # i_n > 0 drives the raise coil, i_n < 0 the lower coil (seed 4.1: i_R or i_L), the other 0 mA.
+  # feedback: the coil currents the driver measured; missing for timeout_s, a fault code, or further
+  # than tolerance_ma from the current sent for mismatch_s sends the section to pass-through
+  # (every valve has feedback or none does)
   - {section: main_boom, message: ValveCommand_MainBoom, raise_signal: i_raise, lower_signal: i_lower,
-     counter: alive, period_s: 0.01}
+     counter: alive, period_s: 0.01,
+     feedback: {message: ValveFeedback_MainBoom, raise_signal: i_raise, lower_signal: i_lower, fault_signal: fault,
+                timeout_s: 0.05, tolerance_ma: 300, mismatch_s: 0.1}}
   - {section: outer_boom, message: ValveCommand_OuterBoom, raise_signal: i_raise, lower_signal: i_lower,
-     counter: alive, period_s: 0.01}
+     counter: alive, period_s: 0.01,
+     feedback: {message: ValveFeedback_OuterBoom, raise_signal: i_raise, lower_signal: i_lower, fault_signal: fault,
+                timeout_s: 0.05, tolerance_ma: 300, mismatch_s: 0.1}}

@@ -14,5 +14,5 @@ nodes:
     module: hydrodamp_controller.controller_node
     params: {machine: crane, schedule: gain_schedule_crane, mode: open_loop, realtime_priority: 50}
   - name: recorder
-    module: hydrodamp_bringup.recorder_node
+    module: hydrodamp_bags.recorder_node
     params: {}

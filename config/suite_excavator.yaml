@@ -13,5 +13,5 @@ nodes:
     module: hydrodamp_controller.controller_node
     params: {machine: excavator, schedule: gain_schedule_excavator, mode: damping, realtime_priority: 50}
   - name: recorder
-    module: hydrodamp_bringup.recorder_node
+    module: hydrodamp_bags.recorder_node
     params: {}

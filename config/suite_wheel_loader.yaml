@@ -13,5 +13,5 @@ nodes:
     module: hydrodamp_controller.controller_node
     params: {machine: wheel_loader, schedule: gain_schedule_wheel_loader, mode: damping, authority: 0.5, slew_rate: 50.0, realtime_priority: 50}
   - name: recorder
-    module: hydrodamp_bringup.recorder_node
+    module: hydrodamp_bags.recorder_node
     params: {}

@@ -137,8 +137,8 @@ SOURCES = {"description": CONFIG / "excavator.yaml", "schedule": CONFIG / "gain_
 
 
 EXECUTABLES = {"hydrodamp": "hydrodamp_bringup.launcher", "tuner": "hydrodamp_tuner.cli",
-               "bag_recover": "hydrodamp_bringup.bag_recovery", "controller_node": "hydrodamp_controller.controller_node",
-               "can_bridge_node": "hydrodamp_can_bridge.can_bridge_node", "player": "hydrodamp_bringup.player_node"}
+               "bag_recover": "hydrodamp_bags.recovery", "controller_node": "hydrodamp_controller.controller_node",
+               "can_bridge_node": "hydrodamp_can_bridge.can_bridge_node", "player": "hydrodamp_bags.player_node"}
 
 
 def run_row(row, good_bag: Path, where: Path):

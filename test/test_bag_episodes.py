@@ -9,7 +9,7 @@ from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState, Joy
 from std_msgs.msg import Float64
 
-from hydrodamp_bringup.bag_writer import BagWriter
+from hydrodamp_bags.writer import BagWriter
 from hydrodamp_common.errors import ConfigError
 from hydrodamp_tuner.episode import profile_from_bag
 

@@ -26,16 +26,16 @@ def install(tmp_path_factory):
 
 
 def test_every_package_is_built(install):
-    for pkg in ("hydrodamp_common", "hydrodamp_plant", "hydrodamp_estimator", "hydrodamp_controller", "hydrodamp_tuner",
-                "hydrodamp_can_bridge", "hydrodamp_bringup"):
+    for pkg in ("hydrodamp_common", "hydrodamp_bags", "hydrodamp_plant", "hydrodamp_estimator", "hydrodamp_controller",
+                "hydrodamp_tuner", "hydrodamp_can_bridge", "hydrodamp_bringup"):
         assert (install / pkg / "share" / "ament_index" / "resource_index" / "packages" / pkg).exists()
         assert (install / pkg / "share" / pkg / "package.xml").exists()
     for f in ("crane.yaml", "gain_schedule_crane.yaml", "can_mapping_crane.yaml", "crane.dbc"):
         assert (install / "hydrodamp_common" / "share" / "hydrodamp_common" / "config" / f).exists(), f
     for pkg, script in (("hydrodamp_plant", "plant_node"), ("hydrodamp_plant", "operator"),
                         ("hydrodamp_estimator", "estimator_node"), ("hydrodamp_controller", "controller_node"),
-                        ("hydrodamp_can_bridge", "can_bridge_node"), ("hydrodamp_bringup", "recorder"), ("hydrodamp_bringup", "player"),
-                        ("hydrodamp_bringup", "bag_recover")):
+                        ("hydrodamp_can_bridge", "can_bridge_node"), ("hydrodamp_bags", "recorder"), ("hydrodamp_bags", "player"),
+                        ("hydrodamp_bags", "bag_recover"), ("hydrodamp_bringup", "hydrodamp")):
         assert (install / pkg / "lib" / pkg / script).exists(), script
 
 

@@ -144,7 +144,7 @@ def test_every_shown_command_exists(page, argv):
 
 
 def test_the_generated_pages_are_current():
-    r = subprocess.run([sys.executable, "-m", "hydrodamp_bringup.docs_gen", "--check"], capture_output=True,
+    r = subprocess.run([sys.executable, str(REPO / "docs" / "generate.py"), "--check"], capture_output=True,
                        text=True, timeout=120, cwd=REPO)
     assert r.returncode == 0, r.stderr
 
@@ -157,13 +157,14 @@ def test_the_foxglove_layout_names_fields_the_suite_publishes():
     layout = json.loads((REPO / "config" / "foxglove_layout.json").read_text())
     paths = [p["value"] for c in layout["configById"].values() for p in c.get("paths", [])]
     assert len(paths) > 8
-    topics = (REPO / "docs" / "topics.md").read_text()
+    from hydrodamp_common.topics import TOPICS
+    patterns = {t.pattern for t in TOPICS}
     for path in paths:
         topic, _, field = path.partition(".")
         kind = next(k for k in types if k in topic.split("/")[-1] or k in topic.split("/")[-2])
-        generic = re.sub(r"/hydrodamp/(main_boom|outer_boom|boom)/", "/hydrodamp/<section>/", topic)
-        generic = re.sub(r"/hydrodamp/(estimator/)?outer_boom_tip/imu", r"/hydrodamp/\1<accelerometer>/imu", generic)
-        assert f"`{generic}`" in topics or f"`{generic.rsplit('/', 1)[0]}/raise`" in topics, path
+        generic = re.sub(r"/hydrodamp/(main_boom|outer_boom|boom)/", "/hydrodamp/{section}/", topic)
+        generic = re.sub(r"/hydrodamp/(estimator/)?outer_boom_tip/imu", r"/hydrodamp/\1{accelerometer}/imu", generic)
+        assert generic in patterns, path           # the topic table (hydrodamp_common.topics)
         msg = ts.types[types[kind]]
         for part in re.sub(r"\[\d+\]", "", field).split("."):
             fields = getattr(msg, "__dataclass_fields__", {})
@@ -178,3 +179,32 @@ def test_readme_is_a_short_manual():
     assert not re.search(r"\bissue \d+|\bsession \d+", text, re.I)
     for link in re.findall(r"\]\((docs/[^)#]+)", text):
         assert (REPO / link).exists(), link
+
+
+def _report_module():
+    spec = importlib.util.spec_from_file_location("bench_report", REPO / "bench" / "report.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_a_results_section_knows_what_it_depends_on_and_when_it_is_stale(tmp_path, capsys):
+    report = _report_module()
+    deps = {str(p.relative_to(REPO)) for p in report.inputs_of("fault_matrix")}
+    # the script, a node it starts with -m, what that node imports in turn, the config files it names
+    assert {"bench/fault_matrix.py", "src/hydrodamp_controller/hydrodamp_controller/controller_node.py",
+            "src/hydrodamp_controller/hydrodamp_controller/supervisor.py",
+            "src/hydrodamp_common/hydrodamp_common/sensor_plausibility.py",
+            "config/can_mapping_excavator.yaml", "config/excavator.dbc", "config/excavator.yaml",
+            "config/gain_schedule_excavator.yaml"} <= deps, sorted(deps)
+    assert not any("hydrodamp_tuner" in d or d.startswith("config/wheel_loader") for d in deps), sorted(deps)
+    page = tmp_path / "results.md"
+    current = report.inputs_hash("controller_step")
+    page.write_text(f"<!-- bench: controller_step -->\n<!-- inputs: {current} (n files) -->\n## controller_step\n"
+                    "<!-- end -->\n<!-- bench: sim_speed -->\n<!-- inputs: 0123456789abcdef (n files) -->\n"
+                    "<!-- end -->\n")
+    assert report.stale(page, ["controller_step"]) == 0
+    assert report.stale(page, ["controller_step", "sim_speed", "estimator_step"]) == 1
+    out = capsys.readouterr().out
+    assert "sim_speed: inputs changed since it ran" in out and "estimator_step: no inputs hash" in out
+    assert "controller_step" not in out

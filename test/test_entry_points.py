@@ -13,7 +13,7 @@ from conftest import REPO
 # python -m modules that are commands but no console script
 MODULES = ["hydrodamp_bringup.simulated_can_log", "hydrodamp_tuner.grid_search", "hydrodamp_bringup.estimator_accuracy",
            "hydrodamp_plant.cycle_demo", "hydrodamp_bringup.report", "hydrodamp_bringup.demo",
-           "hydrodamp_bringup.calibrate", "hydrodamp_bringup.inspect_node", "hydrodamp_bringup.simulated_bag", "hydrodamp_bringup.param_tool"]
+           "hydrodamp_tuner.calibrate_cli", "hydrodamp_bringup.inspect_node", "hydrodamp_bringup.simulated_bag", "hydrodamp_bringup.param_tool"]
 
 
 def console_scripts() -> dict[str, str]:

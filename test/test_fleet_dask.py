@@ -42,7 +42,7 @@ def test_a_fleet_is_tuned_on_the_cluster(cluster, tmp_path):
 
 
 def test_the_calibration_runs_its_simulations_on_the_cluster(cluster, tmp_path):
-    from hydrodamp_bringup.calibrate import read_recording
+    from hydrodamp_tuner.calibrate_cli import read_recording
     from hydrodamp_bringup.simulated_bag import record
     from hydrodamp_common.config_files import read_yaml_extends
     from hydrodamp_common.description import load_machine, machine_from_data

@@ -5,7 +5,8 @@
 - the chain that runs on a real machine (CAN bridge, estimator, controller) imports no simulator;
 - cores import no rclpy: only nodes, the ROS runtime, the lean executor and the live tuner do;
 - the loopback default is set where nodes start, not as an import side effect (no ``noqa: E402``);
-- every ``pytest.raises`` checks the message.
+- every ``pytest.raises`` checks the message;
+- no module spells a topic name of the suite: the nodes take them from ``hydrodamp_common.topics``.
 """
 from __future__ import annotations
 
@@ -128,7 +129,7 @@ def test_the_machine_chain_imports_no_simulator():
         assert plant == [], f"{top} pulls in {plant}"
 
 
-ROS_ALLOWED = re.compile(r"(_node|ros_runtime|lean_executor|live|inspect_view|live_session)$")
+ROS_ALLOWED = re.compile(r"(_node|ros_runtime|lean_executor|live|lever_source|inspect_view|live_session)$")
 
 
 def test_cores_import_no_rclpy():
@@ -202,3 +203,27 @@ def test_every_package_xml_lists_what_the_package_imports():
         if gap:
             missing[pkg] = sorted(gap)
     assert missing == {}
+
+
+TOPIC_LITERAL = re.compile(r"""["']/hydrodamp/""")
+
+
+def test_no_module_spells_a_topic_name():
+    """A rename of a topic is one edit of hydrodamp_common.topics (which docs/topics.md is generated
+    from), not a search across packages. Help texts and docstrings may name topics; code may not."""
+    found = []
+    for name, path in modules().items():
+        if name == "hydrodamp_common.topics":
+            continue
+        tree = ast.parse(path.read_text())
+        docs = {id(n.body[0].value) for n in ast.walk(tree)
+                if isinstance(n, (ast.Module, ast.FunctionDef, ast.ClassDef, ast.AsyncFunctionDef))
+                and n.body and isinstance(n.body[0], ast.Expr) and isinstance(n.body[0].value, ast.Constant)}
+        for n in ast.walk(tree):
+            if isinstance(n, ast.Constant) and isinstance(n.value, str) and id(n) not in docs \
+                    and n.value.startswith("/hydrodamp/"):
+                found.append(f"{path.relative_to(REPO)}:{n.lineno}: {n.value}")
+            elif isinstance(n, ast.JoinedStr) and n.values and isinstance(n.values[0], ast.Constant) \
+                    and str(n.values[0].value).startswith("/hydrodamp/"):
+                found.append(f"{path.relative_to(REPO)}:{n.lineno}: f-string {n.values[0].value}...")
+    assert not found, "\n".join(found)

@@ -49,7 +49,7 @@ def start_three(processes, tmp_path, name):
     """Plant, estimator and recorder under ``hydrodamp launch``, all up; (launcher, log, node PIDs)."""
     f = suite(tmp_path, [{"name": "plant", "module": "hydrodamp_plant.plant_node"},
                          {"name": "estimator", "module": "hydrodamp_estimator.estimator_node"},
-                         {"name": "recorder", "module": "hydrodamp_bringup.recorder_node",
+                         {"name": "recorder", "module": "hydrodamp_bags.recorder_node",
                           "params": {"output": str(tmp_path / "bag")}}])
     p, log = run_launcher(["--suite", str(f)], processes, name)
     # all three up: on a fresh clone the estimator compiles its numba functions first (seconds)

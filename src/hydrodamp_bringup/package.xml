@@ -7,6 +7,7 @@
   <maintainer email="hydrodamp@example.com">hydrodamp developers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>hydrodamp_bags</exec_depend>
   <exec_depend>hydrodamp_can_bridge</exec_depend>
   <exec_depend>hydrodamp_common</exec_depend>
   <exec_depend>hydrodamp_controller</exec_depend>

@@ -17,15 +17,12 @@ setup(
     zip_safe=True,
     maintainer='hydrodamp developers',
     maintainer_email='hydrodamp@example.com',
-    description="Suite-level tools: MCAP recorder and bag recovery.",
+    description="Suite-level tools: the launcher and its suites, the demo, reports, calibration CLI, inspect.",
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
             'hydrodamp = hydrodamp_bringup.launcher:main',
-            'recorder = hydrodamp_bringup.recorder_node:main',
-            'player = hydrodamp_bringup.player_node:main',
-            'bag_recover = hydrodamp_bringup.bag_recovery:main',
         ],
     },
 )

@@ -35,6 +35,7 @@ from hydrodamp_common.config_files import config_dir
 from hydrodamp_common.dds import loopback_default
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.operator_profile import load_profiles
+from hydrodamp_common.topics import ESTIMATOR_JOINT_STATES
 
 from .report import Segment, read_bag, segment_figures, segments
 from .suite import NodeSpec, Suite
@@ -77,13 +78,13 @@ def episode_specs(c: Condition, mode: str, bag: Path, initial_deg: list[float], 
         NodeSpec("plant", "hydrodamp_plant.plant_node", plant),
         NodeSpec("estimator", "hydrodamp_estimator.estimator_node", {"machine": c.machine, **sim}),
         NodeSpec("controller", "hydrodamp_controller.controller_node", controller),
-        NodeSpec("recorder", "hydrodamp_bringup.recorder_node", {"output": str(bag), **sim}),
+        NodeSpec("recorder", "hydrodamp_bags.recorder_node", {"output": str(bag), **sim}),
         # starts once the controller and the recorder listen to the lever and the estimator's output
         # flows (so the simulator runs too): the controller needs its load and angle before the
         # step, or the episode starts in fallback (seen: the estimator took 5 s to come up)
         NodeSpec("operator", "hydrodamp_plant.operator_node",
                  {"machine": c.machine, "profile": c.profile, "min_subscribers": 2, "start_delay_s": 3.0,
-                  "wait_for_topic": "/hydrodamp/estimator/joint_states", **sim}),
+                  "wait_for_topic": ESTIMATOR_JOINT_STATES.pattern, **sim}),
     ]
 
 

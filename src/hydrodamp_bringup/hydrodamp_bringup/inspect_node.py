@@ -19,6 +19,7 @@ from hydrodamp_common import cli
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.dds import loopback_default
 from hydrodamp_common.description import load_machine
+from hydrodamp_common.topics import ESTIMATOR_LOAD, NAMESPACE, OPERATOR_JOY, VALVE_COMMAND
 
 from .inspect_view import TopicStats, View, render
 
@@ -31,7 +32,7 @@ def run_view(view: View, once: bool, wait_s: float, period_s: float = 1.0, out=s
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rclpy.serialization import deserialize_message
 
-    from .recorder_node import message_class
+    from hydrodamp_bags.recorder_node import message_class
 
     rclpy.init()
     node = Node("hydrodamp_inspect")
@@ -53,11 +54,11 @@ def run_view(view: View, once: bool, wait_s: float, period_s: float = 1.0, out=s
         parts = topic.strip("/").split("/")
         if len(parts) == 4 and parts[0] == "hydrodamp" and parts[2] == "pressure" and parts[1] in names:
             return lambda m, s=parts[1], side=parts[3]: view.on_pressure(s, side, m.fluid_pressure)
-        if topic == "/hydrodamp/operator/joy":
+        if topic == OPERATOR_JOY.pattern:
             return lambda m: view.on_joy(m.axes)
-        if topic == "/hydrodamp/valve/command":
+        if topic == VALVE_COMMAND.pattern:
             return lambda m: view.on_command(m.data)
-        if topic == "/hydrodamp/estimator/load_mass":
+        if topic == ESTIMATOR_LOAD.pattern:
             return lambda m: setattr(view, "load_kg", m.data)
         return None
 
@@ -71,7 +72,7 @@ def run_view(view: View, once: bool, wait_s: float, period_s: float = 1.0, out=s
 
     def discover() -> None:
         for topic, types in node.get_topic_names_and_types():
-            if topic in subs or not topic.startswith("/hydrodamp/") or len(types) != 1:
+            if topic in subs or not topic.startswith(NAMESPACE + "/") or len(types) != 1:
                 continue
             try:
                 cls = message_class(types[0])

@@ -54,8 +54,9 @@ def tool_main(name: str):
     """The ``main`` of a sub-command that is a program of its own (imported only when asked for:
     they pull in rosbags and matplotlib)."""
     import importlib
-    module = {"inspect": "inspect_node", "param": "param_tool"}.get(name, name)
-    return importlib.import_module(f"hydrodamp_bringup.{module}").main
+    module = {"inspect": "hydrodamp_bringup.inspect_node", "param": "hydrodamp_bringup.param_tool",
+              "calibrate": "hydrodamp_tuner.calibrate_cli"}.get(name, f"hydrodamp_bringup.{name}")
+    return importlib.import_module(module).main
 
 
 def launch(a) -> int:

@@ -19,7 +19,6 @@ from hydrodamp_common.dds import loopback_default
 from hydrodamp_common.errors import ConfigError
 
 
-
 def _value(v):
     """rcl_interfaces ParameterValue -> Python."""
     from rcl_interfaces.msg import ParameterType as T

@@ -27,18 +27,28 @@ from pathlib import Path
 import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
+from hydrodamp_bags.reader import read_messages
+from hydrodamp_bags.reader import topics as bag_topics
 from hydrodamp_common import cli
-from hydrodamp_common.bags import read_messages
-from hydrodamp_common.bags import topics as bag_topics
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.topics import (
+    IMU,
+    JOINT_STATES,
+    OPERATOR_JOY,
+    PRESSURE_LOWER,
+    PRESSURE_RAISE,
+    SIM_JOINT_STATES,
+    SIM_SUPPLY_POWER,
+    VALVE_COMMAND,
+)
 from hydrodamp_controller.performance import j_psi, reference_fit
 
-JOY = "/hydrodamp/operator/joy"
-SENSOR_ANGLES = "/hydrodamp/joint_states"
-SIM_ANGLES = "/hydrodamp/sim/joint_states"
-SIM_POWER = "/hydrodamp/sim/supply_power"
+JOY = OPERATOR_JOY.pattern
+SENSOR_ANGLES = JOINT_STATES.pattern
+SIM_ANGLES = SIM_JOINT_STATES.pattern
+SIM_POWER = SIM_SUPPLY_POWER.pattern
 STOP_WINDOW_S = 2.5
 SETTLE_BAND_DEG = 0.2
 LEVER_ZERO = 1e-3
@@ -83,17 +93,17 @@ def read_bag(bag: str | Path, machine, section: str | None = None) -> BagSignals
     k = names.index(section)
     angle_name = machine.sections[k].joint.angle_name
     acc = machine.sensors.accelerometers[0] if machine.sensors.accelerometers else None
-    acc_topic = f"/hydrodamp/{acc.name}/imu" if acc is not None else None
+    acc_topic = IMU.name(accelerometer=acc.name) if acc is not None else None
     acc_axis = acc.message_axes[1] if acc is not None else "y"
-    p_topics = {f"/hydrodamp/{section}/pressure/raise": "raise", f"/hydrodamp/{section}/pressure/lower": "lower"}
+    p_topics = {PRESSURE_RAISE.name(section=section): "raise", PRESSURE_LOWER.name(section=section): "lower"}
     rows: dict[str, list] = {"joy": [], "raise": [], "lower": [], "acc": [], "sensors": [], "sim": [], "energy": []}
     commands = 0
     topics = set(bag_topics(bag))
-    want = {JOY, SENSOR_ANGLES, SIM_ANGLES, SIM_POWER, "/hydrodamp/valve/command", *p_topics}
+    want = {JOY, SENSOR_ANGLES, SIM_ANGLES, SIM_POWER, VALVE_COMMAND.pattern, *p_topics}
     if acc_topic:
         want.add(acc_topic)
     for topic, _, m in read_messages(bag, want):
-        if topic == "/hydrodamp/valve/command":
+        if topic == VALVE_COMMAND.pattern:
             commands += 1
             continue
         if topic == SIM_POWER:
@@ -125,6 +135,9 @@ def read_bag(bag: str | Path, machine, section: str | None = None) -> BagSignals
         angle, source = series("sim"), "simulator truth"
     if angle is None:
         source = ""
+    if angle is None and not rows["raise"] and not rows["acc"]:
+        raise ConfigError("bag", str(bag), f"has the lever but none of {section}'s pressures, its accelerometer or an "
+                                           f"angle: nothing to score (its topics: {', '.join(sorted(topics))})")
     return BagSignals(bag.name, section, lever, series("raise"), series("lower"), series("acc"), angle, source,
                       series("energy"), commands, topics)
 
@@ -144,7 +157,8 @@ def segments(sig: BagSignals, stop_window_s: float = STOP_WINDOW_S) -> list[Segm
     moving = np.abs(v) > LEVER_ZERO
     out = []
     i = 0
-    end = float(max(t[-1], *(s.t[-1] for s in (sig.p_raise, sig.accel, sig.angle) if s is not None)))
+    # max() of the lever's end alone: a bag with none of the other signals still has segments
+    end = float(max([t[-1], *(s.t[-1] for s in (sig.p_raise, sig.accel, sig.angle) if s is not None)]))
     while i < len(t):
         if not moving[i]:
             i += 1

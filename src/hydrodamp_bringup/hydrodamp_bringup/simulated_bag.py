@@ -16,14 +16,24 @@ from pathlib import Path
 
 import numpy as np
 
+from hydrodamp_bags.writer import TYPESTORE, BagWriter
 from hydrodamp_common import cli
 from hydrodamp_common.config_files import config_dir, resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.operator_profile import OperatorProfile, load_profiles
+from hydrodamp_common.topics import IMU as IMU_TOPIC
+from hydrodamp_common.topics import (
+    JOINT_STATES,
+    OPERATOR_JOY,
+    PRESSURE_LOWER,
+    PRESSURE_RAISE,
+    SIM_JOINT_STATES,
+    SUPPLY_PRESSURE,
+    TANK_PRESSURE,
+    VALVE_COMMAND,
+)
 from hydrodamp_plant.simulator import make_simulator
-
-from .bag_writer import TYPESTORE, BagWriter
 
 JOY_PERIOD = 10          # samples between lever messages (the operator node's 50 Hz)
 
@@ -57,17 +67,17 @@ def record(machine, profile: OperatorProfile, path: str | Path, seed: int = 7, n
         w.write(name, t_ns, bytes(TYPESTORE.serialize_cdr(msg, topics[name])))
 
     for k, n in enumerate(names):
-        topic(f"/hydrodamp/{n}/pressure/raise", FP.__msgtype__)
-        topic(f"/hydrodamp/{n}/pressure/lower", FP.__msgtype__)
-    for t_name in ("/hydrodamp/supply/pressure", "/hydrodamp/tank/pressure"):
+        topic(PRESSURE_RAISE.name(section=n), FP.__msgtype__)
+        topic(PRESSURE_LOWER.name(section=n), FP.__msgtype__)
+    for t_name in (SUPPLY_PRESSURE.pattern, TANK_PRESSURE.pattern):
         topic(t_name, FP.__msgtype__)
     for a in machine.sensors.accelerometers:
-        topic(f"/hydrodamp/{a.name}/imu", IMU.__msgtype__)
+        topic(IMU_TOPIC.name(accelerometer=a.name), IMU.__msgtype__)
     if has_angles:
-        topic("/hydrodamp/joint_states", JS.__msgtype__)
-    topic("/hydrodamp/sim/joint_states", JS.__msgtype__)
-    topic("/hydrodamp/valve/command", ARR.__msgtype__)
-    topic("/hydrodamp/operator/joy", JOY.__msgtype__)
+        topic(JOINT_STATES.pattern, JS.__msgtype__)
+    topic(SIM_JOINT_STATES.pattern, JS.__msgtype__)
+    topic(VALVE_COMMAND.pattern, ARR.__msgtype__)
+    topic(OPERATOR_JOY.pattern, JOY.__msgtype__)
     layout = LAY(dim=[DIM(label="sections", size=len(names), stride=len(names))], data_offset=0)
     cov0 = np.zeros(9)
     count = 0
@@ -76,33 +86,33 @@ def record(machine, profile: OperatorProfile, path: str | Path, seed: int = 7, n
         lever = profile.command(i * dt, names)
         if i % JOY_PERIOD == 0:
             hdr = HDR(stamp=TIME(sec=t0_ns // 10**9, nanosec=t0_ns % 10**9), frame_id="")
-            put("/hydrodamp/operator/joy", JOY(header=hdr, axes=lever.astype(np.float32),
+            put(OPERATOR_JOY.pattern, JOY(header=hdr, axes=lever.astype(np.float32),
                                                buttons=np.zeros(0, np.int32)), t0_ns)
             count += 1
-        put("/hydrodamp/valve/command", ARR(layout=layout, data=np.asarray(lever, float)), t0_ns)
+        put(VALVE_COMMAND.pattern, ARR(layout=layout, data=np.asarray(lever, float)), t0_ns)
         sim.step(lever, dt)
         t_ns = int(round(sim.time * 1e9))
         hdr = HDR(stamp=TIME(sec=t_ns // 10**9, nanosec=t_ns % 10**9), frame_id="")
         rd = sim.read_sensors()
         for k, n in enumerate(names):
-            put(f"/hydrodamp/{n}/pressure/raise", FP(header=hdr, fluid_pressure=float(rd.p_wr[k]), variance=var), t_ns)
-            put(f"/hydrodamp/{n}/pressure/lower", FP(header=hdr, fluid_pressure=float(rd.p_wl[k]), variance=var), t_ns)
-        put("/hydrodamp/supply/pressure", FP(header=hdr, fluid_pressure=float(rd.p_supply), variance=var), t_ns)
-        put("/hydrodamp/tank/pressure", FP(header=hdr, fluid_pressure=float(rd.p_tank), variance=var), t_ns)
+            put(PRESSURE_RAISE.name(section=n), FP(header=hdr, fluid_pressure=float(rd.p_wr[k]), variance=var), t_ns)
+            put(PRESSURE_LOWER.name(section=n), FP(header=hdr, fluid_pressure=float(rd.p_wl[k]), variance=var), t_ns)
+        put(SUPPLY_PRESSURE.pattern, FP(header=hdr, fluid_pressure=float(rd.p_supply), variance=var), t_ns)
+        put(TANK_PRESSURE.pattern, FP(header=hdr, fluid_pressure=float(rd.p_tank), variance=var), t_ns)
         for a, acc in zip(machine.sensors.accelerometers, rd.accelerometers):
             lin = {"x": 0.0, "y": 0.0, "z": 0.0}
             lin[a.message_axes[0]], lin[a.message_axes[1]] = float(acc[0]), float(acc[1])
             ang = {"x": 0.0, "y": 0.0, "z": 0.0}
             ang["y" if a.message_axes[1] == "z" else "z"] = float(acc[2])
-            put(f"/hydrodamp/{a.name}/imu", IMU(header=hdr, orientation=Q4(x=0.0, y=0.0, z=0.0, w=1.0),
+            put(IMU_TOPIC.name(accelerometer=a.name), IMU(header=hdr, orientation=Q4(x=0.0, y=0.0, z=0.0, w=1.0),
                                                  orientation_covariance=np.array([-1.0, *cov0[1:]]),
                                                  angular_velocity=V3(**ang), angular_velocity_covariance=cov0,
                                                  linear_acceleration=V3(**lin), linear_acceleration_covariance=cov0), t_ns)
         if has_angles:
-            put("/hydrodamp/joint_states", JS(header=hdr, name=angle_names, position=sim.measured_angles(),
+            put(JOINT_STATES.pattern, JS(header=hdr, name=angle_names, position=sim.measured_angles(),
                                               velocity=np.zeros(0), effort=np.zeros(0)), t_ns)
         tr = sim.truth()
-        put("/hydrodamp/sim/joint_states",
+        put(SIM_JOINT_STATES.pattern,
             JS(header=hdr, name=angle_names + [f"{n}_cylinder" for n in names],
                position=np.array([s.angle for s in tr.sections] + [s.stroke for s in tr.sections]),
                velocity=np.array([s.rate for s in tr.sections] + [s.stroke_rate for s in tr.sections]),

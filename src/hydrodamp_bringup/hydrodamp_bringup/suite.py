@@ -23,6 +23,7 @@ from typing import Callable
 
 from hydrodamp_common.config_files import read_yaml, resolve_config
 from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.strict_keys import VALUE, Each, Keys, ListOf, check_keys
 
 
 @dataclass
@@ -53,10 +54,20 @@ def executable_of(module: str) -> tuple[str, str]:
     raise ConfigError("module", module, "no console script of the suite runs it (see the packages' setup.py)")
 
 
+SUITE_KEYS = Keys({"nodes": ListOf(Keys({"name": VALUE, "module": VALUE, "params": Each(VALUE, "parameter"),
+                                          "enabled": VALUE},
+                                         {"name": "the node's name in the suite (-p name.param:=...)",
+                                          "module": "the node's Python module (python -m)",
+                                          "params": "its ROS parameters (checked by the node's own ranges)",
+                                          "enabled": "false: listed, not started"}))},
+                  {"nodes": "the nodes the launcher starts, in this order"})
+
+
 def load_suite(path: str | Path) -> list[NodeSpec]:
     """A suite file, by path or by name in config/ (``suite_wheel_loader``)."""
     path = resolve_config(str(path))
     data = read_yaml(path)
+    check_keys(data, SUITE_KEYS, str(path))
     nodes = data.get("nodes")
     if not isinstance(nodes, list) or not nodes:
         raise ConfigError("nodes", nodes, "must be a list of nodes", str(path))

@@ -29,6 +29,6 @@ def generate_launch_description():
         Node(package="hydrodamp_controller", executable="controller_node", name="hydrodamp_controller",
              parameters=[{"machine": "crane", "schedule": "gain_schedule_crane", "mode": mode,
                           "realtime_priority": rt}], output="screen"),
-        Node(package="hydrodamp_bringup", executable="recorder", name="hydrodamp_recorder",
+        Node(package="hydrodamp_bags", executable="recorder", name="hydrodamp_recorder",
              condition=IfCondition(record), output="screen"),
     ])

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from rosbags.typesys import Stores, get_typestore
 
-from hydrodamp_bringup.bag_writer import BagWriter
+from hydrodamp_bags.writer import BagWriter
 from hydrodamp_bringup.report import compare, main, read_bag, segment_figures, segments, table
 from hydrodamp_common.config_files import config_dir
 from hydrodamp_common.description import load_machine

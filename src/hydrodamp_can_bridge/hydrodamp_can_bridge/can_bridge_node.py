@@ -4,7 +4,9 @@ Frames are read on their own thread (``bus.recv``, not one frame per timer tick)
 :class:`FrameDecoder` and published at once, stamped with the frame's receive time. The valve
 frames go out on a second thread at the drivers' frame period: the last /hydrodamp/valve/command,
 or zero current (the valve's safe state) when it is older than ``valve_command_timeout_s`` or the
-bus has failed; a failed bus is reopened every ``reopen_period_s``. ``replay_log`` plays a recorded
+bus has failed; a failed bus is reopened every ``reopen_period_s``. Where the mapping gives the
+drivers' feedback frames, /hydrodamp/valve/feedback carries each section's measured current (NaN for
+a driver that is missing, reports a fault or does not follow: the controller's pass-through). ``replay_log`` plays a recorded
 CAN log (candump .log, .asc, .blf, via python-can's LogReader and MessageSync) as if it were the bus.
 """
 from __future__ import annotations
@@ -34,8 +36,10 @@ from hydrodamp_common.ros_runtime import (
     spin_node,
     stamp_of,
 )
+from hydrodamp_common.topics import VALVE_COMMAND, VALVE_FEEDBACK
 
 from .can_mapping import load_mapping
+from .driver_feedback import DriverFeedbackMonitor
 from .frame_codec import FAULTS, FrameDecoder, ValveEncoder
 
 RCLError = _rclpy.RCLError
@@ -92,7 +96,14 @@ class CanBridgeNode(Node):
         for topic, typ in self.mapping.topics.items():
             self.pubs[topic] = self.create_publisher(MSG_TYPES[typ], topic, SENSOR_PUB_QOS)
             self.msgs[topic] = self._blank(typ, [self.mapping.sensors[i] for i in self.topic_fields[topic]])
-        self.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", self.on_command, SENSOR_QOS)
+        self.create_subscription(Float64MultiArray, VALVE_COMMAND.pattern, self.on_command, SENSOR_QOS)
+        # a replay drives no valves: nothing to check the drivers against
+        self.feedback = DriverFeedbackMonitor(self.mapping, gp("valve_current_max_ma").value)
+        self.check_drivers = self.feedback.enabled and not self.replay
+        self.driver_faults: list[str] = []
+        if self.check_drivers:
+            self.pub_feedback = self.create_publisher(Float64MultiArray, VALVE_FEEDBACK.pattern, SENSOR_PUB_QOS)
+            self.msg_feedback = Float64MultiArray(data=[math.nan] * len(names))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
 
         self.command = [0.0] * len(names)
@@ -226,6 +237,7 @@ class CanBridgeNode(Node):
                 continue
             for k, idx in enumerate(self.valve_index):
                 i_n = self.command[idx] if fresh else 0.0
+                self.feedback.sent(k, *self.encoder.coil_currents(k, i_n))
                 fid, data = self.encoder.encode(k, i_n)
                 try:
                     bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=fid > 0x7FF), timeout=0.01)
@@ -255,6 +267,8 @@ class CanBridgeNode(Node):
         return m
 
     def on_frame(self, frame: can.Message) -> None:
+        if self.feedback.decode(frame.arbitration_id, frame.data, frame.timestamp):
+            return
         updated = self.decoder.decode(frame.arbitration_id, frame.data, frame.timestamp, frame.is_error_frame)
         if not updated:
             return
@@ -298,8 +312,19 @@ class CanBridgeNode(Node):
         now = time.time()
         sensors = self.mapping.sensors
         stale = sorted({f"{sensors[i].message}.{sensors[i].signal}" for i in self.decoder.stale(now)})
-        if stale != self.last_stale:
-            self.last_stale = stale
+        changed = stale != self.last_stale
+        self.last_stale = stale
+        if self.check_drivers:
+            faults = []
+            for k, idx in enumerate(self.valve_index):
+                why = self.feedback.fault(k, now)
+                self.msg_feedback.data[idx] = math.nan if why else self.feedback.measured(k)
+                if why:
+                    faults.append(f"{self.mapping.valves[k].section}: {why}")
+            self.pub_feedback.publish(self.msg_feedback)
+            changed = changed or faults != self.driver_faults
+            self.driver_faults = faults
+        if changed:
             self.publish_diagnostics()
 
     def publish_diagnostics(self) -> None:
@@ -309,13 +334,18 @@ class CanBridgeNode(Node):
             problems.append(f"bus {self.bus_state}")
         if self.last_stale:
             problems.append("stale: " + ", ".join(self.last_stale))
+        problems += self.driver_faults
+        dead = [t.name for t in (self.reader, self.writer) if self.running.is_set() and t.ident and not t.is_alive()]
+        if dead:       # an error python-can does not name a bus error ended it: no frames in or out
+            problems.append(f"thread {', '.join(dead)} ended (see the log)")
         faults = sum(self.decoder.counts[k] for k in FAULTS)
         if faults:
             problems.append(f"{faults} bad frames/signals (last: {self.decoder.last_fault})")
-        st.level = DiagnosticStatus.ERROR if problems and (self.last_stale or "bus" in problems[0]) else (
+        st.level = DiagnosticStatus.ERROR if problems and (self.last_stale or self.driver_faults or dead
+                                                           or "bus" in problems[0]) else (
             DiagnosticStatus.WARN if problems else DiagnosticStatus.OK)
         st.message = "; ".join(problems) if problems else "ok"
-        vals = {"bus": self.bus_state, "stale": ",".join(self.last_stale)}
+        vals = {"bus": self.bus_state, "stale": ",".join(self.last_stale), "drivers": "; ".join(self.driver_faults)}
         vals.update({k: str(v) for k, v in self.decoder.counts.items()})
         vals.update({k: str(v) for k, v in self.counts.items()})
         st.values = [KeyValue(key=k, value=v) for k, v in vals.items()]

@@ -14,6 +14,7 @@ import cantools
 
 from hydrodamp_common.config_files import read_yaml
 from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.strict_keys import VALUE, Keys, ListOf, check_keys
 
 TYPES = ("FluidPressure", "Joy", "Imu", "JointState", "Bool")
 FIELD_RE = {
@@ -41,6 +42,19 @@ class SensorField:
 
 
 @dataclass
+class DriverFeedback:
+    """The frame in which a valve driver reports the coil currents it measured (and a fault code)."""
+    message: str
+    frame_id: int
+    raise_signal: str
+    lower_signal: str
+    fault_signal: str | None
+    timeout_s: float        # no feedback frame for longer: the driver is missing
+    tolerance_ma: float     # measured current this far from the one sent ...
+    mismatch_s: float       # ... for longer than this: the driver does not follow
+
+
+@dataclass
 class ValveChannel:
     section: str
     message: str
@@ -49,6 +63,7 @@ class ValveChannel:
     lower_signal: str
     counter: str | None
     period_s: float
+    feedback: DriverFeedback | None = None
 
 
 @dataclass
@@ -116,14 +131,54 @@ def _signal(msg, name, where: str, dbc: str, key: str = "signal"):
     return name
 
 
+FEEDBACK_KEYS = Keys({k: VALUE for k in ("message", "raise_signal", "lower_signal", "fault_signal", "timeout_s",
+                                          "tolerance_ma", "mismatch_s")},
+                     {"message": "the driver's feedback frame", "raise_signal": "measured raise coil current, mA",
+                      "lower_signal": "measured lower coil current, mA", "fault_signal": "the driver's fault code (optional)",
+                      "timeout_s": "no frame for longer: the driver is missing (default 0.05)",
+                      "tolerance_ma": "measured this far from the current sent ... (default 300)",
+                      "mismatch_s": "... for longer than this: not following (default 0.1)"})
+MAPPING_KEYS = Keys({
+    "dbc": VALUE,
+    "sensors": ListOf(Keys({k: VALUE for k in ("topic", "type", "field", "message", "signal", "scale", "offset",
+                                               "timeout_s", "name")},
+                           {"topic": "the topic the signal goes to", "type": ", ".join(TYPES),
+                            "field": "the message field (fluid_pressure, axes[i], linear_acceleration.x, ...)",
+                            "message": "DBC message", "signal": "DBC signal", "scale": "SI = signal * scale + offset",
+                            "offset": "see scale", "timeout_s": "no frame for longer: stale (default 0.1)",
+                            "name": "JointState: the joint's name"})),
+    "valves": ListOf(Keys({"section": VALUE, "message": VALUE, "raise_signal": VALUE, "lower_signal": VALUE,
+                           "counter": VALUE, "period_s": VALUE, "feedback": FEEDBACK_KEYS},
+                          {"section": "the machine's section", "message": "the valve driver's command frame",
+                           "raise_signal": "raise coil current, mA", "lower_signal": "lower coil current, mA",
+                           "counter": "alive counter signal (optional)", "period_s": "frame period (default 0.01)",
+                           "feedback": "the driver's feedback frame (every valve or none)"})),
+}, {"dbc": "the DBC file, relative to the mapping", "sensors": "signal -> topic field",
+    "valves": "section -> valve driver frames"})
+
+
+def _feedback(db, f, where: str, dbc: str) -> DriverFeedback | None:
+    if f is None:
+        return None
+    if not isinstance(f, dict):
+        raise ConfigError(where, f, "must be a mapping")
+    msg = _message(db, f.get("message"), where, dbc)
+    fault = f.get("fault_signal")
+    return DriverFeedback(
+        message=msg.name, frame_id=msg.frame_id,
+        raise_signal=_signal(msg, f.get("raise_signal"), where, dbc, "raise_signal"),
+        lower_signal=_signal(msg, f.get("lower_signal"), where, dbc, "lower_signal"),
+        fault_signal=_signal(msg, fault, where, dbc, "fault_signal") if fault else None,
+        timeout_s=_num(f, "timeout_s", where, 0.05, positive=True),
+        tolerance_ma=_num(f, "tolerance_ma", where, 300.0, positive=True),
+        mismatch_s=_num(f, "mismatch_s", where, 0.1, positive=True))
+
+
 def load_mapping(path: str | Path) -> Mapping:
     path = Path(path).resolve()
     data = read_yaml(path)
     try:
-        unknown = set(data) - {"dbc", "sensors", "valves"}
-        if unknown:
-            k = sorted(unknown)[0]
-            raise ConfigError(k, data[k], "unknown key (dbc, sensors, valves)")
+        check_keys(data, MAPPING_KEYS)
         if not isinstance(data.get("dbc"), str):
             raise ConfigError("dbc", data.get("dbc"), "must name the DBC file (relative to the mapping)")
         dbc_path = (path.parent / data["dbc"]).resolve()
@@ -168,7 +223,13 @@ def load_mapping(path: str | Path) -> Mapping:
                 raise_signal=_signal(msg, v.get("raise_signal"), where, dbc, "raise_signal"),
                 lower_signal=_signal(msg, v.get("lower_signal"), where, dbc, "lower_signal"),
                 counter=_signal(msg, counter, where, dbc, "counter") if counter else None,
-                period_s=_num(v, "period_s", where, 0.01, positive=True)))
+                period_s=_num(v, "period_s", where, 0.01, positive=True),
+                feedback=_feedback(db, v.get("feedback"), f"{where}.feedback", dbc)))
+        with_feedback = [v.feedback is not None for v in valves]
+        if any(with_feedback) and not all(with_feedback):
+            i = with_feedback.index(False)
+            # /hydrodamp/valve/feedback carries every section: a section nobody checks would read as missing
+            raise ConfigError(f"valves[{i}].feedback", None, "missing: feedback is mapped for every valve or for none")
         if not sensors and not valves:
             raise ConfigError("sensors", None, "the mapping maps nothing")
         return Mapping(dbc_path, db, sensors, valves, str(path))

@@ -40,6 +40,11 @@ class Ecu(threading.Thread):
         self.p_raise = 123.0
         self.valves = []
         self.sent_stamps = []
+        # the valve drivers: "follow" reports the current commanded, "silent" nothing, "fault" a
+        # fault code, "stuck" 0 mA whatever is commanded (an open coil the driver does not flag)
+        self.driver = "follow"
+        self.commands = {DB.get_message_by_name(f"ValveCommand_{s}").frame_id: f"ValveFeedback_{s}"
+                         for s in ("MainBoom", "OuterBoom")}
 
     def send(self, name, **values):
         m = DB.get_message_by_name(name)
@@ -65,6 +70,16 @@ class Ecu(threading.Thread):
                 msg = self.bus.recv(timeout=max(end - time.monotonic(), 0.0))
                 if msg is not None:
                     self.valves.append(msg)
+                    self.report(msg)
+
+    def report(self, command):
+        fb = self.commands.get(command.arbitration_id)
+        if fb is None or self.driver == "silent":
+            return
+        c = DB.get_message_by_frame_id(command.arbitration_id).decode(command.data)
+        stuck = self.driver == "stuck"
+        self.send(fb, i_raise=0 if stuck else c["i_raise"], i_lower=0 if stuck else c["i_lower"],
+                  fault=1 if self.driver == "fault" else 0)
 
 
 def spin_quietly(ex, stop: threading.Event):
@@ -161,6 +176,41 @@ def test_frames_become_topics_and_commands_become_valve_frames(graph):
                             for d in diag if d.status), 3.0)
     ecu.p_raise = 200.0                                  # and recovers by itself
     assert wait(lambda: len(p) > n + 20 and p[-1].fluid_pressure == pytest.approx(200e5), 3.0)
+
+
+def test_a_missing_faulty_or_stuck_valve_driver_reads_nan_and_is_an_error(graph):
+    """/hydrodamp/valve/feedback carries each section's measured current; a driver that stops
+    reporting, reports a fault code, or measures 0 mA while 800 mA are sent reads NaN (the
+    controller's pass-through) and /diagnostics names it; a driver that follows again recovers."""
+    ecu, bridge, probe = graph
+    fb, diag = Inbox(), Inbox()
+    probe.create_subscription(Float64MultiArray, "/hydrodamp/valve/feedback", fb, 1000)
+    probe.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    cmd = probe.create_publisher(Float64MultiArray, "/hydrodamp/valve/command", 10)
+    go = threading.Event()
+    go.set()
+
+    def command():
+        while go.is_set():
+            cmd.publish(Float64MultiArray(data=[0.0, -0.4]))     # 800 mA on the outer boom's lower coil
+            time.sleep(0.01)
+    t = threading.Thread(target=command, daemon=True)
+    t.start()
+    try:
+        assert wait(lambda: fb and fb[-1].data[1] == pytest.approx(-0.4), 10.0), [list(m.data) for m in fb[-3:]]
+        assert fb[-1].data[0] == 0.0
+        for mode, why in (("silent", "ValveFeedback_OuterBoom missing"), ("fault", "reports fault code 1"),
+                          ("stuck", "measures 0 mA for -800 mA sent")):
+            ecu.driver = mode
+            assert wait(lambda: math.isnan(fb[-1].data[1]), 2.0), (mode, list(fb[-1].data))
+            assert wait(lambda: any(why in d.status[0].message for d in diag[-5:] if d.status), 2.0), \
+                (mode, [d.status[0].message for d in diag[-3:]])
+            assert diag[-1].status[0].level == b"\x02"
+            ecu.driver = "follow"
+            assert wait(lambda: fb[-1].data[1] == pytest.approx(-0.4), 2.0), (mode, list(fb[-1].data))
+    finally:
+        go.clear()
+        t.join(1.0)
 
 
 def test_sensor_silence_is_reported_stale_and_the_topic_stops(graph):

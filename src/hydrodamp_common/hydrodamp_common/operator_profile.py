@@ -13,6 +13,7 @@ import numpy as np
 import yaml
 
 from .errors import ConfigError
+from .strict_keys import VALUE, Keys, check_keys
 
 
 @dataclass(frozen=True)
@@ -58,17 +59,21 @@ def load_profiles(path: str | Path) -> dict[str, OperatorProfile]:
     return {name: parse_profile(name, d, str(path)) for name, d in data.items()}
 
 
+PROFILE_KEYS = Keys({k: VALUE for k in ("description", "duration_s", "load_kg", "initial_deg", "commands", "stops_s")},
+                    {"description": "what the cycle is", "duration_s": "length of the cycle, s",
+                     "load_kg": "tip load, kg", "initial_deg": "per joint: the angle at the start, deg",
+                     "commands": "per section: [t_s, C_n] breakpoints of the lever, held between them",
+                     "stops_s": "the times of the stops the reports cut at, s"})
+
+
 def parse_profile(name: str, d: dict, source: str) -> OperatorProfile:
     """One profile from its mapping (``duration_s``, ``commands``, ``initial_deg``, ...).
 
     Raises:
         ConfigError: naming the key and the reason."""
-    allowed = {"description", "duration_s", "load_kg", "initial_deg", "commands", "stops_s"}
     if not isinstance(d, dict):
         raise ConfigError(name, d, "must be a mapping", source)
-    for k in d:
-        if k not in allowed:
-            raise ConfigError(f"{name}.{k}", d[k], f"unknown key; allowed: {', '.join(sorted(allowed))}", source)
+    check_keys(d, PROFILE_KEYS, source, name)
     dur = d.get("duration_s")
     if not isinstance(dur, (int, float)) or dur <= 0:
         raise ConfigError(f"{name}.duration_s", dur, "must be a positive number", source)

@@ -12,6 +12,7 @@ import math
 from typing import Any, get_args, get_origin, get_type_hints
 
 from .errors import ConfigError
+from .strict_keys import did_you_mean
 from .units import UNITS, yaml_key
 
 
@@ -27,7 +28,7 @@ def build_dataclass(cls: type, data: Any, key: str = "") -> Any:
     unknown = sorted(set(data) - set(fields))
     if unknown:
         k = f"{key}.{unknown[0]}" if key else unknown[0]
-        raise ConfigError(k, data[unknown[0]], f"unknown key; allowed here: {', '.join(sorted(fields))}")
+        raise ConfigError(k, data[unknown[0]], did_you_mean(unknown[0], fields))
     kwargs = {}
     for yk, f in fields.items():
         k = f"{key}.{yk}" if key else yk

@@ -235,10 +235,12 @@ class DampingController:
     def step(self, command, p_raise, p_lower, pressure_age, load_mass: float = 0.0, load_age: float = math.inf,
              stroke=None, estimate_age: float = math.inf, estimate_valid: bool = False,
              accel: float = math.nan, accel_age: float = math.inf, open_loop: bool = False,
-             angles=None, p_supply: float | None = None, sample_fault: str | None = None) -> np.ndarray:
+             angles=None, p_supply: float | None = None, sample_fault: str | None = None,
+             section_faults=None) -> np.ndarray:
         """One control period. Arrays are per section (SI); ages in s since the input's sample.
         ``sample_fault``: why the node cannot use this pressure sample as a whole (its stamp), which
-        sends every section to pass-through like a fault of its own inputs.
+        sends every section to pass-through like a fault of its own inputs; ``section_faults``: per
+        section, why its valve cannot be trusted with a correction (its driver's feedback), or None.
 
         ``angles``: the sections' joint angles (rad, the estimator's, as old as ``estimate_age``),
         needed only by a schedule over ``angle_deg``. ``p_supply`` (Pa): the supply pressure if it is
@@ -252,94 +254,119 @@ class DampingController:
         load_fault = None
         if self.needs_load:
             load_fault = input_fault("load mass", load_mass, load_age, lim.load_timeout_s, 0.0, lim.load_max)
-        fb = self.feedback
         for k, name in enumerate(self.sections):
             c = command[k]
             c = min(max(c, -1.0), 1.0) if c == c else 0.0      # a NaN lever is neutral, as at the valve driver
-            last = self._last_command[k]
-            leaves_zero = c != 0.0 and last == 0.0
-            raise_label, lower_label = self._labels[k]
-            pr, pl = p_raise[k], p_lower[k]
-            fault = sample_fault or input_fault(raise_label, pr, pressure_age[k], lim.timeout_s, lim.pressure_min,
-                                                lim.pressure_max)
-            if fault is None and fb != "raise_pressure":
-                fault = input_fault(lower_label, pl, pressure_age[k], lim.timeout_s, lim.pressure_min, lim.pressure_max)
-            if fault is None and self.plausibility is not None:
-                fault = self.plausibility[k].step(pr, pl if fb != "raise_pressure" else 0.0, self._sent[k], self.dt,
-                                                  p_supply)
-            fault = fault or load_fault
-            if self.needs_angle and fault is None:
-                ang = math.nan if angles is None else angles[k]
-                fault = input_fault("estimated joint angle", ang, estimate_age, lim.angle_timeout_s, -2 * math.pi, 2 * math.pi)
-                # the angle axis is the angle at which the lever left zero, held through the motion
-                # and the stop after it: the gains tuned for a motion from there (tuner episodes)
-                if fault is None and (leaves_zero or math.isnan(self._latched_angle[k])):
-                    self._latched_angle[k] = ang
+            leaves_zero = c != 0.0 and self._last_command[k] == 0.0
             self._last_command[k] = c
-            if fb == "pressure":
-                y = (pr - pl) * self.scale
-            elif fb == "raise_pressure":
-                y = pr * self.scale
-            elif fb == "rod":
-                x = math.nan if stroke is None else stroke[k]
-                fault = fault or input_fault("estimated stroke", x, estimate_age, lim.timeout_s, 0.0, lim.stroke_max)
-                if fault is None and not estimate_valid:
-                    fault = "estimator reports its estimate invalid"
-                y = x
-            else:
-                fault = fault or input_fault("tip acceleration", accel, accel_age, lim.timeout_s, -lim.accel_max, lim.accel_max)
-                y = accel
-            previous = self._direction[k]
-            if c > 0.0:
-                self._direction[k] = "raise"
-            elif c < 0.0:
-                self._direction[k] = "lower"
-            direction = self._direction[k]
-            tables = self.schedule.tables[name]
-            table = direction
-            if c == 0.0:
-                rest = "rest_after_" + direction
-                if rest in tables:
-                    table = rest
-            # a new motion - the lever leaving zero, or reversing - and a stop onto a rest table take
-            # their table's gains at once (the supervisor's slew limit keeps the correction
-            # continuous): ramping from the gains of the lever at rest or of the other direction
-            # would run the motion's first 0.2 s, where most of its vibration is, on gains nobody
-            # tuned for it
-            starts = leaves_zero or direction != previous or table != self._table[k]
-            self._table[k] = table
+            pr, pl = p_raise[k], p_lower[k]
+            # 1. inputs and supervision
+            fault = (sample_fault or (section_faults[k] if section_faults is not None else None)
+                     or self._input_fault(k, pr, pl, pressure_age[k], p_supply) or load_fault)
+            if self.needs_angle and fault is None:
+                fault = self._latch_angle(k, angles, estimate_age, leaves_zero)
+            y, fault = self._feedback_signal(k, pr, pl, stroke, estimate_age, estimate_valid, accel, accel_age, fault)
+            # 2. schedule lookup
+            table, starts = self._select_table(k, c, leaves_zero)
             st = self.status[k]
             comp = self.compensators[k]
-            shaper = self.maps[k]
             if fault is None:
-                over = self.overrides.get((name, table))
-                if over is None:
-                    pt = self._point
-                    pt[0] = load_mass
-                    pt[1] = pr
-                    pt[2] = pl if fb != "raise_pressure" else 0.0
-                    pt[3] = abs(c)
-                    if self.needs_angle:
-                        pt[4] = self._latched_angle[k]
-                    gains, st.in_table = tables[table].lookup(pt)
-                else:
-                    gains, st.in_table = over, True
+                gains, st.in_table = self._gains(name, table, load_mass, pr, pl, c, self._latched_angle[k])
                 comp.set_gains(gains, immediately=starts or not self.supervisors[k].healthy)
-                u = comp.step(y)
-                if c == 0.0:
-                    u = self._quiet_at_rest(k, u, comp.high_passed, starts)
-                if u < 0.0 and self.balance is not None and shaper.inside_overlap(c):
-                    u *= self.balance.factor(pr)     # the lever at rest: the correction meters alone
-                if self.holds[k] is not None:
-                    u += self.holds[k].step(c, angles[k])
+                # 3. compensator
+                u = self._correction(k, comp.step(y), c, pr, starts, angles)
             else:
                 # the hold keeps its target through a fault: re-latching after it would ratchet the
                 # carry angle down by whatever the boom sagged meanwhile
                 comp.reset()
                 u = 0.0
+            # 4. shaping and limits
             dm = self.supervisors[k].limited(u, fault, open_loop)
-            out[k] = self._limit_step(k, c, c if dm is None else shaper.command(c, dm, pr))
+            out[k] = self._limit_step(k, c, c if dm is None else self.maps[k].command(c, dm, pr))
             self._sent[k] = out[k]
             st.mode, st.reason, st.table = self.supervisors[k].mode, self.supervisors[k].reason, table
             st.gains, st.correction = comp.gains, out[k] - c
         return out
+
+    def _input_fault(self, k: int, pr: float, pl: float, age: float, p_supply: float | None) -> str | None:
+        """Why the section's workport readings are unusable: stale, NaN, out of range, implausible."""
+        lim, fb = self.limits, self.feedback
+        raise_label, lower_label = self._labels[k]
+        fault = input_fault(raise_label, pr, age, lim.timeout_s, lim.pressure_min, lim.pressure_max)
+        if fault is None and fb != "raise_pressure":
+            fault = input_fault(lower_label, pl, age, lim.timeout_s, lim.pressure_min, lim.pressure_max)
+        if fault is None and self.plausibility is not None:
+            fault = self.plausibility[k].step(pr, pl if fb != "raise_pressure" else 0.0, self._sent[k], self.dt, p_supply)
+        return fault
+
+    def _latch_angle(self, k: int, angles, estimate_age: float, leaves_zero: bool) -> str | None:
+        """Checks the estimated joint angle; the angle axis is the angle at which the lever left zero,
+        held through the motion and the stop after it (the gains tuned for a motion from there)."""
+        ang = math.nan if angles is None else angles[k]
+        lim = self.limits
+        fault = input_fault("estimated joint angle", ang, estimate_age, lim.angle_timeout_s, -2 * math.pi, 2 * math.pi)
+        if fault is None and (leaves_zero or math.isnan(self._latched_angle[k])):
+            self._latched_angle[k] = ang
+        return fault
+
+    def _feedback_signal(self, k: int, pr: float, pl: float, stroke, estimate_age: float, estimate_valid: bool,
+                         accel: float, accel_age: float, fault: str | None) -> tuple[float, str | None]:
+        """The feedback signal y of the schedule's kind (module docstring), and the fault so far or its own."""
+        fb, lim = self.feedback, self.limits
+        if fb == "pressure":
+            return (pr - pl) * self.scale, fault
+        if fb == "raise_pressure":
+            return pr * self.scale, fault
+        if fb == "rod":
+            x = math.nan if stroke is None else stroke[k]
+            fault = fault or input_fault("estimated stroke", x, estimate_age, lim.timeout_s, 0.0, lim.stroke_max)
+            if fault is None and not estimate_valid:
+                fault = "estimator reports its estimate invalid"
+            return x, fault
+        fault = fault or input_fault("tip acceleration", accel, accel_age, lim.timeout_s, -lim.accel_max, lim.accel_max)
+        return accel, fault
+
+    def _select_table(self, k: int, c: float, leaves_zero: bool) -> tuple[str, bool]:
+        """The gain table for lever ``c`` and whether its gains apply at once. A new motion - the lever
+        leaving zero, or reversing - and a stop onto a rest table take their table's gains at once (the
+        supervisor's slew limit keeps the correction continuous): ramping from the gains of the lever
+        at rest or of the other direction would run the motion's first 0.2 s, where most of its
+        vibration is, on gains nobody tuned for it."""
+        previous = self._direction[k]
+        if c > 0.0:
+            self._direction[k] = "raise"
+        elif c < 0.0:
+            self._direction[k] = "lower"
+        direction = self._direction[k]
+        table = direction
+        if c == 0.0 and "rest_after_" + direction in self.schedule.tables[self.sections[k]]:
+            table = "rest_after_" + direction
+        starts = leaves_zero or direction != previous or table != self._table[k]
+        self._table[k] = table
+        return table, starts
+
+    def _gains(self, name: str, table: str, load_mass: float, pr: float, pl: float, c: float,
+               latched_angle: float) -> tuple:
+        """The gains at the operating point (Eq. 4.16), or the ones set live; and whether the point
+        lies inside the table."""
+        over = self.overrides.get((name, table))
+        if over is not None:
+            return over, True
+        pt = self._point
+        pt[0] = load_mass
+        pt[1] = pr
+        pt[2] = pl if self.feedback != "raise_pressure" else 0.0
+        pt[3] = abs(c)
+        if self.needs_angle:
+            pt[4] = latched_angle
+        return self.schedule.tables[name][table].lookup(pt)
+
+    def _correction(self, k: int, u: float, c: float, pr: float, starts: bool, angles) -> float:
+        """H10's demand, quieted at rest, balanced while it meters alone, plus the angle hold's."""
+        if c == 0.0:
+            u = self._quiet_at_rest(k, u, self.compensators[k].high_passed, starts)
+        if u < 0.0 and self.balance is not None and self.maps[k].inside_overlap(c):
+            u *= self.balance.factor(pr)     # the lever at rest: the correction meters alone
+        if self.holds[k] is not None:
+            u += self.holds[k].step(c, angles[k])
+        return u

@@ -34,6 +34,20 @@ from hydrodamp_common.ros_runtime import (
     monotonic_or_sim_clock,
     spin_node,
 )
+from hydrodamp_common.topics import (
+    ESTIMATOR_IMU,
+    ESTIMATOR_JOINT_STATES,
+    ESTIMATOR_LOAD,
+    IMU,
+    OPERATOR_JOY,
+    PRESSURE_LOWER,
+    PRESSURE_RAISE,
+    SUPPLY_PRESSURE,
+    TUNER_JOY,
+    TUNING_ENABLE,
+    VALVE_COMMAND,
+    VALVE_FEEDBACK,
+)
 
 from .controller import DampingController, InputLimits
 from .gain_schedule import GAIN_NAMES, TABLES, load_schedule
@@ -84,9 +98,9 @@ PARAMETERS = (
      "value of authority", read_only=True)),
     ("slew_rate_ceiling", math.nan, describe("the largest slew_rate a live change may set, 1/s; NaN = the "
      "start value of slew_rate", read_only=True)),
-    ("tuner_lever_topic", "/hydrodamp/tuner/joy", describe("commissioning: the live tuner's lever (Joy), taken "
+    ("tuner_lever_topic", TUNER_JOY.pattern, describe("commissioning: the live tuner's lever (Joy), taken "
      "instead of the operator's only while the enable is held", read_only=True)),
-    ("enable_topic", "/hydrodamp/tuning/enable", describe("commissioning: the dead-man (std_msgs/Bool, True "
+    ("enable_topic", TUNING_ENABLE.pattern, describe("commissioning: the dead-man (std_msgs/Bool, True "
      "while held: the operator's button, over CAN on a machine)", read_only=True)),
     ("enable_timeout_s", 0.3, describe("commissioning: an enable older than this counts as released",
      0.01, 10.0, read_only=True)),
@@ -158,25 +172,31 @@ class ControllerNode(Node):
         self.clock_s = lambda: ros_clock.now().nanoseconds * 1e-9     # the sensors' stamps are on this clock
         self.stamp_skew = gp("stamp_skew_s").value
         self.stamp_fault, self.last_stamp = None, -math.inf
+        # per topic too: a topic whose stamps go back never completes a sample with its partners,
+        # so the complete samples alone would not show it (one DDS writer delivers in order)
+        self.topic_stamp, self.topic_fault = {}, None
         self.last_joy_stamp = self.last_tuner_stamp = -math.inf
         self.last_stamp_refusal = ""
         self.p_supply, self.t_supply = math.nan, -math.inf
+        # the valve drivers' measured currents (a CAN bridge with driver feedback): once the topic
+        # has been seen, a NaN entry or a silent topic is a fault of that section's valve
+        self.valve_feedback, self.t_valve_feedback = None, -math.inf
         # sample stamp -> command published, s (the plant stamps with the same machine clock)
         self.latency: deque[float] = deque(maxlen=30000)
         self.pending: dict[tuple[int, int], dict[int, float]] = {}
         self.last_modes = None
 
-        ns = "/hydrodamp"
         # shallow queues: a controller that fell behind must act on the newest sample, not work
         # through a backlog (with depth 200 the command lagged its sample by 0.2-2 s under load)
         fresh = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
-        self.topics = [f"{ns}/{s}/pressure/{side}" for side in ("raise", "lower") for s in self.names]
+        self.topics = [t.name(section=s) for t in (PRESSURE_RAISE, PRESSURE_LOWER) for s in self.names]
         for i, t in enumerate(self.topics):
             self.create_subscription(FluidPressure, t, lambda m, i=i: self.on_pressure(i, m), fresh)
-        self.create_subscription(Joy, f"{ns}/operator/joy", self.on_joy, SENSOR_QOS)
+        self.create_subscription(Joy, OPERATOR_JOY.pattern, self.on_joy, SENSOR_QOS)
         # the supply pressure, where the machine has the sensor: its plausibility against the workports
         # and the pump running at all (sensor_plausibility)
-        self.create_subscription(FluidPressure, f"{ns}/supply/pressure", self.on_supply, fresh)
+        self.create_subscription(FluidPressure, SUPPLY_PRESSURE.pattern, self.on_supply, fresh)
+        self.create_subscription(Float64MultiArray, VALVE_FEEDBACK.pattern, self.on_valve_feedback, fresh)
         if self.commissioning:
             self.enable_timeout = gp("enable_timeout_s").value
             self.create_subscription(Joy, gp("tuner_lever_topic").value, self.on_tuner_joy, SENSOR_QOS)
@@ -184,29 +204,29 @@ class ControllerNode(Node):
         # only what the schedule needs: every 500 Hz subscription costs ~10 % of a core in rclpy
         fb = self.schedule.feedback
         if fb == "rod":
-            self.create_subscription(JointState, f"{ns}/estimator/joint_states", self.on_estimate, SENSOR_QOS)
+            self.create_subscription(JointState, ESTIMATOR_JOINT_STATES.pattern, self.on_estimate, SENSOR_QOS)
         elif self.ctl.needs_angle:
             # only the angle at which a lever leaves zero is used: keep the raw message and convert
             # it at most every ANGLE_PARSE_S (the conversion at 500 Hz costs ~10 % of a core, which a
             # loaded 2-core machine pays in stale pressure samples)
             self._raw_estimate, self._t_parsed = None, -math.inf
-            self.create_subscription(JointState, f"{ns}/estimator/joint_states", self.on_estimate_raw,
+            self.create_subscription(JointState, ESTIMATOR_JOINT_STATES.pattern, self.on_estimate_raw,
                                      SENSOR_QOS, raw=True)
         if self.ctl.needs_load:
-            self.create_subscription(Float64, f"{ns}/estimator/load_mass", self.on_load, SENSOR_QOS)
+            self.create_subscription(Float64, ESTIMATOR_LOAD.pattern, self.on_load, SENSOR_QOS)
         accs = [a.name for a in self.machine.sensors.accelerometers]
         acc = gp("accelerometer").value or (accs[0] if accs else "")
         if fb == "rod" and acc:
             # the estimator marks its estimate invalid by the covariance of its tip IMU
-            self.create_subscription(Imu, f"{ns}/estimator/{acc}/imu", self.on_estimator_imu, SENSOR_QOS)
+            self.create_subscription(Imu, ESTIMATOR_IMU.name(accelerometer=acc), self.on_estimator_imu, SENSOR_QOS)
         if fb == "acceleration":
             if not acc:
                 raise ConfigError("accelerometer", acc, "acceleration feedback needs an accelerometer in the machine description")
             cfg = next((a for a in self.machine.sensors.accelerometers if a.name == acc), None)
             # the second reading: across the boom on the crane (Imu y), vertical on the loader (Imu z)
             self.accel_axis = cfg.message_axes[1] if cfg is not None else "y"
-            self.create_subscription(Imu, f"{ns}/{acc}/imu", self.on_imu, SENSOR_QOS)
-        self.pub_cmd = self.create_publisher(Float64MultiArray, f"{ns}/valve/command", SENSOR_PUB_QOS)
+            self.create_subscription(Imu, IMU.name(accelerometer=acc), self.on_imu, SENSOR_QOS)
+        self.pub_cmd = self.create_publisher(Float64MultiArray, VALVE_COMMAND.pattern, SENSOR_PUB_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.msg_cmd = Float64MultiArray()
         self.create_timer(1.0 / gp("watchdog_hz").value, self.watchdog)
@@ -333,6 +353,23 @@ class ControllerNode(Node):
     def on_supply(self, msg: FluidPressure) -> None:
         self.p_supply, self.t_supply = msg.fluid_pressure, self.now()
 
+    def on_valve_feedback(self, msg: Float64MultiArray) -> None:
+        self.valve_feedback, self.t_valve_feedback = list(msg.data), self.now()
+
+    def _driver_faults(self, now: float) -> list[str | None] | None:
+        """Per section, why its valve driver cannot be trusted: its entry of /hydrodamp/valve/feedback
+        NaN (the bridge found it missing, faulty or not following), or the topic silent."""
+        fb = self.valve_feedback
+        if fb is None:
+            return None          # no driver feedback on this machine (a simulator, a bridge without it)
+        n = len(self.names)
+        if now - self.t_valve_feedback > self.timeout:
+            return [f"valve driver feedback silent for {(now - self.t_valve_feedback) * 1e3:.0f} ms"] * n
+        if len(fb) != n:
+            return [f"valve driver feedback has {len(fb)} entries for {n} sections"] * n
+        return [None if math.isfinite(v) else "valve driver: feedback missing, faulty or not following (see the bridge's "
+                "diagnostics)" for v in fb]
+
     def _lever_time(self, msg: Joy, last: float) -> tuple[float | None, float]:
         """When a lever was issued, on the node's own clock (``self.now``), and the newest stamp so far;
         None when its stamp is bad (the last good lever ages into neutral). A stamped lever counts
@@ -389,6 +426,12 @@ class ControllerNode(Node):
 
     def on_pressure(self, i: int, msg: FluidPressure) -> None:
         key = (msg.header.stamp.sec, msg.header.stamp.nanosec)
+        last, self.topic_stamp[i] = self.topic_stamp.get(i), key     # one jump back is one fault
+        if last is not None and key < last:
+            self.topic_fault = (f"{self.topics[i]}: stamp jumped back "
+                                f"{(last[0] - key[0]) * 1e3 + (last[1] - key[1]) * 1e-6:.1f} ms")
+            self.counts["stamps_refused"] += 1
+            return
         sample = self.pending.setdefault(key, {})
         sample[i] = msg.fluid_pressure
         if len(sample) < len(self.topics):
@@ -405,8 +448,9 @@ class ControllerNode(Node):
         self.t_pressure = self.now()
         self.counts["samples"] += 1
         stamp = key[0] + 1e-9 * key[1]
-        self.stamp_fault = stamp_fault("pressure sample", stamp, self.clock_s(), self.last_stamp, self.timeout,
-                                       self.stamp_skew)
+        self.stamp_fault = self.topic_fault or stamp_fault("pressure sample", stamp, self.clock_s(), self.last_stamp,
+                                                           self.timeout, self.stamp_skew)
+        self.topic_fault = None
         if self.stamp_fault:
             self.counts["stamps_refused"] += 1
         self.last_stamp = stamp       # a jump back is one fault, not a fallback until the clock catches up
@@ -441,7 +485,8 @@ class ControllerNode(Node):
                 sample_fault = sample_fault or why
         out = self.ctl.step(command, self.p_raise, self.p_lower, age, self.load_mass, now - self.t_load,
                             self.stroke, now - self.t_estimate, self.estimate_valid,
-                            self.accel, now - self.t_accel, open_loop, self.angles, p_supply, sample_fault)
+                            self.accel, now - self.t_accel, open_loop, self.angles, p_supply, sample_fault,
+                            self._driver_faults(now))
         self.msg_cmd.data = out.tolist()
         self.pub_cmd.publish(self.msg_cmd)
         if key is not None and not self.sim_time:      # on /clock the stamps are simulated: no latency

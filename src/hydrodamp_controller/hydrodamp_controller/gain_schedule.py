@@ -31,6 +31,7 @@ from numba import njit
 
 from hydrodamp_common.config_files import read_yaml
 from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.strict_keys import VALUE, Each, Keys, check_keys
 
 from .boom_angle_compensator import AngleHoldConfig
 
@@ -42,6 +43,20 @@ DIRECTIONS = ("raise", "lower")
 # ``current`` (|C_n| is 0 there); absent, the last direction's table acts at rest
 REST_TABLES = ("rest_after_raise", "rest_after_lower")
 TABLES = DIRECTIONS + REST_TABLES
+GAIN_TABLE_KEYS = Keys({"P": VALUE, "I": VALUE, "D": VALUE},
+                       {"P": "P* over the axes' grid (nested lists) or one number", "I": "I*, as P", "D": "D*, as P"})
+SCHEDULE_KEYS = Keys({
+    "machine": VALUE, "feedback": VALUE, "hp_cutoff_hz": VALUE, "lp_cutoff_hz": VALUE, "valve_overlap": VALUE,
+    "sections": Each(Keys({"axes": Each(VALUE, "axis"), **{t: GAIN_TABLE_KEYS for t in TABLES}},
+                          {"axes": f"grid values per axis ({', '.join(AXES)})", "raise": "gains while raising",
+                           "lower": "gains while lowering", "rest_after_raise": "the stop after a raise (optional)",
+                           "rest_after_lower": "the stop after a lowering (optional)"}), "section"),
+    "tuning": Keys({}, open=True), "angle_hold": VALUE, "lowering_balance": VALUE,
+}, {"machine": "the machine's name (informative)", "feedback": "pressure, raise_pressure, rod or acceleration",
+    "hp_cutoff_hz": "H10's high-pass, Hz", "lp_cutoff_hz": "H10's low-pass, Hz (optional)",
+    "valve_overlap": "override of the edges' overlap", "sections": "per section: axes and tables",
+    "tuning": "the tuner's record of every point (not read by the controller but for flagged points)",
+    "angle_hold": "per section: the boom angle compensator", "lowering_balance": "lowering corrections scaled at rest"})
 GAIN_NAMES = ("P", "I", "D")
 FEEDBACKS = ("pressure", "raise_pressure", "rod", "acceleration")
 
@@ -217,10 +232,7 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
     try:
         if not isinstance(data, dict):
             raise ConfigError("file", type(data).__name__, "top level must be a mapping")
-        unknown = set(data) - {"machine", "feedback", "hp_cutoff_hz", "lp_cutoff_hz", "valve_overlap", "sections",
-                               "tuning", "angle_hold", "lowering_balance"}
-        if unknown:
-            raise ConfigError(sorted(unknown)[0], data[sorted(unknown)[0]], "unknown key")
+        check_keys(data, SCHEDULE_KEYS)
         feedback = data.get("feedback", "pressure")
         if feedback not in FEEDBACKS:
             raise ConfigError("feedback", feedback, f"must be one of {', '.join(FEEDBACKS)}")

@@ -289,7 +289,10 @@ def test_the_envelope_floors_live_settings_keeps_the_clock_and_sets_atomically(p
     ("old", "stamp"),                 # 1970: the sender's clock, or a delivery far behind
     ("future", "in the future"),
     ("back", "jumped back"),
+    ("back_raise_only", "jumped back"),   # one topic's stamps go back: its samples never complete
     ("supply_low", "supply pressure"),
+    ("driver_nan", "valve driver"),       # the CAN bridge found the valve driver missing or faulty
+    ("driver_silent", "feedback silent"),  # the bridge's feedback topic stops
 ])
 def test_a_bad_stamp_or_a_dead_supply_sends_the_sample_to_fallback(processes, ros_node, case, expect):
     """The stamps are checked against the node's clock: a sample older than the staleness window,
@@ -304,6 +307,7 @@ def test_a_bad_stamp_or_a_dead_supply_sends_the_sample_to_fallback(processes, ro
     joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
     load = ros_node.create_publisher(Float64, "/hydrodamp/estimator/load_mass", 10)
     est = ros_node.create_publisher(JointState, "/hydrodamp/estimator/joint_states", 10)
+    driver = ros_node.create_publisher(Float64MultiArray, "/hydrodamp/valve/feedback", 10)
     cmd, diag = Inbox(), Inbox()
     ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 500)
     ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 200)
@@ -323,14 +327,17 @@ def test_a_bad_stamp_or_a_dead_supply_sends_the_sample_to_fallback(processes, ro
             elif bad and case == "back":
                 stamp = now - 0.02 if k[0] % 2 else now       # every other sample jumps 20 ms back
             noise = 0.3e5 * math.sin(977.0 * t)
-            for pub, v in zip(pubs, (90e5 + 20e5 * math.sin(2 * math.pi * 2.0 * t), 30e5 + noise)):
+            for j, (pub, v) in enumerate(zip(pubs, (90e5 + 20e5 * math.sin(2 * math.pi * 2.0 * t), 30e5 + noise))):
                 m = FluidPressure(fluid_pressure=float(v))
-                m.header.stamp = stamp_of(stamp)
+                back = bad and case == "back_raise_only" and j == 0 and k[0] % 2
+                m.header.stamp = stamp_of(stamp - 0.02 if back else stamp)
                 pub.publish(m)
             s = FluidPressure(fluid_pressure=(1e5 if bad and case == "supply_low" else 25e5) + noise)
             s.header.stamp = stamp_of(now)
             supply.publish(s)
             joy.publish(Joy(axes=[0.0]))
+            if case.startswith("driver") and not (bad and case == "driver_silent"):
+                driver.publish(Float64MultiArray(data=[math.nan if bad else cmd[-1].data[0] if cmd else 0.0]))
             if k[0] % 5 == 0:
                 load.publish(Float64(data=500.0))
                 est.publish(JointState(name=["boom_cylinder", "boom"], position=[0.5, math.radians(40)]))
@@ -349,7 +356,8 @@ def test_a_bad_stamp_or_a_dead_supply_sends_the_sample_to_fallback(processes, ro
     send(0.8, bad=True)
     bad = [s for s in boom() if values(s)["mode"] == "fallback"]
     assert bad and expect in bad[-1].message, [s.message for s in boom()[-3:]]
-    late = cmd[n + 50:]
+    # a silent topic is a fault once it is older than input_timeout_s (0.1 s, 50 samples)
+    late = cmd[n + (150 if case == "driver_silent" else 50):]
     assert len(late) > 50 and all(m.data[0] == 0.0 for m in late)   # pass-through of the lever at rest: no current
     send(1.0)
     assert spin_until(ros_node, lambda: values(boom()[-1])["mode"] == "damping", 3.0) or \

@@ -32,6 +32,17 @@ from hydrodamp_common.ros_runtime import (
 )
 from hydrodamp_common.sensor_plausibility import SectionPlausibility
 from hydrodamp_common.sensor_plausibility import config_for as plausibility_config
+from hydrodamp_common.topics import (
+    ESTIMATOR_IMU,
+    ESTIMATOR_JOINT_STATES,
+    ESTIMATOR_LOAD,
+    OPERATOR_JOY,
+    PRESSURE_LOWER,
+    PRESSURE_RAISE,
+    SUPPLY_PRESSURE,
+    TANK_PRESSURE,
+    VALVE_COMMAND,
+)
 
 from .h9 import H9Estimator
 
@@ -88,23 +99,22 @@ class EstimatorNode(Node):
         # however late this node gets to process it
         self.commands: deque[tuple[float, np.ndarray]] = deque(maxlen=2000)
 
-        ns = "/hydrodamp"
-        self.topics = [f"{ns}/{s}/pressure/{side}" for side in ("raise", "lower") for s in self.names]
+        self.topics = [t.name(section=s) for t in (PRESSURE_RAISE, PRESSURE_LOWER) for s in self.names]
         if self.full:
-            self.topics += [f"{ns}/supply/pressure", f"{ns}/tank/pressure"]
+            self.topics += [SUPPLY_PRESSURE.pattern, TANK_PRESSURE.pattern]
         # deep queues: the executor takes the topics in turns and a burst must not overflow them
         deep = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
         for i, t in enumerate(self.topics):
             self.create_subscription(FluidPressure, t, lambda m, i=i: self.on_pressure(i, m), deep)
         if gp("command_source").value == "valve":
-            self.create_subscription(Float64MultiArray, f"{ns}/valve/command", lambda m: self.on_command(m.data), SENSOR_QOS)
+            self.create_subscription(Float64MultiArray, VALVE_COMMAND.pattern, lambda m: self.on_command(m.data), SENSOR_QOS)
         else:
-            self.create_subscription(Joy, f"{ns}/operator/joy",
+            self.create_subscription(Joy, OPERATOR_JOY.pattern,
                                      lambda m: self.on_command(m.axes, m.header.stamp), SENSOR_QOS)
-        self.pub_js = self.create_publisher(JointState, f"{ns}/estimator/joint_states", SENSOR_PUB_QOS)
-        self.pub_mass = self.create_publisher(Float64, f"{ns}/estimator/load_mass", SENSOR_PUB_QOS)
+        self.pub_js = self.create_publisher(JointState, ESTIMATOR_JOINT_STATES.pattern, SENSOR_PUB_QOS)
+        self.pub_mass = self.create_publisher(Float64, ESTIMATOR_LOAD.pattern, SENSOR_PUB_QOS)
         self.acc_names = [a.name for a in self.machine.sensors.accelerometers]
-        self.pub_imu = [self.create_publisher(Imu, f"{ns}/estimator/{a}/imu", SENSOR_PUB_QOS) for a in self.acc_names]
+        self.pub_imu = [self.create_publisher(Imu, ESTIMATOR_IMU.name(accelerometer=a), SENSOR_PUB_QOS) for a in self.acc_names]
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
 
         self.pending: dict[tuple[int, int], dict[int, float]] = {}

@@ -45,6 +45,15 @@ PARAMETERS = (
     ("settle_s", 3.0, describe("the lever at zero this long: the means of p_WR and beta_rel give M_L "
      "(3 s: the means of a rough-road drive settle within 3 %)", 0.1, 30.0)),
 )
+from hydrodamp_common.topics import (
+    ESTIMATOR_JOINT_STATES,
+    ESTIMATOR_LOAD,
+    JOINT_STATES,
+    OPERATOR_JOY,
+    PRESSURE_LOWER,
+    PRESSURE_RAISE,
+    VALVE_COMMAND,
+)
 
 
 class LoaderEstimatorNode(Node):
@@ -65,21 +74,20 @@ class LoaderEstimatorNode(Node):
         self.p_range = (pr.range_min - 1e5, pr.range_max)
         self.lever, self.beta, self.t_beta = 0.0, math.nan, -math.inf
         self.fault = "no sample yet"
-        ns = "/hydrodamp"
-        self.create_subscription(FluidPressure, f"{ns}/{self.boom.name}/pressure/raise", self.on_pressure, SENSOR_QOS)
+        self.create_subscription(FluidPressure, PRESSURE_RAISE.name(section=self.boom.name), self.on_pressure, SENSOR_QOS)
         # the rod side, where the machine has the sensor: it makes the estimate exact on a rough road
         self.p_lower, self.t_lower = math.nan, -math.inf
-        self.create_subscription(FluidPressure, f"{ns}/{self.boom.name}/pressure/lower", self.on_lower, SENSOR_QOS)
-        self.create_subscription(JointState, f"{ns}/joint_states", self.on_angle, SENSOR_QOS)
+        self.create_subscription(FluidPressure, PRESSURE_LOWER.name(section=self.boom.name), self.on_lower, SENSOR_QOS)
+        self.create_subscription(JointState, JOINT_STATES.pattern, self.on_angle, SENSOR_QOS)
         if gp("command_source").value not in ("valve", "joy"):
             raise ConfigError("command_source", gp("command_source").value, "must be 'valve' or 'joy'")
         if gp("command_source").value == "joy":
-            self.create_subscription(Joy, f"{ns}/operator/joy", self.on_joy, SENSOR_QOS)
+            self.create_subscription(Joy, OPERATOR_JOY.pattern, self.on_joy, SENSOR_QOS)
         else:
             self.dead_band = self.boom.valve.supply_to_workport.start
-            self.create_subscription(Float64MultiArray, f"{ns}/valve/command", self.on_command, SENSOR_QOS)
-        self.pub_load = self.create_publisher(Float64, f"{ns}/estimator/load_mass", SENSOR_PUB_QOS)
-        self.pub_js = self.create_publisher(JointState, f"{ns}/estimator/joint_states", SENSOR_PUB_QOS)
+            self.create_subscription(Float64MultiArray, VALVE_COMMAND.pattern, self.on_command, SENSOR_QOS)
+        self.pub_load = self.create_publisher(Float64, ESTIMATOR_LOAD.pattern, SENSOR_PUB_QOS)
+        self.pub_js = self.create_publisher(JointState, ESTIMATOR_JOINT_STATES.pattern, SENSOR_PUB_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.msg_js = JointState()
         self.msg_js.name = [f"{self.boom.name}_cylinder", self.boom.angle_name]

@@ -28,6 +28,7 @@ from hydrodamp_common.config_files import config_dir
 from hydrodamp_common.dds import loopback_default
 from hydrodamp_common.errors import SuiteError
 from hydrodamp_common.operator_profile import load_profiles
+from hydrodamp_common.topics import OPERATOR_JOY, PRESSURE_RAISE, SIM_JOINT_STATES, SIM_SUPPLY_POWER
 
 from .cycle_metrics import next_step_times, oscillation_after
 
@@ -55,13 +56,13 @@ class Recorder:
         self.lock = threading.Lock()
         self.truth, self.p_wr, self.power, self.joy = [], [], [], []
         st = self._stamp
-        node.create_subscription(JointState, "/hydrodamp/sim/joint_states",
+        node.create_subscription(JointState, SIM_JOINT_STATES.pattern,
                                  lambda m: self._add(self.truth, (st(m), m.position[1])), 2000)
-        node.create_subscription(FluidPressure, "/hydrodamp/outer_boom/pressure/raise",
+        node.create_subscription(FluidPressure, PRESSURE_RAISE.name(section="outer_boom"),
                                  lambda m: self._add(self.p_wr, (st(m), m.fluid_pressure)), 2000)
-        node.create_subscription(Float64MultiArray, "/hydrodamp/sim/supply_power",
+        node.create_subscription(Float64MultiArray, SIM_SUPPLY_POWER.pattern,
                                  lambda m: self._add(self.power, tuple(m.data[:3])), 2000)
-        node.create_subscription(Joy, "/hydrodamp/operator/joy",
+        node.create_subscription(Joy, OPERATOR_JOY.pattern,
                                  lambda m: self._add(self.joy, (st(m), m.axes[1])), 2000)
 
     @staticmethod

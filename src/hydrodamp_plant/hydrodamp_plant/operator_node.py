@@ -13,6 +13,7 @@ from hydrodamp_common.config_files import config_dir, resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_common.ros_runtime import declare_table, describe, monotonic_or_sim_clock, spin_node
+from hydrodamp_common.topics import OPERATOR_JOY
 
 PARAMETERS = (
     ("machine", "crane", describe("machine description (for the section order)")),
@@ -41,7 +42,7 @@ class OperatorNode(Node):
         self.sections = load_machine(resolve_config(gp("machine").value)).section_names
         cycles = gp("cycles").value or str(config_dir() / "cycles.yaml")
         self.profile = load_profiles(cycles)[gp("profile").value]
-        self.pub = self.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
+        self.pub = self.create_publisher(Joy, OPERATOR_JOY.pattern, 10)
         self.start_delay = gp("start_delay_s").value
         self.min_subscribers = gp("min_subscribers").value
         self.t0 = None  # set once the subscribers have matched: commands sent before are lost

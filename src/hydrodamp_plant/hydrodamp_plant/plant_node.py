@@ -33,6 +33,20 @@ from hydrodamp_common.ros_runtime import (
     spin_node,
     stamp_of,
 )
+from hydrodamp_common.topics import (
+    ESTIMATOR_JOINT_STATES,
+    IMU,
+    JOINT_STATES,
+    OPERATOR_JOY,
+    PRESSURE_LOWER,
+    PRESSURE_RAISE,
+    SIM_JOINT_STATES,
+    SIM_RESET,
+    SIM_SUPPLY_POWER,
+    SUPPLY_PRESSURE,
+    TANK_PRESSURE,
+    VALVE_COMMAND,
+)
 
 from .simulator import make_simulator
 
@@ -94,27 +108,26 @@ class PlantNode(Node):
         self.commands_arrived = 0           # commands (or, with passthrough, Joys) received
         self.estimate_stamp = -math.inf     # the newest estimator sample's stamp, s
 
-        ns = "/hydrodamp"
-        self.pub_raise = [self.create_publisher(FluidPressure, f"{ns}/{n}/pressure/raise", SENSOR_PUB_QOS) for n in self.names]
-        self.pub_lower = [self.create_publisher(FluidPressure, f"{ns}/{n}/pressure/lower", SENSOR_PUB_QOS) for n in self.names]
-        self.pub_supply = self.create_publisher(FluidPressure, f"{ns}/supply/pressure", SENSOR_PUB_QOS)
-        self.pub_tank = self.create_publisher(FluidPressure, f"{ns}/tank/pressure", SENSOR_PUB_QOS)
-        self.pub_imu = [self.create_publisher(Imu, f"{ns}/{a.name}/imu", SENSOR_PUB_QOS) for a in machine.sensors.accelerometers]
+        self.pub_raise = [self.create_publisher(FluidPressure, PRESSURE_RAISE.name(section=n), SENSOR_PUB_QOS) for n in self.names]
+        self.pub_lower = [self.create_publisher(FluidPressure, PRESSURE_LOWER.name(section=n), SENSOR_PUB_QOS) for n in self.names]
+        self.pub_supply = self.create_publisher(FluidPressure, SUPPLY_PRESSURE.pattern, SENSOR_PUB_QOS)
+        self.pub_tank = self.create_publisher(FluidPressure, TANK_PRESSURE.pattern, SENSOR_PUB_QOS)
+        self.pub_imu = [self.create_publisher(Imu, IMU.name(accelerometer=a.name), SENSOR_PUB_QOS) for a in machine.sensors.accelerometers]
         self.imu_axes = [a.message_axes for a in machine.sensors.accelerometers]
         # a machine with angle sensors (the wheel loader's beta_rel, a crane-type description's
         # sensors.angles) publishes what they read
         has_angles = any(getattr(machine.sensors, a, None) is not None for a in ("boom_angle", "angles"))
-        self.pub_angles = self.create_publisher(JointState, f"{ns}/joint_states", SENSOR_PUB_QOS) if has_angles else None
-        self.pub_truth = self.create_publisher(JointState, f"{ns}/sim/joint_states", SENSOR_PUB_QOS)
-        self.pub_power = self.create_publisher(Float64MultiArray, f"{ns}/sim/supply_power", SENSOR_PUB_QOS)
+        self.pub_angles = self.create_publisher(JointState, JOINT_STATES.pattern, SENSOR_PUB_QOS) if has_angles else None
+        self.pub_truth = self.create_publisher(JointState, SIM_JOINT_STATES.pattern, SENSOR_PUB_QOS)
+        self.pub_power = self.create_publisher(Float64MultiArray, SIM_SUPPLY_POWER.pattern, SENSOR_PUB_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.pub_clock = self.create_publisher(Clock, "/clock", 10) if self.sim_clock else None
-        self.create_subscription(Float64MultiArray, f"{ns}/valve/command", self.on_command, SENSOR_QOS)
+        self.create_subscription(Float64MultiArray, VALVE_COMMAND.pattern, self.on_command, SENSOR_QOS)
         if self.passthrough:
-            self.create_subscription(Joy, f"{ns}/operator/joy", self.on_joy, SENSOR_QOS)
+            self.create_subscription(Joy, OPERATOR_JOY.pattern, self.on_joy, SENSOR_QOS)
         if self.lockstep_estimator:
-            self.create_subscription(JointState, f"{ns}/estimator/joint_states", self.on_estimate, SENSOR_QOS)
-        self.create_service(Trigger, f"{ns}/sim/reset", self.on_reset)
+            self.create_subscription(JointState, ESTIMATOR_JOINT_STATES.pattern, self.on_estimate, SENSOR_QOS)
+        self.create_service(Trigger, SIM_RESET, self.on_reset)
 
         self.command = np.zeros(len(self.names))
         self.last_command_wall = -math.inf

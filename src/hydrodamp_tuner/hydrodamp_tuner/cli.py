@@ -39,6 +39,7 @@ from hydrodamp_common.cli import HelpFormatter, add_debug, refuse_existing, run
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.topics import SIM_JOINT_STATES
 from hydrodamp_controller.gain_schedule import load_schedule
 
 from .episode import profile_from_bag, signals, with_start
@@ -446,7 +447,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="abort an episode when its limit signal deviates by more than this from its first sample "
                          "(the signal's unit) and restore the last safe gains (default: 2 x the open-loop episode's)")
     li.add_argument("--timeout-s", type=float, default=30.0, help="how long to wait for the nodes and services, s")
-    li.add_argument("--angle-topic", default="/hydrodamp/sim/joint_states",
+    li.add_argument("--angle-topic", default=SIM_JOINT_STATES.pattern,
                     help="JointState topic of the tuned joint's angle (a machine: /hydrodamp/joint_states)")
     li.add_argument("--sim-time", action="store_true",
                     help="simulator only: the graph runs on the plant's /clock (plant clock:=sim lockstep:=true, the other "

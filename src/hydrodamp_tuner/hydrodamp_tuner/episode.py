@@ -23,9 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
-from hydrodamp_common.bags import read_messages
+from hydrodamp_bags.reader import read_messages
 from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.operator_profile import OperatorProfile
+from hydrodamp_common.topics import ESTIMATOR_LOAD, JOINT_STATES, OPERATOR_JOY, SIM_JOINT_STATES
 
 from .costs import TARGET_ALIASES, CostSpec
 
@@ -130,7 +131,7 @@ def signals(run, k: int) -> dict[str, np.ndarray]:
 
 
 def profile_from_bag(bag: str | Path, sections: list[str], angle_names: list[str], name: str | None = None,
-                     joy_topic: str = "/hydrodamp/operator/joy") -> OperatorProfile:
+                     joy_topic: str = OPERATOR_JOY.pattern) -> OperatorProfile:
     """The operator's lever commands of a recorded bag as a step-and-hold profile.
 
     Every Joy message is a breakpoint (``axes[k]`` = lever of section k, docs/topics.md); time
@@ -143,7 +144,7 @@ def profile_from_bag(bag: str | Path, sections: list[str], angle_names: list[str
         ConfigError: the bag cannot be read, or holds no lever to replay."""
     bag = Path(bag)
     joy, first_angles, load = [], None, None
-    want = {joy_topic, "/hydrodamp/sim/joint_states", "/hydrodamp/joint_states", "/hydrodamp/estimator/load_mass"}
+    want = {joy_topic, SIM_JOINT_STATES.pattern, JOINT_STATES.pattern, ESTIMATOR_LOAD.pattern}
     for topic, t_ns, m in read_messages(bag, want):
         if topic == joy_topic:
             ax = list(m.axes)[:len(sections)]
@@ -152,7 +153,7 @@ def profile_from_bag(bag: str | Path, sections: list[str], angle_names: list[str
             names = list(m.name)
             first_angles = {s: m.position[names.index(a)] for s, a in zip(sections, angle_names)
                             if a in names}
-        elif topic == "/hydrodamp/estimator/load_mass":
+        elif topic == ESTIMATOR_LOAD.pattern:
             load = float(m.data)
     if not joy:
         raise ConfigError("bag", str(bag), f"has no {joy_topic} messages, nothing to replay")

@@ -33,38 +33,34 @@ Targets (every target the cost uses): ``angle`` from ``--angle-topic`` (the simu
 ``/hydrodamp/sim/joint_states`` by default; ``/hydrodamp/joint_states`` for a machine's angle
 sensors), ``accelerometer`` from ``/hydrodamp/<name>/imu`` (``linear_acceleration.y``), ``p_raise`` /
 ``p_lower`` from the section's pressure topics, on a uniform 500 Hz grid by their stamps.
+
+Here: the procedure per point and the ``tuner live`` command; the node in :mod:`.live_node`, the
+lever thread in :mod:`.lever_source`, the confirmation's statistics in :mod:`.live_statistics`.
 """
+
 from __future__ import annotations
 
-import math
 import sys
 import threading
-import time
-import traceback
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import rclpy
-from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
-from rcl_interfaces.srv import GetParameters, SetParameters
-from rclpy.node import Node
-from rclpy.parameter import Parameter as NodeParameter
-from sensor_msgs.msg import FluidPressure, Imu, JointState, Joy
-from std_msgs.msg import Bool
-from std_srvs.srv import Trigger
 
 from hydrodamp_common.cli import refuse_existing
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError, TuningError
-from hydrodamp_common.ros_runtime import SENSOR_QOS, loopback_default, seconds_of
+from hydrodamp_common.ros_runtime import loopback_default
 from hydrodamp_controller.gain_schedule import DIRECTIONS, REST_TABLES
 
 from .costs import Cost
 from .episode import Episode
 from .extremum_seeking import ExtremumSeeker
-from .offline import Iteration, PointResult, converged, flat_note, gains_tuple
+from .live_node import LIMIT_FACTOR, LiveSettings, LiveTuner
+from .live_statistics import confirmed_better, mean_std
+from .offline import Iteration, PointResult, converged, flat_note
 from .plan import TuningPlan, load_plan, select_episodes
 from .results import (
     plot_history,
@@ -73,321 +69,6 @@ from .results import (
     write_history,
     write_schedule,
 )
-
-RATE_HZ = 500.0
-LIMIT_FACTOR = 2.0          # default vibration limit: this times the open-loop episode's largest deviation
-TUNER_LEVER = "/hydrodamp/tuner/joy"
-# The lever is played at 100 Hz from its own thread on absolute deadlines, an episode starting on
-# one, each sample the profile at the sample's own time (LiveTuner._lever_loop). From an executor
-# timer, in the process that also takes the targets' 1000 messages/s, the excavator's one-second
-# lowering before a stop lasted 1.000-1.105 s (bag stamps), and 10 ms of motion moves its final
-# angle by 0.15 deg, half the stop cost's tolerance.
-LEVER_PERIOD_S = 0.01
-LEVER_OVERRUN = 10            # periods late: the missed deadlines are skipped (on the same grid)
-ENABLE = "/hydrodamp/tuning/enable"
-
-
-@dataclass
-class LiveSettings:
-    controller: str = "/hydrodamp_controller"
-    reset: str = "sim"                         # sim | operator
-    vibration_limit: float | None = None       # target's unit, deviation from the first sample; None: LIMIT_FACTOR x open loop
-    timeout: float = 30.0                      # s, for services and the first target sample
-    settle_s: float = 0.5                      # s at zero lever after the reset, before the episode
-    angle_topic: str = "/hydrodamp/sim/joint_states"
-    iterations: int = 0                        # 0: the plan's
-    hold_enable: bool = False                  # simulator: the tuner holds the dead-man itself
-    sim_time: bool = False                     # simulator on /clock (lockstep): lever and episodes go by it
-    enable_wait_s: float = 600.0               # how long to wait for the operator's enable
-    authority_ramp: int = 5                    # episodes over which authority rises to the plan's
-    authority_start: float = 0.3               # of the plan's authority, at the first episode
-    start_schedule: str = ""                   # --from: the offline schedule the points start at
-    dither: float = 1.0                        # the plan's alpha times this (0.25 with --from)
-    confirm: int = 0                           # re-runs of the start and the best gains
-    log: object = field(default=sys.stderr)
-
-
-class LiveTuner(Node):
-    """The tuner's ROS side: lever publisher, target recorder, parameter and reset clients."""
-
-    def __init__(self, plan: TuningPlan, settings: LiveSettings):
-        super().__init__("hydrodamp_tuner", parameter_overrides=[NodeParameter("use_sim_time", value=True)]
-                         if settings.sim_time else [])
-        self.plan, self.cfg = plan, settings
-        self.machine = load_machine(resolve_config(plan.machine))
-        self.names = self.machine.section_names
-        self.k = self.names.index(plan.section)
-        self.lock = threading.Lock()
-        self.targets = sorted(set().union(*(e.cost.targets() for e in plan.episodes)))
-        self.samples: dict[str, list[tuple[float, float]]] = {t: [] for t in self.targets}
-        self.first: dict[str, float] = {}
-        self.recording = False
-        self.tables = DIRECTIONS
-        self.peak = 0.0               # the limit signal's largest deviation in this episode
-        self.aborted = threading.Event()
-        self.profile = None
-        self.pending = None                      # the profile the next lever deadline starts
-        self.t_start = 0.0                      # the deadline the profile started on (now())
-        self.t0_stamp = 0.0
-        self.limit = math.inf if settings.vibration_limit is None else settings.vibration_limit
-        self.pub_joy = self.create_publisher(Joy, TUNER_LEVER, 10)
-        # the dead-man: what the operator holds (or, on the simulator, the tuner itself)
-        self.enable_held, self.t_enable = False, -math.inf
-        self.create_subscription(Bool, ENABLE, self.on_enable, SENSOR_QOS)
-        self.pub_enable = self.create_publisher(Bool, ENABLE, 10) if settings.hold_enable else None
-        sec = plan.section
-        for target in self.targets:
-            if target == "angle":
-                angle_name = self.machine.sections[self.k].joint.angle_name
-
-                def on_js(m, name=angle_name):
-                    if name in m.name:
-                        self.on_sample("angle", m.header.stamp, math.degrees(m.position[list(m.name).index(name)]))
-                self.create_subscription(JointState, settings.angle_topic, on_js, SENSOR_QOS)
-            elif target == "accelerometer":
-                accs = self.machine.sensors.accelerometers
-                if not accs:
-                    raise ConfigError("cost.target", target, f"{self.machine.name} has no accelerometer")
-                self.create_subscription(Imu, f"/hydrodamp/{accs[0].name}/imu",
-                                         lambda m: self.on_sample("accelerometer", m.header.stamp, m.linear_acceleration.y),
-                                         SENSOR_QOS)
-            else:
-                side = "raise" if target == "p_raise" else "lower"
-                self.create_subscription(FluidPressure, f"/hydrodamp/{sec}/pressure/{side}",
-                                         lambda m, tg=target: self.on_sample(tg, m.header.stamp, m.fluid_pressure / 1e5),
-                                         SENSOR_QOS)
-        ctl = settings.controller.rstrip("/")
-        self.set_client = self.create_client(SetParameters, f"{ctl}/set_parameters")
-        self.get_client = self.create_client(GetParameters, f"{ctl}/get_parameters")
-        self.reset_client = self.create_client(Trigger, "/hydrodamp/sim/reset")
-        # started last: publish_joy reads the enable's publisher and state, and under load the thread
-        # ran its first period before the constructor had made them (AttributeError, the enable never
-        # held, the tuner waiting enable_wait_s for it)
-        self.lever_stop = threading.Event()
-        self.lever_error: BaseException | None = None
-        self.lever_thread = threading.Thread(target=self._lever_loop, name="tuner_lever", daemon=True)
-        self.lever_thread.start()
-
-    # -- ROS callbacks (executor thread) ----------------------------------------------------------
-    def on_enable(self, msg: Bool) -> None:
-        self.enable_held, self.t_enable = bool(msg.data), time.monotonic()
-
-    def enabled(self) -> bool:
-        """The dead-man held, and said so within the controller's timeout."""
-        return self.enable_held and time.monotonic() - self.t_enable <= 0.3
-
-    def now(self) -> float:
-        """The episode's clock, s: the simulator's /clock with ``sim_time``, else the wall's."""
-        return self.get_clock().now().nanoseconds * 1e-9 if self.cfg.sim_time else time.monotonic()
-
-    def _lever_loop(self) -> None:
-        """publish_joy on a grid of absolute deadlines of :meth:`now` (on /clock polled: simulated
-        time runs at the graph's pace). A new episode starts on a deadline, so the profile's edges,
-        at multiples of the period, fall on deadlines; a late wake-up publishes the profile at its
-        own time, and missed deadlines are skipped on the same grid."""
-        next_t = self.now()
-        while not self.lever_stop.is_set():
-            next_t += LEVER_PERIOD_S
-            delay = next_t - self.now()
-            if self.cfg.sim_time:
-                while delay > 0.0 and not self.lever_stop.is_set():
-                    time.sleep(min(delay, 5e-4))
-                    delay = next_t - self.now()
-            elif delay > 0.0:
-                time.sleep(delay)
-            if delay < -LEVER_OVERRUN * LEVER_PERIOD_S:
-                next_t += LEVER_PERIOD_S * math.floor(-delay / LEVER_PERIOD_S)
-            try:
-                self.publish_joy(next_t)
-            except Exception as e:
-                if not rclpy.ok():      # the context shutting down under the thread
-                    return
-                self.lever_error = e    # the tuning thread raises it (check_lever), not waits on
-                traceback.print_exc(file=self.cfg.log)
-                return
-
-    def check_lever(self) -> None:
-        """Raises TuningError if the lever thread has died: without it no lever and, with
-        ``--hold-enable``, no enable reaches the controller, and every wait would run to its timeout."""
-        if not self.lever_thread.is_alive() and not self.lever_stop.is_set():
-            raise TuningError(f"the lever thread ({TUNER_LEVER}) failed: {self.lever_error!r}")
-
-    def close(self) -> None:
-        """Stop the lever thread (before the node is destroyed)."""
-        self.lever_stop.set()
-        self.lever_thread.join(timeout=1.0)
-
-    def publish_joy(self, deadline: float) -> None:
-        if self.pub_enable is not None:
-            self.pub_enable.publish(Bool(data=True))
-        msg = Joy()
-        msg.header.stamp = self.get_clock().now().to_msg()
-        with self.lock:
-            if self.pending is not None:            # the episode starts on this deadline
-                self.profile, self.t_start, self.pending = self.pending, deadline, None
-            prof, t = self.profile, self.now() - self.t_start
-        if prof is None or self.aborted.is_set() or t > prof.duration or not self.enabled():
-            msg.axes = [0.0] * len(self.names)
-        else:
-            msg.axes = [float(c) for c in prof.command(t, self.names)]
-        self.pub_joy.publish(msg)
-
-    def on_sample(self, target: str, stamp, value: float) -> None:
-        if not self.recording:
-            return
-        t = seconds_of(stamp) - self.t0_stamp
-        with self.lock:
-            self.samples[target].append((t, value))
-        first = self.first.setdefault(target, value)
-        if target == self.limit_target:
-            self.peak = max(self.peak, abs(value - first))
-            if self.peak > self.limit:
-                self.aborted.set()
-
-    # -- calls from the tuning thread --------------------------------------------------------------
-    def _call(self, client, request, what: str):
-        if not client.wait_for_service(timeout_sec=self.cfg.timeout):
-            raise TuningError(f"{what}: service {client.srv_name} not available after {self.cfg.timeout:g} s")
-        fut = client.call_async(request)
-        end = time.monotonic() + self.cfg.timeout
-        while not fut.done():
-            if time.monotonic() > end:
-                raise TuningError(f"{what}: no answer from {client.srv_name} in {self.cfg.timeout:g} s")
-            time.sleep(0.005)
-        return fut.result()
-
-    def param_names(self) -> list[str]:
-        """The tables the point's gains go to, as in-process (``offline.point_schedule``): both moving
-        tables for a motion, both rest tables for a stop (the controller's schedule must have them)."""
-        return [f"gains.{self.plan.section}.{d}.{g}" for d in self.tables for g in ("P", "I", "D")]
-
-    def set_authority(self, value: float) -> None:
-        req = SetParameters.Request()
-        req.parameters = [Parameter(name="authority", value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
-                                                                           double_value=float(value)))]
-        res = self._call(self.set_client, req, "set authority")
-        if not res.results[0].successful:
-            raise TuningError(f"the controller refused authority {value:g}: {res.results[0].reason}")
-
-    def set_gains(self, gains) -> dict[str, float]:
-        """Both directions' P, I, D on the controller (like the in-process backend); read back."""
-        g = gains_tuple([b.name for b in self.plan.gains], gains)
-        values = {n: g[i % 3] for i, n in enumerate(self.param_names())}
-        req = SetParameters.Request()
-        req.parameters = [Parameter(name=n, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=v))
-                          for n, v in values.items()]
-        res = self._call(self.set_client, req, "set gains")
-        bad = [r.reason for r in res.results if not r.successful]
-        if bad:
-            raise TuningError(f"the controller refused the gains: {bad[0]}")
-        got = self.get_gains()
-        if any(abs(got[n] - v) > 1e-12 for n, v in values.items()):
-            raise TuningError(f"the controller reports {got}, not the gains just set {values}")
-        return got
-
-    def get_gains(self) -> dict[str, float]:
-        req = GetParameters.Request(names=self.param_names())
-        res = self._call(self.get_client, req, "read gains")
-        return {n: v.double_value for n, v in zip(self.param_names(), res.values)}
-
-    def wait_ready(self) -> None:
-        """Before the first episode: the controller listens to the lever, and every target flows
-        (an open-loop episode played before discovery finished would be a wrong reference)."""
-        end = time.monotonic() + self.cfg.timeout
-        while self.pub_joy.get_subscription_count() == 0:
-            self.check_lever()
-            if time.monotonic() > end:
-                raise TuningError(f"nobody subscribes to {TUNER_LEVER} after {self.cfg.timeout:g} s: is the "
-                                  "controller running with commissioning:=true?")
-            time.sleep(0.05)
-        self.t0_stamp = self.get_clock().now().nanoseconds * 1e-9
-        with self.lock:
-            self.samples = {t: [] for t in self.targets}
-        self.recording = True
-        try:
-            while not all(self.samples[t] for t in self.targets):
-                self.check_lever()
-                if time.monotonic() > end:
-                    missing = [t for t in self.targets if not self.samples[t]]
-                    raise TuningError(f"no samples of the target(s) {', '.join(missing)} after {self.cfg.timeout:g} s")
-                time.sleep(0.05)
-        finally:
-            self.recording = False
-        time.sleep(1.0)           # discovery settles for the controller's own subscriptions too
-
-    def wait_enable(self) -> None:
-        """Until the operator holds the enable (the episode is theirs to start)."""
-        if self.enabled():
-            return
-        print("hold the tuning enable to start the episode", file=self.cfg.log, flush=True)
-        end = time.monotonic() + self.cfg.enable_wait_s
-        while not self.enabled():
-            self.check_lever()
-            if time.monotonic() > end:
-                raise TuningError(f"the enable ({ENABLE}) was not held within {self.cfg.enable_wait_s:g} s")
-            time.sleep(0.02)
-        time.sleep(0.1)         # the controller has seen it too (its own subscription)
-
-    def reset_machine(self) -> None:
-        if self.cfg.reset == "sim":
-            res = self._call(self.reset_client, Trigger.Request(), "reset the simulator")
-            if not res.success:
-                raise TuningError(f"simulator reset failed: {res.message}")
-        else:
-            print("put the machine at the episode's start, then press Enter", file=self.cfg.log, flush=True)
-            sys.stdin.readline()
-        time.sleep(self.cfg.settle_s)
-
-    @property
-    def limit_target(self) -> str:
-        """The signal the vibration limit watches: the accelerometer if the cost uses it, else the first."""
-        return "accelerometer" if "accelerometer" in self.targets else self.targets[0]
-
-    def run_episode(self, ep: Episode) -> tuple[np.ndarray, dict[str, np.ndarray], bool]:
-        """Play the episode's lever and record the targets; (t, signals on a 500 Hz grid, aborted).
-        Repeated (after the reset) while the enable is released during it."""
-        while True:
-            self.reset_machine()
-            self.wait_enable()
-            t, sig, aborted, released = self._play(ep)
-            if not released:
-                return t, sig, aborted
-            print(f"{ep.name}: the enable was released during the episode: dropped, it runs again",
-                  file=self.cfg.log, flush=True)
-
-    def _play(self, ep: Episode):
-        self.aborted.clear()
-        self.peak = 0.0
-        released = False
-        with self.lock:
-            self.samples = {t: [] for t in self.targets}
-        self.first = {}
-        self.t0_stamp = self.get_clock().now().nanoseconds * 1e-9
-        with self.lock:
-            self.pending = ep.profile
-        self.recording = True
-        end = self.now() + ep.profile.duration + LEVER_PERIOD_S
-        while self.now() < end and not self.aborted.is_set():
-            self.check_lever()
-            if not self.enabled():
-                released = True
-                break
-            time.sleep(0.01)
-        self.recording = False
-        with self.lock:
-            self.profile = self.pending = None
-            raw = {k: (np.array(sorted(v)) if v else np.zeros((0, 2))) for k, v in self.samples.items()}
-        t = np.arange(0.0, ep.profile.duration, 1.0 / RATE_HZ)
-        out = {}
-        if released:
-            return t, out, False, True
-        if self.aborted.is_set():         # stopped early: no cost is taken from it
-            return t, out, True, False
-        for k, s in raw.items():
-            if len(s) < 10:
-                raise TuningError(f"{ep.name}: only {len(s)} samples of the target '{k}' arrived")
-            out[k] = np.interp(t, s[:, 0], s[:, 1])
-        return t, out, False, False
 
 
 def start_gains(plan: TuningPlan, schedule, ep: Episode) -> np.ndarray:
@@ -402,30 +83,6 @@ def start_gains(plan: TuningPlan, schedule, ep: Episode) -> np.ndarray:
     gains, _ = tables[table].lookup(point)
     full = dict(zip(("P", "I", "D"), gains))
     return np.array([min(max(full[b.name], b.lower), b.upper) for b in plan.gains])
-
-
-def _stats(values: list[float]) -> tuple[float, float]:
-    return float(np.mean(values)), float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
-
-
-CONFIRM_P = 0.1     # the result is written if a lower mean cost than the start's is this unlikely by chance
-
-
-def confirmed_better(start: list[float], result: list[float]) -> tuple[bool, float]:
-    """Whether the result's re-runs cost less than the start's beyond their spread: Welch's
-    one-sided t-test (scipy.stats.ttest_ind, unequal variances) at CONFIRM_P; (better, p).
-
-    Welch's test, not "the means apart by more than both standard deviations": a start on a cliff
-    edge (the excavator's stop at gains that sink the boom with a sample more latency) scores 0.14
-    in one episode and 0.6 in the next, and that spread of its own kept it against a result at
-    0.131 +/- 0.001. With one run each there is no spread: a lower cost is taken as it is."""
-    from scipy.stats import ttest_ind
-    if min(len(start), len(result)) < 2:
-        return float(np.mean(result)) < float(np.mean(start)), math.nan
-    p = float(ttest_ind(result, start, equal_var=False, alternative="less").pvalue)
-    if math.isnan(p):                        # both without spread
-        return float(np.mean(result)) < float(np.mean(start)), math.nan
-    return p < CONFIRM_P, p
 
 
 def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr, schedule=None) -> PointResult:
@@ -498,7 +155,7 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr, schedule=None)
         for _ in range(cfg.confirm):            # interleaved: a drift of the machine hits both alike
             runs["start"].append(run(g0)[0])
             runs["result"].append(run(result)[0])
-        (m0, s0), (m1, s1) = _stats(runs["start"]), _stats(runs["result"])
+        (m0, s0), (m1, s1) = mean_std(runs["start"]), mean_std(runs["result"])
         better, p = confirmed_better(runs["start"], runs["result"])
         verdict = (f"confirmed over {cfg.confirm} runs each: J/J_ol {m1:.3f} +/- {s1:.3f} against the start's "
                    f"{m0:.3f} +/- {s0:.3f} (Welch p {p:.3f}): "

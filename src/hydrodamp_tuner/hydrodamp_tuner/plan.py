@@ -13,12 +13,14 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field
+from dataclasses import fields as dataclass_fields
 from pathlib import Path
 
 from hydrodamp_common.config_files import config_dir, read_yaml_extends, resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
-from hydrodamp_common.operator_profile import load_profiles, parse_profile
+from hydrodamp_common.operator_profile import PROFILE_KEYS, load_profiles, parse_profile
+from hydrodamp_common.strict_keys import VALUE, Each, Keys, OneOf, check_keys, did_you_mean
 from hydrodamp_controller.gain_schedule import (
     FEEDBACKS,
     GAIN_NAMES,
@@ -33,6 +35,50 @@ from .episode import DIRECTIONS, MOVING, TARGETS, Episode, is_target, scale_leve
 from .extremum_seeking import ESConfig, GainBounds
 
 PLAN_AXES = ("load_kg", "current", "angle_deg")   # in the gain schedule's axis order
+
+COST_KEYS = Keys({k: VALUE for k in ("kind", "target", "t1_s", "t2_s", "f1_hz", "f2_hz", "highpass_hz", "end_tol_deg",
+                                     "tolerance", "terms")},
+                 {"kind": f"one of {', '.join(COST_KINDS)}", "target": "angle, accelerometer[.<name>], p_raise, p_lower",
+                  "t1_s": "window start, s", "t2_s": "window end, s", "f1_hz": "band low edge, Hz",
+                  "f2_hz": "band high edge, Hz", "highpass_hz": "high-pass of the target before the cost, Hz",
+                  "end_tol_deg": "final angle tolerance (lost travel), deg",
+                  "tolerance": "final_offset / creep: allowed in the target's unit; else a fraction",
+                  "terms": "weighted: a list of [weight, {cost}]"})
+PLAN_KEYS = Keys({
+    "machine": VALUE, "section": VALUE, "feedback": VALUE, "hp_cutoff_hz": VALUE, "lp_cutoff_hz": VALUE,
+    "valve_overlap": VALUE, "lowering_balance": VALUE, "description": VALUE, "on_flagged": VALUE,
+    "directions": VALUE, "angle_hold": VALUE, "delay_samples": VALUE, "sensor_noise": VALUE, "stop_grid": VALUE,
+    "supervisor": Keys({"authority": VALUE, "slew_rate": VALUE},
+                       {"authority": "largest correction, share of full opening (default 0.3)",
+                        "slew_rate": "largest change of the correction, opening per s (default 20)"}),
+    "gains": Each(Keys({"lower": VALUE, "upper": VALUE, "start": VALUE, "scale": VALUE},
+                       {"lower": "lowest gain the search may try", "upper": "highest",
+                        "start": "where it starts (default: 0, or the bound nearest it)",
+                        "scale": "a second, fine search in this unit (optional)"}), "gain"),
+    "extremum_seeking": Keys({f.name: VALUE for f in dataclass_fields(ESConfig)},
+                             {f.name: "see hydrodamp_tuner.extremum_seeking.ESConfig" for f in dataclass_fields(ESConfig)}),
+    "iterations": Keys({"max": VALUE, "min": VALUE, "tolerance": VALUE, "window": VALUE},
+                       {"max": "episodes per point at most (default 150)", "min": "at least (default 30)",
+                        "tolerance": "converged: the estimate moves less than this share ...",
+                        "window": "... over this many iterations"}),
+    "cost": COST_KEYS,
+    "axes": Each(VALUE, "axis"),
+    "episodes": Each(Keys({"direction": VALUE, "angle_deg": VALUE, "profile": OneOf(PROFILE_KEYS), "cost": COST_KEYS},
+                          {"direction": "the table the episode tunes", "angle_deg": "its angle on axes.angle_deg",
+                           "profile": "a profile of config/cycles.yaml by name, or one inline",
+                           "cost": "this episode's cost instead of the plan's"}), "episode"),
+}, {"machine": "machine description (name in config/ or path)", "section": "the section tuned",
+    "feedback": "pressure, raise_pressure, rod or acceleration", "hp_cutoff_hz": "H10's high-pass, Hz",
+    "lp_cutoff_hz": "H10's low-pass, Hz (optional)", "valve_overlap": "override of the edges' overlap",
+    "lowering_balance": "lowering corrections scaled at rest", "description": "free text",
+    "on_flagged": "safe or keep: what a point the stability check flags gets",
+    "directions": "the tables tuned (raise, lower, rest_after_raise, rest_after_lower)",
+    "angle_hold": "per section: the boom angle compensator's gains", "delay_samples": "extra loop delay, samples",
+    "sensor_noise": "simulate the sensors' noise", "stop_grid": "gain: halvings of a stop point's candidate grid",
+    "supervisor": "authority and slew rate while tuning", "gains": "P, I, D: their bounds",
+    "extremum_seeking": "the seeker's settings", "iterations": "per point: max, min, tolerance, window",
+    "cost": "the cost every episode uses unless it gives its own", "axes": "load_kg, current, angle_deg grids",
+    "episodes": "name: the episode of each direction (and angle)"})
 
 
 @dataclass
@@ -73,10 +119,7 @@ def _num(d: dict, key: str, default, lo: float, hi: float, where: str, source: s
 def _cost(d, where: str, source: str) -> CostSpec:
     if not isinstance(d, dict):
         raise ConfigError(where, d, "must be a mapping with kind, target, ...", source)
-    allowed = {"kind", "target", "t1_s", "t2_s", "f1_hz", "f2_hz", "highpass_hz", "end_tol_deg", "tolerance", "terms"}
-    for k in d:
-        if k not in allowed:
-            raise ConfigError(f"{where}.{k}", d[k], f"unknown key; allowed: {', '.join(sorted(allowed))}", source)
+    check_keys(d, COST_KEYS, source, where)       # a weighted cost's terms are checked as they are read
     kind = d.get("kind", "j_psi")
     if kind not in COST_KINDS:
         raise ConfigError(f"{where}.kind", kind, f"must be one of {', '.join(COST_KINDS)}", source)
@@ -114,12 +157,7 @@ def load_plan(path: str | Path) -> TuningPlan:
     d = read_yaml_extends(path)
     if not isinstance(d, dict):
         raise ConfigError("file", type(d).__name__, "top level must be a mapping", src)
-    allowed = {"machine", "section", "feedback", "hp_cutoff_hz", "supervisor", "gains", "extremum_seeking",
-               "iterations", "cost", "axes", "episodes", "delay_samples", "sensor_noise", "description", "on_flagged",
-               "directions", "angle_hold", "lp_cutoff_hz", "valve_overlap", "lowering_balance", "stop_grid"}
-    for k in d:
-        if k not in allowed:
-            raise ConfigError(k, d[k], f"unknown key; allowed: {', '.join(sorted(allowed))}", src)
+    check_keys(d, PLAN_KEYS, src)
     machine_name = d.get("machine", "crane")
     machine = load_machine(resolve_config(machine_name))
     section = d.get("section")
@@ -161,14 +199,10 @@ def load_plan(path: str | Path) -> TuningPlan:
         # the seed starts from zero gains, the machine without control; zero outside the bounds: the nearest
         start = _num(b, "start", min(max(0.0, lo), hi), lo, hi, f"gains.{g}.", src)
         scale = _num(b, "scale", None, 1e-9, 1e6, f"gains.{g}.", src) if "scale" in b else None
-        extra = set(b) - {"lower", "upper", "start", "scale"}
-        if extra:
-            k = sorted(extra)[0]
-            raise ConfigError(f"gains.{g}.{k}", b[k], "unknown key; allowed: lower, upper, start, scale", src)
         bounds.append(GainBounds(g, lo, hi, start, scale))
     bad = [g for g in gains_d if g not in GAIN_NAMES]
     if bad:
-        raise ConfigError(f"gains.{bad[0]}", gains_d[bad[0]], "unknown gain (P, I, D)", src)
+        raise ConfigError(f"gains.{bad[0]}", gains_d[bad[0]], did_you_mean(bad[0], GAIN_NAMES) + " (gains: P, I, D)", src)
 
     es_d = d.get("extremum_seeking") or {}
     try:

@@ -13,8 +13,8 @@ import numpy as np
 import yaml
 
 from hydrodamp_common.config_files import config_dir
-from hydrodamp_tuner.plan_tuning import tune_plan
 from hydrodamp_tuner.plan import load_plan
+from hydrodamp_tuner.plan_tuning import tune_plan
 
 REPO = Path(__file__).resolve().parents[3]
 

@@ -6,8 +6,8 @@ import pytest
 
 from hydrodamp_common.config_files import config_dir
 from hydrodamp_tuner.offline import FINE_SUFFIX, GRID_SUFFIX
-from hydrodamp_tuner.plan_tuning import tune_plan
 from hydrodamp_tuner.plan import load_plan
+from hydrodamp_tuner.plan_tuning import tune_plan
 
 
 def test_extremum_seeking_damps_the_raise_from_zero_gains():

@@ -218,7 +218,7 @@ def test_every_episode_plays_the_lever_for_exactly_the_profiles_time(processes, 
 
 
 def test_a_result_is_written_only_if_better_beyond_the_runs_spread():
-    from hydrodamp_tuner.live import confirmed_better
+    from hydrodamp_tuner.live_statistics import confirmed_better
     # a start on a cliff edge (live re-runs of the excavator's stop) against a steady result
     better, p = confirmed_better([0.14, 0.61, 0.23, 0.35, 0.20], [0.130, 0.131, 0.132, 0.130, 0.131])
     assert better and p < 0.1
@@ -233,7 +233,7 @@ def test_a_result_is_written_only_if_better_beyond_the_runs_spread():
 
 
 def _tuner_in_process(tmp_path, **settings):
-    from hydrodamp_tuner.live import LiveSettings, LiveTuner
+    from hydrodamp_tuner.live_node import LiveSettings, LiveTuner
     from hydrodamp_tuner.plan import load_plan
     return LiveTuner(load_plan(live_plan(tmp_path)), LiveSettings(hold_enable=True, **settings))
 
@@ -244,7 +244,7 @@ def test_the_lever_thread_starts_only_once_the_tuner_is_whole(tmp_path, monkeypa
     nobody held. Here every subscription takes 50 ms (five periods) to make."""
     from rclpy.node import Node
 
-    from hydrodamp_tuner.live import LiveTuner
+    from hydrodamp_tuner.live_node import LiveTuner
     slow = Node.create_subscription
 
     def slow_subscription(self, *a, **k):
@@ -254,8 +254,8 @@ def test_the_lever_thread_starts_only_once_the_tuner_is_whole(tmp_path, monkeypa
     node = _tuner_in_process(tmp_path)
     try:
         time.sleep(0.2)
-        assert node.lever_thread.is_alive(), node.lever_error
-        node.check_lever()
+        assert node.lever.thread.is_alive(), node.lever.error
+        node.lever.check()
     finally:
         node.close()
         node.destroy_node()
@@ -264,11 +264,11 @@ def test_the_lever_thread_starts_only_once_the_tuner_is_whole(tmp_path, monkeypa
 def test_a_failed_lever_thread_ends_the_tuning_at_once(tmp_path, monkeypatch, ros_node):
     """Whatever kills the lever thread, the tuner says so instead of waiting out the enable."""
     from hydrodamp_common.errors import TuningError
-    from hydrodamp_tuner.live import LiveTuner
+    from hydrodamp_tuner.lever_source import LeverSource
 
     def broken(self, deadline):
         raise RuntimeError("no lever")
-    monkeypatch.setattr(LiveTuner, "publish_joy", broken)
+    monkeypatch.setattr(LeverSource, "publish", broken)
     node = _tuner_in_process(tmp_path, enable_wait_s=20.0)
     try:
         t0 = time.monotonic()

@@ -7,7 +7,7 @@ durability where it offers one. Callbacks only hand the bytes to :class:`BagWrit
 receive time is the message's log time, as rosbag2's recorder does: DDS's receive stamp (the
 system clock), or on /clock the node's clock when the callback runs - one clock either way, never
 going back on a topic. SIGINT and SIGTERM close the bag; after a SIGKILL ``bag_recover BAG`` makes a
-readable bag of what was flushed (and fsynced: :mod:`bag_writer`). Dropped messages (queue full) are
+readable bag of what was flushed (and fsynced: :mod:`writer`). Dropped messages (queue full) are
 counted on /diagnostics; there should be none at the suite's rates. A writer that fails (disk full,
 an I/O error) is an ERROR on /diagnostics within ``WRITER_CHECK_S`` and ends the recorder: one line,
 exit 1.
@@ -33,7 +33,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from hydrodamp_common.errors import BagError
 from hydrodamp_common.ros_runtime import declare_table, describe, spin_node
 
-from .bag_writer import BagWriter, offered_qos
+from .writer import BagWriter, offered_qos
 
 DEFAULT_TOPICS = r"^/hydrodamp/.*|^/diagnostics$|^/clock$"
 WRITER_CHECK_S = 0.1      # s: how soon a failed writer is reported and ends the recorder

@@ -6,8 +6,8 @@ import pytest
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
-from hydrodamp_bringup.bag_recovery import recover
-from hydrodamp_bringup.bag_writer import BagWriter
+from hydrodamp_bags.recovery import recover
+from hydrodamp_bags.writer import BagWriter
 
 TS = get_typestore(Stores.ROS2_JAZZY)
 FP = TS.types["sensor_msgs/msg/FluidPressure"]

@@ -5,7 +5,7 @@ complete chunks), until the truncated tail; every complete message is written to
 next to it (``<bag>_recovered``) with the same topics, types and offered QoS. What is lost is at most
 what the recorder had not yet flushed (one flush period).
 
-    python -m hydrodamp_bringup.bag_recovery BAG_DIR [--out DIR]     (console script: bag_recover)
+    python -m hydrodamp_bags.recovery BAG_DIR [--out DIR]     (console script: bag_recover)
 """
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from hydrodamp_common import cli
 from hydrodamp_common.errors import ConfigError
 
-from .bag_writer import TYPESTORE
+from .writer import TYPESTORE
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 

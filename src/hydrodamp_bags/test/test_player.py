@@ -8,7 +8,7 @@ from rosbags.typesys import Stores, get_typestore
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, Joy
 
-from hydrodamp_bringup.bag_writer import BagWriter
+from hydrodamp_bags.writer import BagWriter
 
 TS = get_typestore(Stores.ROS2_JAZZY)
 
@@ -39,7 +39,7 @@ def test_the_player_replays_selected_topics_with_the_recorded_timing(processes, 
     ros_node.create_subscription(FluidPressure, "/hydrodamp/outer_boom/pressure/raise", p, 2000)
     ros_node.create_subscription(Joy, "/hydrodamp/operator/joy", joy, 2000)
     ros_node.create_subscription(Clock, "/clock", clk, 2000)
-    proc = processes.node("hydrodamp_bringup.player_node", "player",
+    proc = processes.node("hydrodamp_bags.player_node", "player",
                           {"bag": str(bag), "topics": "^/hydrodamp/operator/joy$", "clock": True, "start_delay_s": 2.0,
                            "min_subscribers": 1})
     assert spin_until(ros_node, lambda: proc.poll() is not None, 30.0), processes.log(proc)
@@ -51,7 +51,7 @@ def test_the_player_replays_selected_topics_with_the_recorded_timing(processes, 
     assert axes == sorted(axes)                             # in order
     assert clk and clk[-1].clock.sec == 6                   # the bag's time on /clock (5 s + 2 s of samples)
     # timing: 200 Joy messages 10 ms apart in the bag -> ~2 s of playback
-    rate = processes.node("hydrodamp_bringup.player_node", "player_fast",
+    rate = processes.node("hydrodamp_bags.player_node", "player_fast",
                           {"bag": str(bag), "rate": 4.0, "start_delay_s": 2.0, "min_subscribers": 1})
     n0 = len(p)
     assert spin_until(ros_node, lambda: rate.poll() is not None, 30.0)
@@ -62,7 +62,7 @@ def test_a_bag_without_metadata_is_refused(tmp_path):
     import subprocess
     import sys
     (tmp_path / "broken").mkdir()
-    r = subprocess.run([sys.executable, "-m", "hydrodamp_bringup.player_node", "--ros-args", "-p", f"bag:={tmp_path / 'broken'}"],
+    r = subprocess.run([sys.executable, "-m", "hydrodamp_bags.player_node", "--ros-args", "-p", f"bag:={tmp_path / 'broken'}"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "bag_recover" in r.stderr
 
@@ -81,14 +81,14 @@ def test_the_player_refuses_to_drive_a_running_controller_unless_told(processes,
         ros_node.create_subscription(Joy, "/hydrodamp/operator/joy", joy, 2000)
         ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
         params = {"bag": str(bag), "topics": "^/hydrodamp/operator/joy$", "start_delay_s": 2.0, "min_subscribers": 1}
-        proc = processes.node("hydrodamp_bringup.player_node", "player_refused", params)
+        proc = processes.node("hydrodamp_bags.player_node", "player_refused", params)
         assert spin_until(ros_node, lambda: proc.poll() is not None, 30.0), processes.log(proc)
         spin_until(ros_node, lambda: False, 0.5)
         assert proc.returncode == 1, processes.log(proc)
         assert not joy
         st = [s for d in diag for s in d.status if s.name == "hydrodamp_player"]
         assert st and st[-1].level == DiagnosticStatus.ERROR and "into_live_graph" in st[-1].message
-        told = processes.node("hydrodamp_bringup.player_node", "player_told", {**params, "into_live_graph": True})
+        told = processes.node("hydrodamp_bags.player_node", "player_told", {**params, "into_live_graph": True})
         assert spin_until(ros_node, lambda: told.poll() is not None, 30.0), processes.log(told)
         spin_until(ros_node, lambda: False, 0.5)
         assert told.returncode == 0 and len(joy) >= 50, processes.log(told)

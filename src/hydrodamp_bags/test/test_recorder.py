@@ -63,7 +63,7 @@ def test_recorded_messages_equal_the_published_ones(processes, ros_node, tmp_pat
     two cores."""
     plant, got, diag = running_plant(processes, ros_node, {"clock": "sim", "time_scale": 0.5})
     bag = tmp_path / "bag"
-    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder", {"output": str(bag)})
+    rec = processes.node("hydrodamp_bags.recorder_node", "recorder", {"output": str(bag)})
     assert spin_until(ros_node, lambda: recording(diag) > 5000, 40.0), processes.log(rec)
     spin_until(ros_node, lambda: False, 2.0)
     assert processes.stop(plant) == 0, processes.log(plant)       # first: its last word is in the bag
@@ -111,13 +111,13 @@ def test_recorded_messages_equal_the_published_ones(processes, ros_node, tmp_pat
 def test_a_killed_recorder_leaves_a_recoverable_bag(processes, ros_node, tmp_path):
     plant, got, diag = running_plant(processes, ros_node, {})
     bag = tmp_path / "killed"
-    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder", {"output": str(bag), "flush_period_s": 0.5})
+    rec = processes.node("hydrodamp_bags.recorder_node", "recorder", {"output": str(bag), "flush_period_s": 0.5})
     assert spin_until(ros_node, lambda: recording(diag) > 1000, 30.0), processes.log(rec)
     spin_until(ros_node, lambda: False, 3.0)                             # 3 s more of 500 Hz on TOPIC
     os.killpg(rec.pid, signal.SIGKILL)
     rec.wait()
     assert not (bag / "metadata.yaml").exists()                          # what SIGKILL leaves
-    r = subprocess.run([sys.executable, "-m", "hydrodamp_bringup.bag_recovery", str(bag)],
+    r = subprocess.run([sys.executable, "-m", "hydrodamp_bags.recovery", str(bag)],
                        capture_output=True, text=True, timeout=120, cwd=REPO)
     assert r.returncode == 0, r.stderr
     _, msgs = recorded(tmp_path / "killed_recovered")
@@ -134,7 +134,7 @@ def test_ctrl_c_pressed_again_while_the_bag_closes_keeps_the_bag(processes, ros_
     bag = tmp_path / "twice"
     diag = Inbox()
     ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
-    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder", {"output": str(bag)})
+    rec = processes.node("hydrodamp_bags.recorder_node", "recorder", {"output": str(bag)})
     assert spin_until(ros_node, lambda: recording(diag) > 1000, 60.0), processes.log(rec) + processes.log(plant)
     end = time.monotonic() + 30.0
     while rec.poll() is None and time.monotonic() < end:      # SIGINT every 10 ms until it has ended
@@ -174,7 +174,7 @@ def test_on_the_simulated_clock_log_times_are_one_clock_monotonic_and_near_the_s
     subtracted from the simulated clock made them go back hundreds of times per topic)."""
     plant, got, diag = running_plant(processes, ros_node, {"clock": "sim", "time_scale": 0.5})
     bag = tmp_path / "sim"
-    rec = processes.node("hydrodamp_bringup.recorder_node", "recorder_sim", {"output": str(bag), "use_sim_time": True})
+    rec = processes.node("hydrodamp_bags.recorder_node", "recorder_sim", {"output": str(bag), "use_sim_time": True})
     assert spin_until(ros_node, lambda: recording(diag) > 5000, 40.0), processes.log(rec)
     assert processes.stop(rec) == 0, processes.log(rec)
     times = check_mcap_independently(bag / "sim.mcap")
@@ -205,7 +205,7 @@ def test_a_failing_writer_is_an_error_at_once_and_ends_the_recorder(processes, r
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)         # a write past the limit fails with EFBIG
     log = (tmp_path / "rec.log").open("wb")
-    rec = subprocess.Popen([sys.executable, "-m", "hydrodamp_bringup.recorder_node", "--ros-args", "-p",
+    rec = subprocess.Popen([sys.executable, "-m", "hydrodamp_bags.recorder_node", "--ros-args", "-p",
                             f"output:={bag}", "-p", "flush_period_s:=0.2"], stdout=log, stderr=subprocess.STDOUT,
                            preexec_fn=small_disk, start_new_session=True, cwd=REPO)
     try:

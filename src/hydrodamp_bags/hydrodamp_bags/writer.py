@@ -5,7 +5,7 @@ readers open, with the message definitions and RIHS01 type hashes of the Jazzy t
 QoS of each topic. Callbacks only enqueue (never block: a full queue drops the message and counts
 it); the writer thread writes, closes the pending MCAP chunk and flushes it to disk every
 ``flush_period_s``, so that after a SIGKILL everything up to the last flush can be recovered
-(:mod:`bag_recovery`), and starts a new bag (``<dir>/<name>_<n>``) after ``split_seconds`` or
+(:mod:`recovery`), and starts a new bag (``<dir>/<name>_<n>``) after ``split_seconds`` or
 ``split_bytes``.
 
 What it says it kept is on the disk: each flush, each split and the close end with an fsync of the

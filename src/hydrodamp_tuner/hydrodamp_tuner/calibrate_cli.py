@@ -29,12 +29,20 @@ from pathlib import Path
 
 import numpy as np
 
+from hydrodamp_bags.reader import read_messages
+from hydrodamp_bags.reader import topics as bag_topics
 from hydrodamp_common import cli
-from hydrodamp_common.bags import read_messages
-from hydrodamp_common.bags import topics as bag_topics
 from hydrodamp_common.config_files import read_yaml_extends, resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import CalibrationError, ConfigError
+from hydrodamp_common.topics import (
+    JOINT_STATES,
+    OPERATOR_JOY,
+    PRESSURE_LOWER,
+    PRESSURE_RAISE,
+    SUPPLY_PRESSURE,
+    VALVE_COMMAND,
+)
 from hydrodamp_tuner.calibration import (
     Fit,
     Recording,
@@ -46,10 +54,10 @@ from hydrodamp_tuner.calibration import (
     simulate,
 )
 
-COMMAND = "/hydrodamp/valve/command"
-JOY = "/hydrodamp/operator/joy"
-ANGLES = "/hydrodamp/joint_states"
-SUPPLY = "/hydrodamp/supply/pressure"
+COMMAND = VALVE_COMMAND.pattern
+JOY = OPERATOR_JOY.pattern
+ANGLES = JOINT_STATES.pattern
+SUPPLY = SUPPLY_PRESSURE.pattern
 REST_SAMPLES = 25          # the first samples that give the initial angles (at rest)
 
 
@@ -64,8 +72,8 @@ def read_recording(bag: str | Path, machine, load_kg: float | None = None) -> Re
     angle_names = [s.joint.angle_name for s in machine.sections]
     p_topics = {}
     for k, n in enumerate(names):
-        p_topics[f"/hydrodamp/{n}/pressure/raise"] = ("raise", k)
-        p_topics[f"/hydrodamp/{n}/pressure/lower"] = ("lower", k)
+        p_topics[PRESSURE_RAISE.name(section=n)] = ("raise", k)
+        p_topics[PRESSURE_LOWER.name(section=n)] = ("lower", k)
     rows = {"raise": [[] for _ in names], "lower": [[] for _ in names], "supply": [], "angles": [], "cmd": [], "joy": []}
     have = set(bag_topics(bag))
     missing = [t for t in p_topics if t not in have]

@@ -25,7 +25,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
-from hydrodamp_common.bags import open_reader
+from hydrodamp_bags.reader import open_reader
 from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.ros_runtime import declare_table, describe, spin_node, stamp_of
 

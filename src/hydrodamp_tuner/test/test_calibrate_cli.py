@@ -7,14 +7,13 @@ import pytest
 import yaml
 
 from conftest import CONFIG, REPO
-
 from hydrodamp_bringup.simulated_bag import record
 from hydrodamp_common.config_files import read_yaml_extends
 from hydrodamp_common.description import load_machine, machine_from_data
 from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_tuner import calibration as C
 
-CALIBRATE = [sys.executable, "-m", "hydrodamp_bringup.calibrate"]
+CALIBRATE = [sys.executable, "-m", "hydrodamp_tuner.calibrate_cli"]
 TRUE_BULK = 0.7e9 * 0.8
 
 
@@ -57,8 +56,9 @@ def test_the_fitted_description_extends_the_original_with_the_fitted_keys(loweri
 
 def test_what_a_recording_cannot_show_is_named_and_not_written(tmp_path):
     """The boom held still: the load shows in the statics, the spool's bandwidth nowhere."""
-    from hydrodamp_common.operator_profile import OperatorProfile
     import numpy as np
+
+    from hydrodamp_common.operator_profile import OperatorProfile
     bag = tmp_path / "at_rest"
     record(true_machine(), OperatorProfile("at_rest", 2.0, {"boom": np.array([[0.0, 0.0]])}, initial_angles={"boom": 0.6}),
            bag, seed=6)
