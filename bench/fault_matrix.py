@@ -368,6 +368,15 @@ def main(argv=None) -> int:
             if kind in CAN_FAULTS and not can:
                 to_can_path()
                 time.sleep(3.0)                  # the controller has seen the plant go and come back
+                # the new plant holds its load at other pressures: to the held-load check a jump it
+                # keeps until the valve opens again (as when a load is picked up at rest), so the
+                # lever moves once, as an operator's would
+                with lock:
+                    state["lever"] = 0.45
+                time.sleep(1.0)
+                with lock:
+                    state["lever"] = 0.0
+                time.sleep(1.0)
                 if not wait_damping(90.0):
                     print("the graph never came up damping over the CAN path (see /tmp/fault_matrix_*.log): "
                           f"{modes[-1][2] if modes else 'no diagnostics'}"
