@@ -33,12 +33,12 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from hydrodamp_tuner.calibrate_cli import read_recording
 from hydrodamp_bringup.simulated_bag import record
 from hydrodamp_common.config_files import config_dir, read_yaml_extends
 from hydrodamp_common.description import load_machine, machine_from_data
 from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_tuner import calibration as C
+from hydrodamp_tuner.calibrate_cli import read_recording
 from hydrodamp_tuner.offline import evaluate_schedule, tune_point
 from hydrodamp_tuner.plan import load_plan, select_episodes
 from hydrodamp_tuner.results import schedule_from_results

@@ -42,12 +42,12 @@ def test_a_fleet_is_tuned_on_the_cluster(cluster, tmp_path):
 
 
 def test_the_calibration_runs_its_simulations_on_the_cluster(cluster, tmp_path):
-    from hydrodamp_tuner.calibrate_cli import read_recording
     from hydrodamp_bringup.simulated_bag import record
     from hydrodamp_common.config_files import read_yaml_extends
     from hydrodamp_common.description import load_machine, machine_from_data
     from hydrodamp_common.operator_profile import load_profiles
     from hydrodamp_tuner import calibration as C
+    from hydrodamp_tuner.calibrate_cli import read_recording
     data = read_yaml_extends(CONFIG / "excavator.yaml")
     true = yaml.safe_load(yaml.safe_dump(data))
     C.set_value(true, "load.mass_kg", 300.0)

@@ -7,12 +7,13 @@ replay only the operator's commands (``^/hydrodamp/operator/joy$``) into a live 
 ``loop`` repeats; ``exit_when_done`` ends the process after the last message.
 
 A bag's levers and pressures drive whatever listens: the player refuses to play into a graph where a
-damping controller runs (a node named ``hydrodamp_controller``, checked before the first message
-and every second while playing) and ends with exit 1, unless started with ``into_live_graph:=true``;
+damping controller runs (a node named ``hydrodamp_controller``, checked for a second before the first message
+and every 0.1 s while playing) and ends with exit 1, unless started with ``into_live_graph:=true``;
 then it says so on /diagnostics (WARN) for as long as it plays.
 """
 from __future__ import annotations
 
+import math
 import re
 import threading
 import time
@@ -46,7 +47,11 @@ PARAMETERS = (
                                         read_only=True)),
 )
 CONTROLLER_NODE = "hydrodamp_controller"
-GRAPH_CHECK_S = 1.0       # s: how often the graph is looked at again while playing
+GRAPH_CHECK_S = 0.1       # s: how often the graph is looked at again while playing
+# s the graph is watched, after the subscribers matched, before the first message: a node's name
+# reaches the graph later than its endpoints do (in a cold fresh-clone run the player met the
+# controller's name only after it had played for a second)
+GRAPH_SETTLE_S = 1.0
 
 
 class PlayerNode(Node):
@@ -64,6 +69,7 @@ class PlayerNode(Node):
         self.delay, self.loop, self.exit_when_done = gp("start_delay_s").value, gp("loop").value, gp("exit_when_done").value
         self.min_subscribers = gp("min_subscribers").value
         self.into_live_graph = gp("into_live_graph").value
+        self.t_warned = -math.inf
         self.failed = False
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.reader = self._bag.enter_context(open_reader(self.bag))   # a damaged bag is refused here (exit 2)
@@ -101,6 +107,11 @@ class PlayerNode(Node):
         while self.running.is_set() and any(pub.get_subscription_count() < self.min_subscribers
                                             for pub in self.pubs.values()):
             time.sleep(0.05)
+        settle_end = time.monotonic() + GRAPH_SETTLE_S
+        while self.running.is_set() and time.monotonic() < settle_end:
+            if not self._graph_allows_playing():
+                return
+            time.sleep(GRAPH_CHECK_S)
         t_check = -GRAPH_CHECK_S
         while self.running.is_set():
             t_bag0 = t_wall0 = None
@@ -134,6 +145,9 @@ class PlayerNode(Node):
         live = CONTROLLER_NODE in self.get_node_names()
         if not live:
             return True
+        if self.into_live_graph and time.monotonic() - self.t_warned < 1.0:
+            return True                      # said once a second, not at every look
+        self.t_warned = time.monotonic()
         st = DiagnosticStatus(name="hydrodamp_player", hardware_id=str(self.bag), level=DiagnosticStatus.WARN)
         if self.into_live_graph:
             st.message = f"playing {self.bag.name} into a live graph: {CONTROLLER_NODE} takes its levers and pressures"

@@ -25,6 +25,7 @@ import yaml
 from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.topics import TOPICS
 
+
 def _suite_types() -> tuple:
     """(name pattern, rosbags message type) of every topic of the suite's table: a bag that holds
     another type there was recorded by something else, or decodes into nonsense."""

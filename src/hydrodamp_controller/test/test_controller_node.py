@@ -356,8 +356,9 @@ def test_a_bad_stamp_or_a_dead_supply_sends_the_sample_to_fallback(processes, ro
     send(0.8, bad=True)
     bad = [s for s in boom() if values(s)["mode"] == "fallback"]
     assert bad and expect in bad[-1].message, [s.message for s in boom()[-3:]]
-    # a silent topic is a fault once it is older than input_timeout_s (0.1 s, 50 samples)
-    late = cmd[n + (150 if case == "driver_silent" else 50):]
+    # a silent topic is a fault once it is older than input_timeout_s (0.1 s): its last 150 commands
+    # (the last 0.3 s of the 0.8 s), whatever the loaded test loop's own pace
+    late = cmd[-150:] if case == "driver_silent" else cmd[n + 50:]
     assert len(late) > 50 and all(m.data[0] == 0.0 for m in late)   # pass-through of the lever at rest: no current
     send(1.0)
     assert spin_until(ros_node, lambda: values(boom()[-1])["mode"] == "damping", 3.0) or \

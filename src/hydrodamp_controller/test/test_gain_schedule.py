@@ -65,7 +65,7 @@ def test_the_written_format_reads_back_the_same_and_config_file_loads():
 @pytest.mark.parametrize("edit,key,reason", [
     (lambda d: d["sections"]["outer_boom"]["axes"].update(load_kg=[0, 1000, 500]), "sections.outer_boom.axes.load_kg", "increasing"),
     (lambda d: d["sections"]["outer_boom"]["raise"].update(P=[[1, 2], [3, 4]]), "sections.outer_boom.raise.P", "shape"),
-    (lambda d: d["sections"]["outer_boom"]["raise"].update(K=1.0), "sections.outer_boom.raise.K", "unknown gain"),
+    (lambda d: d["sections"]["outer_boom"]["raise"].update(K=1.0), "sections.outer_boom.raise.K", "unknown key; allowed here: D, I, P"),
     (lambda d: d["sections"]["outer_boom"]["axes"].update(speed=[0, 1]), "sections.outer_boom.axes.speed", "unknown axis"),
     (lambda d: d.update(feedback="strain"), "feedback", "must be one of"),
     (lambda d: d["sections"].pop("main_boom"), "sections", "main_boom"),

@@ -97,7 +97,7 @@ def test_shipped_plan_covers_every_grid_point():
 @pytest.mark.parametrize("change, key, reason", [
     ({"section": "stick"}, "section", "must be a section"),
     ({"gains": {"P": {"lower": 1.0, "upper": -1.0}}}, "gains.P", "lower must be below upper"),
-    ({"gains": {"K": {"lower": 0, "upper": 1}}}, "gains.K", "unknown gain"),
+    ({"gains": {"K": {"lower": 0, "upper": 1}}}, "gains.K", "unknown key; allowed here: D, I, P"),
     ({"gains": {"P": {"lower": -1, "upper": 1, "scale": 0}}}, "gains.P.scale", "must be a number"),
     ({"gains": {"P": {"lower": -1, "upper": 1, "step": 0.1}}}, "gains.P.step", "unknown key"),
     ({"cost": {"kind": "rms"}}, "cost.kind", "must be one of"),
@@ -109,7 +109,7 @@ def test_shipped_plan_covers_every_grid_point():
     ({"axes": {"load_kg": [500, 0]}}, "axes.load_kg", "strictly increasing"),
     ({"axes": {"load_kg": [0], "boom_deg": [1]}}, "axes.boom_deg", "unknown axis"),
     ({"extremum_seeking": {"phi": 2.0}}, "extremum_seeking", "unit circle"),
-    ({"extremum_seeking": {"speed": 2.0}}, "extremum_seeking", "unknown setting"),
+    ({"extremum_seeking": {"speed": 2.0}}, "extremum_seeking.speed", "unknown key; allowed here:"),
     ({"iterations": {"max": 0}}, "iterations.max", "must be a number"),
     ({"colour": "red"}, "colour", "unknown key"),
     ({"on_flagged": "ignore"}, "on_flagged", "must be 'safe'"),
