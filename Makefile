@@ -4,7 +4,7 @@
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
-PACKAGES := hydrodamp_common hydrodamp_bags hydrodamp_plant hydrodamp_estimator hydrodamp_controller hydrodamp_tuner hydrodamp_can_bridge hydrodamp_bringup
+PACKAGES := hydrodamp_common hydrodamp_bags hydrodamp_plant hydrodamp_second_plant hydrodamp_estimator hydrodamp_controller hydrodamp_tuner hydrodamp_can_bridge hydrodamp_bringup
 STAMP := $(VENV)/.installed
 
 # DDS stays on loopback: this workplace allows no multicast (see README, "Loopback rule").

@@ -84,6 +84,7 @@ sections:
       - [-0.004, -0.002575998702415234]
       - [-0.0036434147467241367, -0.0014103442175125585]
       - [-0.00010204422921134729, -0.004]
+rest_watch: {travel_deg: 3.0, creep_deg: 0.2, settle_s: 2.0, withdraw_s: 0.2, one_way: true, hold_deg: 5.0}
 tuning:
   plan: tuning_crane.yaml
   section: outer_boom

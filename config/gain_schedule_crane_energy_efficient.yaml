@@ -84,6 +84,7 @@ sections:
       - [-0.0025556869212953583, -0.0033987957607721237]
       - [-0.0018560388984149943, -0.0026431649353817806]
       - [-0.0008071390654380221, 0.0006422695757275171]
+rest_watch: {travel_deg: 3.0, creep_deg: 0.2, settle_s: 2.0, withdraw_s: 0.2, one_way: true, hold_deg: 5.0}
 tuning:
   plan: tuning_crane_energy_efficient.yaml
   section: outer_boom

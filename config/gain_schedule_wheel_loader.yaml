@@ -18,6 +18,7 @@ sections:
       D: [-0.0028295359691763453, -0.002793053777703616, -0.001914227366262799]
 angle_hold:
   boom: {kp_per_deg: 0.1, ki_per_deg_s: 0.1, limit: 0.15}
+rest_watch: {travel_deg: 5.0, creep_deg: 1.0, settle_s: 1.0, withdraw_s: 0.2, one_way: false, hold_deg: 5.0}
 tuning:
   plan: tuning_wheel_loader.yaml
   section: boom

@@ -21,6 +21,7 @@ sections:
       D: [-0.005672299613935535, -0.004767474755555973, -0.006493796412021158]
 angle_hold:
   boom: {kp_per_deg: 0.1, ki_per_deg_s: 0.5, limit: 0.3}
+rest_watch: {travel_deg: 5.0, creep_deg: 1.0, settle_s: 1.0, withdraw_s: 0.2, one_way: false, hold_deg: 5.0}
 tuning:
   plan: tuning_wheel_loader_accel.yaml
   section: boom

@@ -27,6 +27,13 @@ hp_cutoff_hz: 1.0
 supervisor: {authority: 0.3, slew_rate: 20.0}
 # sample-to-command latency of the node graph: 1 sample (2 ms) more than in-process
 delay_samples: 1
+# behind counterbalance valves the crane's booms settle slowly after a stop: its open loop's angle
+# (low-passed at 1 Hz) still moves 0.17 deg between 1.5 s and the end of a stop, 0.12 between 2 s and
+# the end; the watch at rest starts its creep bound at 2 s, at 0.2 deg. Its damped stops carry the
+# outer boom up to 2 deg from the release on the way to where the open loop ends: held to 0.3 deg of
+# the release (the default hold_deg) they lost their damping (2-23 % less ringing after a raise,
+# against 11-57 %), so the hold is left at its ceiling
+rest_watch: {settle_s: 2.0, creep_deg: 0.2, hold_deg: 5.0}
 # share of the valve's full opening per MPa (P*), per MPa/s (D*); start 0. `scale`: a second search from zero in
 # asinh(gain / scale) units, fine near zero; each point keeps the better search. At the full lever
 # the cost is flat around zero gains and only the first, linear search's wide dither finds the slope;

@@ -13,6 +13,11 @@ section: boom
 feedback: raise_pressure
 hp_cutoff_hz: 0.5
 directions: [raise]
+# The ride control moves the boom with the road while the lever rests (+-1 deg with the acceleration
+# feedback) and the angle hold brings it back, metering one way against the damping's net sink:
+# the watch at rest bounds the boom's travel and creep at their ceilings and leaves one-way metering
+# and the hold of the angle to the boom angle compensator
+rest_watch: {travel_deg: 5.0, creep_deg: 1.0, one_way: false, hold_deg: 5.0}
 angle_hold:
   boom: {kp_per_deg: 0.1, ki_per_deg_s: 0.1, limit: 0.15}
 supervisor: {authority: 0.5, slew_rate: 50.0}

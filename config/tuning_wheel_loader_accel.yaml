@@ -25,6 +25,11 @@ lowering_balance: {area_ratio: 0.778, margin_bar: 20}
 # I* acts on the high-passed acceleration, the cab's vertical velocity: it moves the boom with the
 # road's longer waves, so the hold gets the integral and the authority to bring it back (with the
 # comfort plan's hold the boom ended 3.7 deg low after 20 s)
+# The ride control moves the boom with the road while the lever rests (+-1 deg with the acceleration
+# feedback) and the angle hold brings it back, metering one way against the damping's net sink:
+# the watch at rest bounds the boom's travel and creep at their ceilings and leaves one-way metering
+# and the hold of the angle to the boom angle compensator
+rest_watch: {travel_deg: 5.0, creep_deg: 1.0, one_way: false, hold_deg: 5.0}
 angle_hold:
   boom: {kp_per_deg: 0.1, ki_per_deg_s: 0.5, limit: 0.3}
 gains:                       # normalised current per m/s^2 (P*), per m/s (I*), per m/s^3 (D*)

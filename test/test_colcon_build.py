@@ -26,8 +26,8 @@ def install(tmp_path_factory):
 
 
 def test_every_package_is_built(install):
-    for pkg in ("hydrodamp_common", "hydrodamp_bags", "hydrodamp_plant", "hydrodamp_estimator", "hydrodamp_controller",
-                "hydrodamp_tuner", "hydrodamp_can_bridge", "hydrodamp_bringup"):
+    for pkg in ("hydrodamp_common", "hydrodamp_bags", "hydrodamp_plant", "hydrodamp_second_plant", "hydrodamp_estimator",
+                "hydrodamp_controller", "hydrodamp_tuner", "hydrodamp_can_bridge", "hydrodamp_bringup"):
         assert (install / pkg / "share" / "ament_index" / "resource_index" / "packages" / pkg).exists()
         assert (install / pkg / "share" / pkg / "package.xml").exists()
     for f in ("crane.yaml", "gain_schedule_crane.yaml", "can_mapping_crane.yaml", "crane.dbc"):

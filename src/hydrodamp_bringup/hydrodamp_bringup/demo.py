@@ -36,6 +36,7 @@ from hydrodamp_common.dds import loopback_default
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_common.topics import ESTIMATOR_JOINT_STATES
+from hydrodamp_controller.performance import stop_fails
 
 from .report import Segment, read_bag, segment_figures, segments
 from .suite import NodeSpec, Suite
@@ -149,10 +150,13 @@ def condition_figures(c: Condition, bag: Path) -> dict:
 def table(results: dict[str, dict[str, dict]]) -> str:
     """Per condition and mode the figures, then the reduction damped against open loop."""
     keys = [("J_psi", "J_psi deg s"), ("accel_vibration_m_s", "tip vibration m/s"), ("overshoot_deg", "overshoot deg"),
-            ("settling_s", "settling s"), ("energy_kJ", "energy kJ"), ("final_deg", "final angle deg")]
+            ("settling_s", "settling s"), ("energy_kJ", "energy kJ"), ("final_deg", "final angle deg"),
+            ("drift_deg", "drift after the stop deg")]
+    positions = ("final_deg", "drift_deg")
     rows = ["| condition | mode | " + " | ".join(h for _, h in keys) + " |", "|---|---|" + "---|" * len(keys)]
-    red_rows = ["| condition | " + " | ".join(h.rsplit(" ", 1)[0] for k, h in keys if k != "final_deg")
-                + " | final angle, damped - open loop |", "|---|" + "---|" * len(keys)]
+    red_rows = ["| condition | " + " | ".join(h.rsplit(" ", 1)[0] for k, h in keys if k not in positions)
+                + " | final angle, damped - open loop | drift after the stop, damped (open loop) | verdict |",
+                "|---|" + "---|" * (len(keys) + 1)]
     for cond, modes in results.items():
         for mode, f in modes.items():
             rows.append(f"| {cond} | {mode} | " + " | ".join("-" if math.isnan(f.get(k, math.nan)) else f"{f[k]:.3g}"
@@ -161,12 +165,17 @@ def table(results: dict[str, dict[str, dict]]) -> str:
             ol, dm = modes["open_loop"], modes["damping"]
             cells = []
             for k, _ in keys:
-                if k == "final_deg":
+                if k in positions:
                     continue
                 a, b = ol.get(k, math.nan), dm.get(k, math.nan)
                 cells.append("-" if not a or math.isnan(a) or math.isnan(b) else f"{100 * (1 - b / a):+.0f} %")
             fd = dm.get("final_deg", math.nan) - ol.get("final_deg", math.nan)
-            red_rows.append(f"| {cond} | " + " | ".join(cells) + f" | {fd:+.2f} deg |")
+            da, dd = ol.get("drift_deg", math.nan), dm.get("drift_deg", math.nan)
+            drift = "-" if math.isnan(dd) else f"{dd:+.3f} ({da:+.3f}) deg"
+            fails = (stop_fails(dd, da, fd, dm.get("from_release_deg", math.nan), ol.get("from_release_deg", math.nan))
+                     if not math.isnan(dd) else "")
+            red_rows.append(f"| {cond} | " + " | ".join(cells) + f" | {fd:+.2f} deg | {drift} | "
+                            + (f"fails: {fails}" if fails else "ok") + " |")
     return ("\n".join(rows) + "\n\nReduction, damped against open loop (positive = better):\n\n" + "\n".join(red_rows))
 
 

@@ -43,7 +43,7 @@ from hydrodamp_common.topics import (
     SIM_SUPPLY_POWER,
     VALVE_COMMAND,
 )
-from hydrodamp_controller.performance import j_psi, reference_fit
+from hydrodamp_controller.performance import drift_after_stop, j_psi, reference_fit, stop_fails
 
 JOY = OPERATOR_JOY.pattern
 SENSOR_ANGLES = JOINT_STATES.pattern
@@ -196,7 +196,8 @@ def segment_figures(sig: BagSignals, seg: Segment) -> dict:
         f["pressure_vibration_bar_s"] = _vibration(sig.p_raise, seg)
     else:
         f["pressure_vibration_bar_s"] = math.nan
-    f.update(J_psi=math.nan, overshoot_deg=math.nan, settling_s=math.nan, final_deg=math.nan)
+    f.update(J_psi=math.nan, overshoot_deg=math.nan, settling_s=math.nan, final_deg=math.nan, drift_deg=math.nan,
+             from_release_deg=math.nan)
     if sig.angle is not None:
         a = sig.angle.window(seg.t0, seg.t1)
         if len(a.t) > 20:
@@ -208,6 +209,8 @@ def segment_figures(sig: BagSignals, seg: Segment) -> dict:
                 f["overshoot_deg"] = float(np.max(np.abs(a.v - final)))
                 out = np.nonzero(np.abs(a.v - final) > SETTLE_BAND_DEG)[0]
                 f["settling_s"] = float(a.t[out[-1]] - seg.t0) if len(out) else 0.0
+                f["drift_deg"] = drift_after_stop(a.t, a.v, seg.t0, seg.t1)
+                f["from_release_deg"] = final - float(a.v[0])
     if sig.energy is not None and len(sig.energy.t):
         e = sig.energy
         f["energy_kJ"] = float(np.interp(seg.t1, e.t, e.v) - np.interp(seg.t0, e.t, e.v)) / 1e3
@@ -216,7 +219,8 @@ def segment_figures(sig: BagSignals, seg: Segment) -> dict:
 
 FIGURES = [("accel_vibration_m_s", "tip vibration m/s"), ("pressure_vibration_bar_s", "pressure vibration bar s"),
            ("J_psi", "J_psi deg s"), ("overshoot_deg", "overshoot deg"), ("settling_s", "settling s"),
-           ("final_deg", "final angle deg")]
+           ("final_deg", "final angle deg"), ("drift_deg", "drift after the stop deg")]
+POSITIONS = ("final_deg", "drift_deg")     # where the boom went: compared, not reduced
 
 
 def _fmt(x: float) -> str:
@@ -243,10 +247,13 @@ def compare(before: BagSignals, after: BagSignals, stop_window_s: float = STOP_W
     rows = [f"| segment | figure | {before.name} | {after.name} | reduction |", "|---|---|---|---|---|"]
     for i, (a, b) in enumerate(zip(sa, sb)):
         fa, fb = segment_figures(before, a), segment_figures(after, b)
+        # a stop's reduction bought with a boom that sinks or ends elsewhere fails
+        fails = (stop_fails(fb["drift_deg"], fa["drift_deg"], fb["final_deg"] - fa["final_deg"], fb["from_release_deg"],
+                            fa["from_release_deg"]) if a.kind == "stop" else "")
         for key, head in FIGURES:
-            red = 100.0 * (1.0 - fb[key] / fa[key]) if key not in ("final_deg",) and fa[key] else math.nan
-            rows.append(f"| {i + 1}: {a.kind} ({a.direction}) | {head} | {_fmt(fa[key])} | {_fmt(fb[key])} | "
-                        + ("-" if math.isnan(red) else f"{red:+.0f} %") + " |")
+            red = 100.0 * (1.0 - fb[key] / fa[key]) if key not in POSITIONS and fa[key] else math.nan
+            text = "-" if math.isnan(red) else f"{red:+.0f} %" + (f" (fails: {fails})" if fails else "")
+            rows.append(f"| {i + 1}: {a.kind} ({a.direction}) | {head} | {_fmt(fa[key])} | {_fmt(fb[key])} | {text} |")
     return "\n".join(rows)
 
 

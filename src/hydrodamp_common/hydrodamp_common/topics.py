@@ -32,18 +32,18 @@ def _t(pattern: str, *rest: str) -> Topic:
     return Topic(NAMESPACE + pattern, *rest)
 
 
-PRESSURE_RAISE = _t("/{section}/pressure/raise", "sensor_msgs/FluidPressure", "Pa", "500 Hz", "plant / CAN bridge",
+PRESSURE_RAISE = _t("/{section}/pressure/raise", "sensor_msgs/FluidPressure", "Pa", "500 Hz", "plant / second plant / CAN bridge",
                     "estimator, controller, recorder",
                     "workport pressure p_WR as the transducer reads it (lag, offset, noise, quantisation, range); one "
                     "sample's messages share one stamp; `variance` = noise^2")
-PRESSURE_LOWER = _t("/{section}/pressure/lower", "sensor_msgs/FluidPressure", "Pa", "500 Hz", "plant / CAN bridge",
+PRESSURE_LOWER = _t("/{section}/pressure/lower", "sensor_msgs/FluidPressure", "Pa", "500 Hz", "plant / second plant / CAN bridge",
                     "estimator, controller, recorder", "workport pressure p_WL, as p_WR")
-SUPPLY_PRESSURE = _t("/supply/pressure", "sensor_msgs/FluidPressure", "Pa", "500 Hz", "plant / CAN bridge",
+SUPPLY_PRESSURE = _t("/supply/pressure", "sensor_msgs/FluidPressure", "Pa", "500 Hz", "plant / second plant / CAN bridge",
                      "estimator, controller, recorder",
                      "p_P; the controller checks it (the pump running, its plausibility against the workports)")
 TANK_PRESSURE = _t("/tank/pressure", "sensor_msgs/FluidPressure", "Pa", "500 Hz", "plant / CAN bridge",
                    "estimator, recorder", "p_T")
-IMU = _t("/{accelerometer}/imu", "sensor_msgs/Imu", "m/s^2, rad/s", "500 Hz", "plant / CAN bridge",
+IMU = _t("/{accelerometer}/imu", "sensor_msgs/Imu", "m/s^2, rad/s", "500 Hz", "plant / second plant / CAN bridge",
          "controller (acceleration feedback), tuner live, recorder",
          "crane-type: specific force in the link frame (x along, y across; reads +g at rest), angular rate about z; "
          "wheel loader (`cab`, `bucket`): vertical acceleration without gravity in `.z`, forward in `.x`, pitch rate "
@@ -68,7 +68,7 @@ VALVE_FEEDBACK = _t("/valve/feedback", "std_msgs/Float64MultiArray", "1", "50 Hz
                     "per section the coil current the valve driver measured, as i_n; NaN for a driver that is missing, "
                     "reports a fault or does not follow the command: the controller's pass-through for that section")
 ESTIMATOR_JOINT_STATES = _t("/estimator/joint_states", "sensor_msgs/JointState", "m, m/s, N, rad", "per pressure sample",
-                            "estimator", "controller (rod feedback, angle axes), plant (angle hold), recorder",
+                            "estimator", "controller (rod feedback, angle axes, the watch at rest), plant (angle hold), recorder",
                             "per section `<section>_cylinder` stroke (position), rate (velocity), hydraulic force "
                             "(effort); then the joint angles (position rad, velocity rad/s)")
 ESTIMATOR_LOAD = _t("/estimator/load_mass", "std_msgs/Float64", "kg", "per pressure sample", "estimator",
@@ -77,7 +77,7 @@ ESTIMATOR_IMU = _t("/estimator/{accelerometer}/imu", "sensor_msgs/Imu", "m/s^2, 
                    "estimator", "controller (rod feedback: the estimate's validity), recorder",
                    "the estimated accelerometer reading; `linear_acceleration_covariance[0] = -1` while the inputs "
                    "are unusable")
-SIM_JOINT_STATES = _t("/sim/joint_states", "sensor_msgs/JointState", "rad, m, N m, N", "500 Hz", "plant",
+SIM_JOINT_STATES = _t("/sim/joint_states", "sensor_msgs/JointState", "rad, m, N m, N", "500 Hz", "plant / second plant",
                       "tuner live (default angle), benches, recorder",
                       "simulator truth: joint angles (position, velocity, effort = cylinder torque), then the cylinders "
                       "(`<section>_cylinder`: stroke, rate, force)")

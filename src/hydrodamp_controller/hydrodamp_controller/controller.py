@@ -44,6 +44,7 @@ from hydrodamp_common.sensor_plausibility import config_for as plausibility_conf
 from .boom_angle_compensator import BoomAngleCompensator
 from .compensator import H10Compensator
 from .gain_schedule import GainSchedule
+from .rest_watch import RestWatch, RestWatchConfig
 from .supervisor import Mode, SectionSupervisor, SupervisorConfig, input_fault
 from .valve_command import MeteringMap, metering_maps
 
@@ -110,6 +111,7 @@ class SectionStatus:
     in_table: bool = True
     correction: float = 0.0          # current sent minus the lever
     table: str = "raise"             # the gain table in use
+    withdrawn: str | None = None     # why the rest watch withdrew the correction (None: it has not)
 
 
 def _floats(a):
@@ -123,12 +125,13 @@ class DampingController:
     def __init__(self, sections: list[str], dt: float, schedule: GainSchedule,
                  supervisor: SupervisorConfig | None = None, limits: InputLimits | None = None,
                  deadband: float | None = None, maps: list[MeteringMap] | None = None,
-                 plausibility: list[PlausibilityConfig] | None = None):
+                 plausibility: list[PlausibilityConfig] | None = None, rest_watch: RestWatchConfig | None = None):
         """``maps``: each section's metering map (valve_command.metering_maps of the machine
         description); None: an opening linear in the current beyond the schedule's ``valve_overlap``.
         ``plausibility``: each section's sensor-plausibility settings (sensor_plausibility.config_for);
         None: no plausibility checks (a core fed with synthetic signals); :meth:`for_machine`, which
-        the node and the in-process loop use, always sets them."""
+        the node and the in-process loop use, always sets them. ``rest_watch``: the bounds of the
+        watch on the boom at rest (:mod:`rest_watch`), its defaults if None."""
         missing = [s for s in sections if s not in schedule.tables]
         if missing:
             raise ValueError(f"gain schedule has no tables for section {missing[0]}")
@@ -146,6 +149,7 @@ class DampingController:
         # a schedule's lowering_balance acts only for a controller built without one
         self.balance = schedule.lowering_balance if all(m.at_rest is None for m in self.maps) else None
         self.supervisors = [SectionSupervisor(cfg, dt) for _ in sections]
+        self.watches = [RestWatch(rest_watch or schedule.rest_watch or RestWatchConfig(), dt) for _ in sections]
         self.overrides: dict[tuple[str, str], np.ndarray] = {}
         self.status = [SectionStatus(Mode.FALLBACK, s.reason) for s in self.supervisors]
         self._direction = ["raise"] * n
@@ -176,7 +180,7 @@ class DampingController:
     @classmethod
     def for_machine(cls, machine, dt: float, schedule: GainSchedule, supervisor: SupervisorConfig | None = None,
                     limits: InputLimits | None = None, deadband: float | None = None,
-                    balance_at_rest: bool = True) -> "DampingController":
+                    balance_at_rest: bool = True, rest_watch: RestWatchConfig | None = None) -> "DampingController":
         """The controller for a machine description: its sections, their metering maps (the
         schedule's ``valve_overlap`` as an override of the edges' overlap; ``balance_at_rest`` False
         leaves the flows at rest unbalanced, to show what the balance is for) and the plausibility
@@ -186,7 +190,12 @@ class DampingController:
         if not balance_at_rest:
             maps = [MeteringMap(m.raise_edge, m.lower_edge) for m in maps]
         return cls(machine.section_names, dt, schedule, supervisor, limits, deadband, maps,
-                   [plausibility_config(machine, k) for k in range(len(machine.sections))])
+                   [plausibility_config(machine, k) for k in range(len(machine.sections))], rest_watch)
+
+    def set_rest_watch(self, cfg: RestWatchConfig) -> None:
+        """New bounds for the watch at rest (a live parameter): they apply from the next release."""
+        for w in self.watches:
+            w.cfg = cfg
 
     def set_override(self, section: str, table: str, gains: np.ndarray | None) -> None:
         """Gains set live (ROS parameters) for one of the section's tables (raise, lower, or a rest
@@ -236,15 +245,16 @@ class DampingController:
              stroke=None, estimate_age: float = math.inf, estimate_valid: bool = False,
              accel: float = math.nan, accel_age: float = math.inf, open_loop: bool = False,
              angles=None, p_supply: float | None = None, sample_fault: str | None = None,
-             section_faults=None) -> np.ndarray:
+             section_faults=None, sensed_angles=None, sensed_age: float = math.inf) -> np.ndarray:
         """One control period. Arrays are per section (SI); ages in s since the input's sample.
         ``sample_fault``: why the node cannot use this pressure sample as a whole (its stamp), which
         sends every section to pass-through like a fault of its own inputs; ``section_faults``: per
         section, why its valve cannot be trusted with a correction (its driver's feedback), or None.
 
         ``angles``: the sections' joint angles (rad, the estimator's, as old as ``estimate_age``),
-        needed only by a schedule over ``angle_deg``. ``p_supply`` (Pa): the supply pressure if it is
-        measured, for the plausibility check of the workports it feeds."""
+        for a schedule over ``angle_deg`` and the watch at rest; ``sensed_angles``: the machine's
+        angle sensors' (as old as ``sensed_age``), which the watch prefers. ``p_supply`` (Pa): the
+        supply pressure if it is measured, for the plausibility check of the workports it feeds."""
         lim = self.limits
         out = np.empty(len(self.sections))
         # Python floats from here on: arithmetic on numpy scalars costs several times as much, and
@@ -281,12 +291,33 @@ class DampingController:
                 comp.reset()
                 u = 0.0
             # 4. shaping and limits
+            if c == 0.0:
+                u = self.watches[k].hold(u)
             dm = self.supervisors[k].limited(u, fault, open_loop)
+            share = self.watches[k].step(c, self._watched_angle(k, angles, estimate_age, sensed_angles, sensed_age),
+                                         dm or 0.0)
+            if dm is not None and share < 1.0:
+                dm *= share
             out[k] = self._limit_step(k, c, c if dm is None else self.maps[k].command(c, dm, pr))
             self._sent[k] = out[k]
             st.mode, st.reason, st.table = self.supervisors[k].mode, self.supervisors[k].reason, table
+            st.withdrawn = self.watches[k].reason
+            if st.withdrawn is not None and self.supervisors[k].healthy:
+                st.reason = st.withdrawn
             st.gains, st.correction = comp.gains, out[k] - c
         return out
+
+    def _watched_angle(self, k: int, angles, estimate_age: float, sensed=None, sensed_age: float = math.inf) -> float | None:
+        """The joint angle the rest watch may trust this sample: the machine's angle sensor's if it
+        has one and it is fresh, else the estimator's (H9: integrated through the description's
+        valve model, which a valve it does not describe exactly leads astray while the correction
+        meters), else None."""
+        for source, age in ((sensed, sensed_age), (angles, estimate_age)):
+            if source is not None and age <= self.limits.angle_timeout_s:
+                a = source[k]
+                if a == a:
+                    return float(a)
+        return None
 
     def _input_fault(self, k: int, pr: float, pl: float, age: float, p_supply: float | None) -> str | None:
         """Why the section's workport readings are unusable: stale, NaN, out of range, implausible."""

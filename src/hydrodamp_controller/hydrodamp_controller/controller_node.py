@@ -10,6 +10,7 @@ one of a set is given the set replaces the table, its other gains 0);
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections import deque
@@ -35,6 +36,7 @@ from hydrodamp_common.ros_runtime import (
     spin_node,
 )
 from hydrodamp_common.topics import (
+    JOINT_STATES,
     ESTIMATOR_IMU,
     ESTIMATOR_JOINT_STATES,
     ESTIMATOR_LOAD,
@@ -51,6 +53,8 @@ from hydrodamp_common.topics import (
 
 from .controller import DampingController, InputLimits
 from .gain_schedule import GAIN_NAMES, TABLES, load_schedule
+from .rest_watch import LIMITS as REST_WATCH_LIMITS
+from .rest_watch import RestWatchConfig
 from .supervisor import SLEW_RATE_MIN, Mode, SupervisorConfig, input_fault, stamp_fault
 
 MODES = ("damping", "open_loop")
@@ -88,6 +92,17 @@ PARAMETERS = (
      "health must not bring damping back)", RECOVERY_MIN_S, 60.0)),
     ("recovery_ramp_s", 0.5, describe("the correction ramps back in over this time (floor: no full-strength "
      "correction on the first healthy sample)", RECOVERY_MIN_S, 60.0)),
+    *((f"rest_watch.{k}", math.nan, describe(f"{text} (NaN = the schedule's rest_watch, else {getattr(RestWatchConfig, k):g}; "
+       f"{REST_WATCH_LIMITS[k][0]:g}..{REST_WATCH_LIMITS[k][1]:g})")) for k, text in (
+        ("travel_deg", "with the lever at rest the boom may move this far from where the lever returned to zero, deg; "
+         "beyond it the correction is withdrawn until the lever moves"),
+        ("creep_deg", "from rest_watch.settle_s after the stop the boom may creep this far (low-passed angle), deg; beyond "
+         "it the correction is withdrawn until the lever moves"),
+        ("settle_s", "after the lever returns to zero the stop has rung out and the creep bound applies, s (without a "
+         "joint angle, the correction at rest ends here)"),
+        ("withdraw_s", "the withdrawn correction ramps to zero over this time, s"),
+        ("hold_deg", "with the lever at rest, once the boom is this far from where the lever returned to zero a "
+         "correction may only bring it back, deg"))),
     ("accelerometer", "", describe("IMU name for acceleration feedback; empty = the machine's first")),
     ("allow_flagged_gains", False, describe("load a schedule with points the tuner's stability check flagged")),
     ("commissioning", False, describe("commissioning mode, read at start-up only: live gains (gains.*) are "
@@ -134,7 +149,8 @@ class ControllerNode(Node):
                              angle_timeout_s=gp("angle_timeout_s").value,
                              pressure_min=pr.range_min - 1e5, pressure_max=pr.range_max)
         sup = SupervisorConfig(**{k: gp(k).value for k in ("authority", "slew_rate", "recovery_hold_s", "recovery_ramp_s")})
-        self.ctl = DampingController.for_machine(self.machine, self.dt, self.schedule, sup, limits)
+        self.ctl = DampingController.for_machine(self.machine, self.dt, self.schedule, sup, limits,
+                                                 rest_watch=self._rest_watch_config({}))
         # one set per table the schedule has: raise, lower and, if tuned, the rest tables of the stop
         self.tables = {s: [t for t in TABLES if t in self.schedule.tables[s]] for s in self.names}
         for s in self.names:
@@ -165,6 +181,7 @@ class ControllerNode(Node):
         self.t_pressure = -math.inf
         self.stroke, self.t_estimate, self.estimate_valid = np.full(n, math.nan), -math.inf, False
         self.angles = np.full(n, math.nan)
+        self.sensed_angles, self.t_sensed = None, -math.inf      # the machine's angle sensors, where it has them
         self.load_mass, self.t_load = 0.0, -math.inf
         self.accel, self.t_accel = math.nan, -math.inf
         self.counts = {"samples": 0, "watchdog_steps": 0, "stamps_refused": 0}
@@ -205,13 +222,18 @@ class ControllerNode(Node):
         fb = self.schedule.feedback
         if fb == "rod":
             self.create_subscription(JointState, ESTIMATOR_JOINT_STATES.pattern, self.on_estimate, SENSOR_QOS)
-        elif self.ctl.needs_angle:
-            # only the angle at which a lever leaves zero is used: keep the raw message and convert
-            # it at most every ANGLE_PARSE_S (the conversion at 500 Hz costs ~10 % of a core, which a
-            # loaded 2-core machine pays in stale pressure samples)
+        else:
+            # the angle at which a lever leaves zero (a schedule over angle_deg) and the rest watch's
+            # (rest_watch): keep the raw message and convert it at most every ANGLE_PARSE_S (the
+            # conversion at 500 Hz costs ~10 % of a core, which a loaded 2-core machine pays in stale
+            # pressure samples)
             self._raw_estimate, self._t_parsed = None, -math.inf
             self.create_subscription(JointState, ESTIMATOR_JOINT_STATES.pattern, self.on_estimate_raw,
                                      SENSOR_QOS, raw=True)
+        if any(getattr(self.machine.sensors, a, None) is not None for a in ("boom_angle", "angles")):
+            # the watch at rest prefers the machine's angle sensors to the estimator's angle (raw, as above)
+            self.sensed_angles = np.full(n, math.nan)
+            self.create_subscription(JointState, JOINT_STATES.pattern, self.on_sensed_raw, SENSOR_QOS, raw=True)
         if self.ctl.needs_load:
             self.create_subscription(Float64, ESTIMATOR_LOAD.pattern, self.on_load, SENSOR_QOS)
         accs = [a.name for a in self.machine.sensors.accelerometers]
@@ -301,13 +323,31 @@ class ControllerNode(Node):
             return None
         if name in ("recovery_hold_s", "recovery_ramp_s"):
             return None if math.isfinite(float(value)) else f"{name} must be finite"
+        if name.startswith("rest_watch."):
+            try:
+                self._rest_watch_config({name: value})
+            except ValueError as e:
+                return str(e)
+            return None
         if name in STARTUP_ONLY:
             return f"{name} is read at start-up only"
         return None
 
+    def _rest_watch_config(self, changes: dict) -> RestWatchConfig:
+        """The rest watch's bounds: the schedule's (or the defaults), each parameter that is not NaN
+        instead, with ``changes`` (name -> value) applied; ValueError if a bound lies outside its
+        floor and ceiling (rest_watch.LIMITS)."""
+        cfg = self.schedule.rest_watch or RestWatchConfig()
+        values = {}
+        for k in REST_WATCH_LIMITS:
+            v = float(changes.get(f"rest_watch.{k}", self.get_parameter(f"rest_watch.{k}").value))
+            if not math.isnan(v):
+                values[k] = v
+        return dataclasses.replace(cfg, **values)
+
     def after_set_parameters(self, params) -> None:
         """Applies a set that :meth:`on_set_parameters` accepted as a whole."""
-        changed, accepted = {}, []
+        changed, accepted, watch_changes = {}, [], {}
         for prm in params:
             if prm.name == "mode":
                 self.open_loop = prm.value == "open_loop"
@@ -319,6 +359,11 @@ class ControllerNode(Node):
                 for sup in self.ctl.supervisors:
                     setattr(sup.cfg, prm.name, float(prm.value))
                 accepted.append(f"{prm.name} = {float(prm.value):g}")
+            elif prm.name.startswith("rest_watch."):
+                watch_changes[prm.name] = float(prm.value)
+                accepted.append(f"{prm.name} = {float(prm.value):g}")
+        if watch_changes:
+            self.ctl.set_rest_watch(self._rest_watch_config(watch_changes))
         if changed and self.enabled:
             self._apply_overrides(changed)
         if accepted:
@@ -410,6 +455,15 @@ class ControllerNode(Node):
             self._parse_estimate(now)
         self.t_estimate = now           # the estimator is alive; the angle held is <= ANGLE_PARSE_S old
 
+    def on_sensed_raw(self, data: bytes) -> None:
+        """The angle sensors' reading, converted at most every ANGLE_PARSE_S (the watch needs no more)."""
+        now = self.now()
+        if now - self.t_sensed >= ANGLE_PARSE_S:
+            pos = list(deserialize_message(data, JointState).position)[:len(self.names)]
+            if len(pos) == len(self.names):
+                self.sensed_angles[:] = pos
+                self.t_sensed = now
+
     def _parse_estimate(self, now: float) -> None:
         if self._raw_estimate is not None:
             self.on_estimate(deserialize_message(self._raw_estimate, JointState))
@@ -486,12 +540,12 @@ class ControllerNode(Node):
         out = self.ctl.step(command, self.p_raise, self.p_lower, age, self.load_mass, now - self.t_load,
                             self.stroke, now - self.t_estimate, self.estimate_valid,
                             self.accel, now - self.t_accel, open_loop, self.angles, p_supply, sample_fault,
-                            self._driver_faults(now))
+                            self._driver_faults(now), self.sensed_angles, now - self.t_sensed)
         self.msg_cmd.data = out.tolist()
         self.pub_cmd.publish(self.msg_cmd)
         if key is not None and not self.sim_time:      # on /clock the stamps are simulated: no latency
             self.latency.append(time.time() - (key[0] + 1e-9 * key[1]))
-        modes = [s.mode for s in self.ctl.status]
+        modes = [(s.mode, s.withdrawn is not None) for s in self.ctl.status]
         if modes != self.last_modes:          # a change of mode is reported at once, not at the next second
             self.last_modes = modes
             self.publish_diagnostics()
@@ -514,11 +568,11 @@ class ControllerNode(Node):
             ds = DiagnosticStatus(name=f"hydrodamp_controller: {name}", hardware_id=self.machine.name)
             ds.level = LEVEL[st.mode]
             ds.message = st.reason if st.in_table else f"{st.reason}; operating point outside the gain table (clamped)"
-            if not st.in_table and ds.level == DiagnosticStatus.OK:
+            if (not st.in_table or st.withdrawn) and ds.level == DiagnosticStatus.OK:
                 ds.level = DiagnosticStatus.WARN
             vals = {"mode": st.mode.value, "table": st.table, "P": f"{st.gains[0]:.6g}", "I": f"{st.gains[1]:.6g}", "D": f"{st.gains[2]:.6g}",
                     "in_table": str(st.in_table).lower(), "correction": f"{st.correction:.4f}", "faults": str(sup.faults),
-                    "feedback": self.schedule.feedback}
+                    "feedback": self.schedule.feedback, "rest_watch": st.withdrawn or "watching"}
             vals.update({k: str(v) for k, v in self.counts.items()})
             vals.update(lat_vals)
             vals["commissioning"] = str(self.commissioning).lower()

@@ -21,6 +21,7 @@ corners: scipy's RegularGridInterpolator gives the same numbers (the tests check
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,6 +35,8 @@ from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.strict_keys import VALUE, Each, Keys, check_keys
 
 from .boom_angle_compensator import AngleHoldConfig
+from .rest_watch import LIMITS as REST_WATCH_LIMITS
+from .rest_watch import RestWatchConfig
 
 AXES = ("load_kg", "p_raise_bar", "p_lower_bar", "current", "angle_deg")
 AXIS_SCALE = {"load_kg": 1.0, "p_raise_bar": 1e5, "p_lower_bar": 1e5, "current": 1.0,
@@ -52,11 +55,15 @@ SCHEDULE_KEYS = Keys({
                            "lower": "gains while lowering", "rest_after_raise": "the stop after a raise (optional)",
                            "rest_after_lower": "the stop after a lowering (optional)"}), "section"),
     "tuning": Keys({}, open=True), "angle_hold": VALUE, "lowering_balance": VALUE,
+    "rest_watch": Keys({**{k: VALUE for k in REST_WATCH_LIMITS}, "one_way": VALUE},
+                       {**{k: f"rest_watch.{k} ({lo:g}..{hi:g})" for k, (lo, hi) in REST_WATCH_LIMITS.items()},
+                        "one_way": "whether a correction that keeps metering one way is withdrawn (true, false)"}),
 }, {"machine": "the machine's name (informative)", "feedback": "pressure, raise_pressure, rod or acceleration",
     "hp_cutoff_hz": "H10's high-pass, Hz", "lp_cutoff_hz": "H10's low-pass, Hz (optional)",
     "valve_overlap": "override of the edges' overlap", "sections": "per section: axes and tables",
     "tuning": "the tuner's record of every point (not read by the controller but for flagged points)",
-    "angle_hold": "per section: the boom angle compensator", "lowering_balance": "lowering corrections scaled at rest"})
+    "angle_hold": "per section: the boom angle compensator", "lowering_balance": "lowering corrections scaled at rest",
+    "rest_watch": "the bounds of the watch on the boom at rest (controller's rest_watch; defaults if absent)"})
 GAIN_NAMES = ("P", "I", "D")
 FEEDBACKS = ("pressure", "raise_pressure", "rod", "acceleration")
 
@@ -180,6 +187,7 @@ class GainSchedule:
     lp_cutoff_hz: float | None = None   # the feedback's low-pass (compensator.H10Compensator); None: none
     valve_overlap: float = 0.0          # spool overlap the correction jumps at rest (controller.DampingController)
     lowering_balance: LoweringBalance | None = None   # lowering corrections scaled at rest (controller.DampingController)
+    rest_watch: RestWatchConfig | None = None   # the watch on the boom at rest (rest_watch); None: its defaults
 
     def lookup(self, section: str, current: float, operating_point: np.ndarray) -> tuple[tuple[float, float, float], bool]:
         return self.tables[section]["raise" if current >= 0.0 else "lower"].lookup(operating_point)
@@ -205,6 +213,8 @@ class GainSchedule:
             out["sections"][sec] = d
         if self.angle_hold:
             out["angle_hold"] = {sec: angle_hold_yaml(c) for sec, c in self.angle_hold.items()}
+        if self.rest_watch is not None:
+            out["rest_watch"] = dataclasses.asdict(self.rest_watch)
         if self.tuning is not None:
             out["tuning"] = self.tuning
         return yaml.safe_dump(out, sort_keys=False, default_flow_style=None, width=110)
@@ -307,11 +317,27 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
         hold = parse_angle_hold(data.get("angle_hold"), sorted(tables))
         return GainSchedule(feedback, float(hp), tables, str(data.get("machine", "")), source, tuning, hold,
                             None if lp is None else float(lp), float(overlap),
-                            parse_lowering_balance(data.get("lowering_balance"), overlap))
+                            parse_lowering_balance(data.get("lowering_balance"), overlap),
+                            parse_rest_watch(data.get("rest_watch")))
     except ConfigError as e:
         if source and not e.source:
             raise ConfigError(e.key, e.value, e.reason, source) from None
         raise
+
+
+def parse_rest_watch(d, key: str = "rest_watch") -> RestWatchConfig | None:
+    """``{travel_deg, creep_deg, settle_s, withdraw_s, one_way}`` (any of them) or absent."""
+    if d is None:
+        return None
+    if not isinstance(d, dict):
+        raise ConfigError(key, d, f"must map {', '.join(REST_WATCH_LIMITS)}, one_way to values")
+    if "one_way" in d and not isinstance(d["one_way"], bool):
+        raise ConfigError(f"{key}.one_way", d["one_way"], "must be true or false")
+    for k, (lo, hi) in REST_WATCH_LIMITS.items():
+        v = d.get(k, 0.5 * (lo + hi))
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
+            raise ConfigError(f"{key}.{k}", v, f"must be a number in [{lo:g}, {hi:g}]")
+    return RestWatchConfig(**{k: float(v) if k != "one_way" else v for k, v in d.items()})
 
 
 def angle_hold_yaml(c: AngleHoldConfig) -> dict:
@@ -348,7 +374,8 @@ def load_schedule(path: str | Path, sections: list[str] | None = None, allow_fla
 def constant_schedule(sections: list[str], gains: dict[str, dict[str, tuple[float, float, float]]] | None = None,
                       feedback: str = "pressure", hp_cutoff_hz: float = 1.0,
                       angle_hold: dict[str, AngleHoldConfig] | None = None, lp_cutoff_hz: float | None = None,
-                      valve_overlap: float = 0.0, lowering_balance: LoweringBalance | None = None) -> GainSchedule:
+                      valve_overlap: float = 0.0, lowering_balance: LoweringBalance | None = None,
+                      rest_watch: RestWatchConfig | None = None) -> GainSchedule:
     """A schedule without axes (the same gains everywhere): the grid search and tests start here.
     ``gains[section]`` maps raise, lower and optionally rest_after_raise / rest_after_lower to (P, I, D)."""
     tables = {}
@@ -361,6 +388,6 @@ def constant_schedule(sections: list[str], gains: dict[str, dict[str, tuple[floa
             g = given.get(d, (0.0, 0.0, 0.0))
             tables[s][d] = GainTable((), [], np.array(g, float).reshape(3))
     return GainSchedule(feedback, hp_cutoff_hz, tables, angle_hold=angle_hold, lp_cutoff_hz=lp_cutoff_hz,
-                        valve_overlap=valve_overlap, lowering_balance=lowering_balance)
+                        valve_overlap=valve_overlap, lowering_balance=lowering_balance, rest_watch=rest_watch)
 
 

@@ -26,6 +26,10 @@ def ringing(t):
 
 
 def drive(ctl, seconds, t0=0.0, command=(0.0, 0.5), age=0.0, p_raise=None, **kw):
+    """The controller on synthetic pressures; a joint angle that stays put for the rest watch
+    unless ``angles`` is given (without one the watch ends any correction at rest after settle_s)."""
+    kw.setdefault("angles", [0.6, 0.6])
+    kw.setdefault("estimate_age", 0.0)
     out = []
     for i in range(int(round(seconds / DT))):
         t = t0 + i * DT
@@ -120,8 +124,9 @@ def test_zero_command_at_rest_gives_zero_current_despite_sensor_noise():
     ctl = controller(gains=(-0.5, 0.0, 0.002))
     rng = np.random.default_rng(2)
     for i in range(1500):
-        p = 80e5 + rng.normal(0, 0.3e5)
-        out = ctl.step(np.zeros(2), np.array([p, p]), np.array([30e5, 30e5]), np.zeros(2))
+        p = 100e5 + rng.normal(0, 0.3e5)       # the mean the ringing below swings about
+        out = ctl.step(np.zeros(2), np.array([p, p]), np.array([30e5, 30e5]), np.zeros(2),
+                       angles=[0.6, 0.6], estimate_age=0.0)
         if i > 600:
             assert np.all(out == 0.0), (i, out)
     assert ctl.status[0].mode is Mode.DAMPING

@@ -333,13 +333,19 @@ def evaluate(args) -> int:
     plan = load_plan(args.plan)
     machine = load_machine(resolve_config(plan.machine))
     sched = load_schedule(resolve_config(args.schedule), machine.section_names)
-    rows = ["| point | J open loop | J with schedule | reduction % | final angle diff deg |", "|---|---|---|---|---|"]
+    rows = ["| point | J open loop | J with schedule | reduction % | final angle diff deg | drift after the stop deg "
+            "(open loop) | verdict |", "|---|---|---|---|---|---|---|"]
     results = evaluate_schedule(plan, sched, select_episodes(plan, args.points))
     for r in results:
+        drift = "-" if math.isnan(r.drift_deg) else f"{r.drift_deg:+.3f} ({r.drift_open_loop_deg:+.3f})"
         rows.append(f"| {r.episode.name} | {r.open_loop_cost:.4g} | {r.cost:.4g} | {r.reduction_pct:.1f} | "
-                    f"{r.final_angle_diff_deg:+.2f} |")
+                    f"{r.final_angle_diff_deg:+.2f} | {drift} | {'fails: ' + r.fails if r.fails else 'ok'} |")
     print("\n".join(rows))
-    print(f"worst_point_reduction_pct: {min(r.reduction_pct for r in results):.1f}")
+    failing = [r for r in results if r.fails]
+    # a reduction bought with a boom that sinks or ends elsewhere counts as none
+    worst = min(0.0 if r.fails else r.reduction_pct for r in results)
+    print(f"failing_stops: {len(failing)}")
+    print(f"worst_point_reduction_pct: {worst:.1f}")
     return 0
 
 

@@ -7,6 +7,7 @@ holds each command back that many samples more, to model a graph's sample-to-com
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,6 +16,7 @@ from hydrodamp_common.machine import Machine
 from hydrodamp_common.operator_profile import OperatorProfile
 from hydrodamp_controller.controller import DampingController
 from hydrodamp_controller.gain_schedule import GainSchedule
+from hydrodamp_controller.rest_watch import RestWatchConfig
 from hydrodamp_controller.supervisor import Mode, SupervisorConfig
 from hydrodamp_plant.simulator import make_simulator
 
@@ -38,19 +40,25 @@ class LoopRun:
 def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSchedule | None,
                     load: float = 0.0, dt: float = 0.002, noise: bool = True, seed: int = 1,
                     supervisor: SupervisorConfig | None = None, delay_samples: int = 0,
-                    deadband: float | None = None, balance_at_rest: bool = True) -> LoopRun:
+                    deadband: float | None = None, balance_at_rest: bool = True,
+                    rest_watch: RestWatchConfig | None = None, plant: Callable | None = None) -> LoopRun:
     """``schedule`` None: open loop (the valve gets the lever). The load mass and the cylinder
     strokes are given to the controller as known (the estimator's job is tested on its own); the
     acceleration feedback gets the first accelerometer's second reading (across the boom on the crane,
     vertical on the wheel loader: its cab). ``deadband``: the compensators' soft dead band (signal
-    units), the feedback's default if None."""
+    units), the feedback's default if None. ``plant``: the machine the loop runs on, if not the
+    description's own simulator - ``plant(load, seed, noise, initial_angles)`` returning an object
+    stepped like one (hydrodamp_second_plant): the controller still knows only ``machine``."""
     m = machine.with_load(load)
-    sim = make_simulator(m, seed=seed, noise=noise, initial_angles=profile.initial_angles or None)
+    make = plant or (lambda _load, seed, noise, initial_angles: make_simulator(m, seed=seed, noise=noise,
+                                                                               initial_angles=initial_angles))
+    sim = make(load, seed, noise, profile.initial_angles or None)
     names = m.section_names
     ctl = None
     if schedule is not None:
         sup = supervisor or SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0)
-        ctl = DampingController.for_machine(m, dt, schedule, sup, deadband=deadband, balance_at_rest=balance_at_rest)
+        ctl = DampingController.for_machine(m, dt, schedule, sup, deadband=deadband, balance_at_rest=balance_at_rest,
+                                            rest_watch=rest_watch)
     n = int(round(profile.duration / dt))
     k = len(names)
     t, energy, power = np.empty(n), np.empty(n), np.empty(n)

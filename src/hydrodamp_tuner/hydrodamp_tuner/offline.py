@@ -25,6 +25,7 @@ from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.machine import Machine
 from hydrodamp_controller.gain_schedule import GAIN_NAMES, GainTable, constant_schedule
+from hydrodamp_controller.performance import drift_after_stop, stop_fails
 from hydrodamp_tuner.closed_loop import LoopRun, run_closed_loop
 
 from .costs import Cost
@@ -96,7 +97,8 @@ def point_schedule(plan: TuningPlan, sections: list[str], section: str, gains, a
     g = gains_tuple([b.name for b in plan.gains], gains)
     tables = {"rest_after_raise": g, "rest_after_lower": g} if at_rest else {"raise": g, "lower": g}
     sched = constant_schedule(sections, {section: tables}, plan.feedback, plan.hp_cutoff_hz,
-                              plan.angle_hold, plan.lp_cutoff_hz, plan.valve_overlap, plan.lowering_balance)
+                              plan.angle_hold, plan.lp_cutoff_hz, plan.valve_overlap, plan.lowering_balance,
+                              plan.rest_watch)
     if at_rest and motion:
         sched.tables[section].update(motion)
     return sched
@@ -335,10 +337,22 @@ class Evaluation:
     open_loop_cost: float
     cost: float
     final_angle_diff_deg: float      # tuned minus open loop, at the end of the episode
+    drift_deg: float = math.nan      # after the stop had rung out (performance.drift_after_stop); NaN: no stop
+    drift_open_loop_deg: float = math.nan
+    from_release_deg: float = math.nan           # the final angle against the angle at the release, tuned
+    open_loop_from_release_deg: float = math.nan
 
     @property
     def reduction_pct(self) -> float:
         return 100.0 * (1.0 - self.cost / self.open_loop_cost)
+
+    @property
+    def fails(self) -> str:
+        """Why the stop fails on where the boom went ('' if it does not, or the episode has no stop)."""
+        if self.episode.t_release >= self.episode.profile.duration:
+            return ""
+        return stop_fails(self.drift_deg, self.drift_open_loop_deg, self.final_angle_diff_deg, self.from_release_deg,
+                          self.open_loop_from_release_deg)
 
 
 def evaluate_schedule(plan: TuningPlan, schedule, episodes: list[Episode] | None = None) -> list[Evaluation]:
@@ -352,5 +366,9 @@ def evaluate_schedule(plan: TuningPlan, schedule, episodes: list[Episode] | None
                               delay_samples=plan.delay_samples)
         k = machine.section_names.index(ep.section)
         fd = math.degrees(run.angles[-1, k] - score.open_loop_run.angles[-1, k])
-        out.append(Evaluation(ep, score.open_loop_cost, score.score(run), fd))
+        runs = (run, score.open_loop_run)
+        drift = [drift_after_stop(r.time, np.degrees(r.angles[:, k]), ep.t_release) for r in runs]
+        i = int(np.searchsorted(run.time, ep.t_release))
+        rel = [math.degrees(r.angles[-1, k] - r.angles[min(i, len(r.time) - 1), k]) for r in runs]
+        out.append(Evaluation(ep, score.open_loop_cost, score.score(run), fd, *drift, *rel))
     return out

@@ -10,6 +10,7 @@ See ``config/tuning_crane.yaml`` for a documented example.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from dataclasses import dataclass, field
@@ -27,7 +28,9 @@ from hydrodamp_controller.gain_schedule import (
     LoweringBalance,
     parse_angle_hold,
     parse_lowering_balance,
+    parse_rest_watch,
 )
+from hydrodamp_controller.rest_watch import RestWatchConfig
 from hydrodamp_controller.supervisor import SLEW_RATE_MIN, SupervisorConfig
 
 from .costs import COST_KINDS, CostSpec
@@ -48,6 +51,7 @@ PLAN_KEYS = Keys({
     "machine": VALUE, "section": VALUE, "feedback": VALUE, "hp_cutoff_hz": VALUE, "lp_cutoff_hz": VALUE,
     "valve_overlap": VALUE, "lowering_balance": VALUE, "description": VALUE, "on_flagged": VALUE,
     "directions": VALUE, "angle_hold": VALUE, "delay_samples": VALUE, "sensor_noise": VALUE, "stop_grid": VALUE,
+    "rest_watch": VALUE,
     "supervisor": Keys({"authority": VALUE, "slew_rate": VALUE},
                        {"authority": "largest correction, share of full opening (default 0.3)",
                         "slew_rate": "largest change of the correction, opening per s (default 20)"}),
@@ -75,6 +79,7 @@ PLAN_KEYS = Keys({
     "directions": "the tables tuned (raise, lower, rest_after_raise, rest_after_lower)",
     "angle_hold": "per section: the boom angle compensator's gains", "delay_samples": "extra loop delay, samples",
     "sensor_noise": "simulate the sensors' noise", "stop_grid": "gain: halvings of a stop point's candidate grid",
+    "rest_watch": "the schedule's rest_watch (the watch on the boom at rest), used while tuning too",
     "supervisor": "authority and slew rate while tuning", "gains": "P, I, D: their bounds",
     "extremum_seeking": "the seeker's settings", "iterations": "per point: max, min, tolerance, window",
     "cost": "the cost every episode uses unless it gives its own", "axes": "load_kg, current, angle_deg grids",
@@ -104,9 +109,39 @@ class TuningPlan:
     lp_cutoff_hz: float | None = None     # the feedback's low-pass, as the schedule's key
     valve_overlap: float = 0.0            # the spool overlap the correction jumps at rest, as the schedule's key
     lowering_balance: LoweringBalance | None = None   # lowering corrections scaled at rest, as the schedule's key
+    rest_watch: RestWatchConfig | None = None   # the watch on the boom at rest, as the schedule's key
     stop_grid: dict[str, int] = field(default_factory=dict)   # gain -> halvings: a stop point's grid of candidates
     source: str = ""
     extra: dict = field(default_factory=dict)
+
+
+# Every episode that ends in a stop is scored on where the boom goes after it, unless its cost says
+# itself: a high-passed accelerometer does not see a boom that sinks after a damped stop (a schedule
+# tuned on the vibration alone let a boom sink 0.3-4 deg in the seconds after every stop)
+STOP_TERM_WEIGHT = 5.0
+STOP_FINAL_TOL_DEG = 0.3       # where the boom ends against the open loop's end
+STOP_CREEP_AFTER_S = 1.5       # the creep window: from this long after the release (the stop has rung out) ...
+STOP_CREEP_MIN_S = 0.5         # ... to the episode's end, at least this long
+STOP_CREEP_TOL_DEG = 0.05      # drift beyond the open loop's own over that window
+
+
+def with_stop_terms(ep: Episode) -> CostSpec:
+    """The episode's cost with a final_offset and a creep term on the angle added if it ends in a
+    stop (the tuned lever back at zero) and its cost has none of that kind."""
+    cost, t_release, duration = ep.cost, ep.t_release, ep.profile.duration
+    if t_release >= duration:
+        return cost
+    kinds = {s.kind for _, s in cost.terms} if cost.kind == "weighted" else {cost.kind}
+    add = []
+    if "final_offset" not in kinds:
+        add.append((STOP_TERM_WEIGHT, CostSpec("final_offset", "angle", tolerance=STOP_FINAL_TOL_DEG)))
+    t1 = t_release + STOP_CREEP_AFTER_S
+    if "creep" not in kinds and duration - t1 >= STOP_CREEP_MIN_S:
+        add.append((STOP_TERM_WEIGHT, CostSpec("creep", "angle", t1=t1, tolerance=STOP_CREEP_TOL_DEG)))
+    if not add:
+        return cost
+    terms = list(cost.terms) if cost.kind == "weighted" else [(1.0, cost)]
+    return CostSpec("weighted", terms=terms + add)
 
 
 def _num(d: dict, key: str, default, lo: float, hi: float, where: str, source: str) -> float:
@@ -173,6 +208,7 @@ def load_plan(path: str | Path) -> TuningPlan:
     overlap = _num(d, "valve_overlap", 0.0, 0.0, 0.49, "", src)
     try:
         balance = parse_lowering_balance(d.get("lowering_balance"), overlap)
+        rest_watch = parse_rest_watch(d.get("rest_watch"))
     except ConfigError as e:
         raise ConfigError(e.key, e.value, e.reason, src) from None
 
@@ -291,9 +327,9 @@ def load_plan(path: str | Path) -> TuningPlan:
                 for load in axes["load_kg"]:
                     a = ang if ang is not None else math.degrees(profile.initial_angles.get(section, math.nan))
                     tag = "" if cur is None else f"_{round(100 * cur):d}pct"
-                    episodes.append(Episode(f"{name}{tag}_{load:g}kg", section, direction, load, a,
-                                            with_start(prof, section, a, load), ep_cost,
-                                            1.0 if cur is None else cur))
+                    ep = Episode(f"{name}{tag}_{load:g}kg", section, direction, load, a,
+                                 with_start(prof, section, a, load), ep_cost, 1.0 if cur is None else cur)
+                    episodes.append(dataclasses.replace(ep, cost=with_stop_terms(ep)))
     stop_grid = d.get("stop_grid") or {}
     if not isinstance(stop_grid, dict):
         raise ConfigError("stop_grid", stop_grid, "must be a mapping gain: halvings, e.g. {P: 5, D: 3}", src)
@@ -307,7 +343,7 @@ def load_plan(path: str | Path) -> TuningPlan:
         raise ConfigError("on_flagged", on_flagged, "must be 'safe' (best gains that pass the stability check) or 'keep'", src)
     return TuningPlan(
         on_flagged=on_flagged, directions=tuple(directions), angle_hold=angle_hold, machine=str(machine_name), section=section, feedback=feedback, hp_cutoff_hz=hp, supervisor=sup,
-        lp_cutoff_hz=lp, valve_overlap=overlap, lowering_balance=balance, stop_grid=dict(stop_grid),
+        lp_cutoff_hz=lp, valve_overlap=overlap, lowering_balance=balance, rest_watch=rest_watch, stop_grid=dict(stop_grid),
         gains=bounds, es=es, axes=axes, episodes=episodes,
         max_iterations=int(_num(it, "max", 150, 2, 100000, "iterations.", src)),
         min_iterations=int(_num(it, "min", 30, 1, 100000, "iterations.", src)),

@@ -7,6 +7,7 @@
 """
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from concurrent.futures import Executor, Future, as_completed
 
@@ -57,6 +58,30 @@ def _tune_points(plan: TuningPlan, executor: Executor | None, progress: Progress
     return [f.result() for f in futures]
 
 
+def no_stop_worse_than_open_loop(results: list[PointResult]) -> list[PointResult]:
+    """A stop point whose best gains still score no better than the open loop (its cost, with the
+    plan's final-offset and creep terms, against the undamped machine's) gets zero gains, and so does
+    the moving point at its load and angle, whose table acts during the motion before the stop: the
+    stop is then the open loop's. Both are reported as such in their notes."""
+    out = list(results)
+    for i, r in enumerate(out):
+        if not r.episode.at_rest or r.error or not r.cost >= r.open_loop_cost:
+            continue
+        moving = r.episode.direction.removeprefix("rest_after_")
+        why = (f"no better than the open loop after tuning (J/J_ol {r.cost / r.open_loop_cost:.3f}): zero gains "
+               f"here and at the {moving} table's point of the same load and angle")
+        out[i] = dataclasses.replace(r, gains=np.zeros_like(r.gains), cost=r.open_loop_cost, converged=False,
+                                     stability=None, note="; ".join(n for n in (r.note, why) if n))
+        for j, m in enumerate(out):
+            e = m.episode
+            if (not e.at_rest and e.direction == moving and e.load == r.episode.load
+                    and e.angle_deg == r.episode.angle_deg and np.any(m.gains)):
+                out[j] = dataclasses.replace(m, gains=np.zeros_like(m.gains), cost=m.open_loop_cost, stability=None,
+                                             note="; ".join(n for n in (m.note, f"zero gains: the stop after it "
+                                                                        f"({r.episode.name}) was {why}") if n))
+    return out
+
+
 def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Progress | None = None,
               on_result: Callable[[PointResult], None] | None = None,
               episodes: list[Episode] | None = None, kept: list[PointResult] | None = None,
@@ -79,5 +104,6 @@ def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Prog
     if stops:
         motion = motion_tables(plan, [*(kept or []), *out])
         out += _tune_points(plan, executor, progress, on_result, stops, motion, incumbents)
+        out = no_stop_worse_than_open_loop(out)
     order = {e.name: i for i, e in enumerate(eps)}
     return sorted(out, key=lambda r: order[r.episode.name])

@@ -115,7 +115,7 @@ def schedule_from_results(plan: TuningPlan, sections: list[str], machine_name: s
               "points": records}
     return GainSchedule(plan.feedback, plan.hp_cutoff_hz, tables, machine_name, tuning=tuning,
                         angle_hold=plan.angle_hold, lp_cutoff_hz=plan.lp_cutoff_hz, valve_overlap=plan.valve_overlap,
-                        lowering_balance=plan.lowering_balance)
+                        lowering_balance=plan.lowering_balance, rest_watch=plan.rest_watch)
 
 
 def _short(path: str) -> str:

@@ -23,6 +23,7 @@ from hydrodamp_controller.gain_schedule import (
     constant_schedule,
     parse_schedule,
 )
+from hydrodamp_controller.rest_watch import RestWatchConfig
 from hydrodamp_controller.supervisor import Mode, SupervisorConfig
 from hydrodamp_controller.valve_command import MeteringMap
 from hydrodamp_tuner.closed_loop import run_closed_loop
@@ -83,6 +84,10 @@ def test_angle_hold_in_the_schedule_reads_back_and_bad_values_are_refused():
         parse_schedule(data, ["boom"])
 
 
+# the shipped loader plans' watch at rest: the ride control moves the boom with the road
+RIDE_WATCH = RestWatchConfig(travel_deg=5.0, creep_deg=1.0, one_way=False, hold_deg=5.0)
+
+
 def test_on_the_loader_the_hold_keeps_the_carry_angle_the_damping_alone_would_lose():
     """With the flows at rest left unbalanced, a zero-mean correction moves more oil down (A -> T
     across p_WR) than up (P -> A across the margin) and the boom wanders; with the flows balanced
@@ -93,13 +98,15 @@ def test_on_the_loader_the_hold_keeps_the_carry_angle_the_damping_alone_would_lo
     end = {}
     for hold, balanced in ((None, False), ({"boom": AngleHoldConfig(5.7, 5.7, 0.15)}, True), (None, True)):
         sched = constant_schedule(["boom"], {"boom": {"raise": (-0.03, 0, -0.002), "lower": (-0.03, 0, -0.002)}},
-                                  "raise_pressure", 0.5, hold)
+                                  "raise_pressure", 0.5, hold, rest_watch=RIDE_WATCH)
         run = run_closed_loop(m, profile, sched, load=2250.0, delay_samples=1, supervisor=sup, balance_at_rest=balanced)
         assert np.abs(run.currents[:, 0]).max() > 0.05   # the valve does work against the road
         end[(hold is not None, balanced)] = math.degrees(run.angles[-1, 0])
         assert run.accelerometer_names == ("cab", "bucket")
     assert abs(end[(True, True)] - 70.0) < 0.5           # held (Fig. 80)
-    assert abs(end[(False, False)] - 70.0) > 1.5         # the unbalanced zero-mean correction lets the boom wander
+    # the unbalanced zero-mean correction lets the boom wander, until the rest watch withdraws it
+    # beyond its creep bound (1 deg; 1.45 deg at the end, 2.2 deg without the watch)
+    assert abs(end[(False, False)] - 70.0) > 1.0
     assert abs(end[(False, True)] - 70.0) < 0.5          # balanced at rest it does not
 
 
@@ -163,14 +170,16 @@ def test_on_the_loader_the_low_pass_lets_a_gain_that_damps_the_bucket_stay_stabl
     def bucket(lp, gain=-0.3):
         g = (gain, 0.0, 0.0)
         sched = constant_schedule(["boom"], {"boom": {"raise": g, "lower": g}}, "raise_pressure", 0.5, hold,
-                                  lp_cutoff_hz=lp, valve_overlap=0.05)
+                                  lp_cutoff_hz=lp, valve_overlap=0.05, rest_watch=RIDE_WATCH)
         run = run_closed_loop(m, profile, sched, load=2250.0, delay_samples=1, supervisor=sup)
         late = run.time > 1.5
         return np.sum(np.abs(run.accelerometers[late, 1, 1])) * DT
 
     base = bucket(None, 0.0)
     assert bucket(2.0) < 0.75 * base                     # damped
-    assert bucket(None) > 1.5 * base                     # the same gain without the low-pass: unstable
+    # the same gain without the low-pass: unstable, until the rest watch withdraws the correction (the
+    # boom's travel beyond 5 deg): 1.29 x the undamped bucket's vibration, 1.5 x without the watch
+    assert bucket(None) > 1.2 * base
 
 
 def test_a_lowering_correction_at_rest_is_scaled_to_the_raise_flow_gain():
