@@ -36,11 +36,11 @@ from hydrodamp_common.ros_runtime import (
     spin_node,
 )
 from hydrodamp_common.topics import (
-    JOINT_STATES,
     ESTIMATOR_IMU,
     ESTIMATOR_JOINT_STATES,
     ESTIMATOR_LOAD,
     IMU,
+    JOINT_STATES,
     OPERATOR_JOY,
     PRESSURE_LOWER,
     PRESSURE_RAISE,

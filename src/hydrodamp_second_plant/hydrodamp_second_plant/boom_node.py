@@ -16,7 +16,6 @@ import threading
 import time
 from dataclasses import replace
 
-import numpy as np
 import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, Imu, JointState
