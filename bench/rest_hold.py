@@ -19,12 +19,13 @@ run with a schedule of moving tables only (the plan format without rest tables):
 boom sink after every stop before the controller watched it at rest. ``--no-watch`` runs with the
 watch at its loosest bounds, to show what it holds.
 
-``--live``: the second plant (and the sinker) as a node in the live graph instead, in real time over
-ROS (DDS on loopback, its own domain) - the second plant's node, the estimator and the controller on
-its description, each in its own process, the bench as the operator (Joy) and the recorder of the
-plant's truth and its tip accelerometer - per load one graph per mode (open loop, damping) with a
-stop after raising from 35 deg and one after lowering back; the watch there runs on the estimator's
-angle (H9), not the truth.
+``--live``: the excavator and the second plant (and the sinker) as nodes in the live graph instead,
+in real time over ROS (DDS on loopback, its own domain) - the plant's node (the second plant's own,
+or the suite's on the excavator), the estimator and the controller on the description, each in its
+own process, the bench as the operator (Joy) and the recorder of the plant's truth and its tip
+accelerometer - per load one graph per mode (open loop, damping) with a stop after raising from
+35 deg and one after lowering back; the watch there runs on the machine's angle sensor (both have
+one) as the controller node reads it, not on the truth.
 
     python bench/rest_hold.py [--machines excavator second_plant ...] [--seconds N] [--no-watch] [--live]
 
@@ -57,6 +58,7 @@ from hydrodamp_tuner.closed_loop import run_closed_loop
 from hydrodamp_tuner.costs import integral_abs
 
 T_MOVE, T_RELEASE, AFTER_S, WINDOW_S = 0.3, 1.3, 5.0, 2.5
+LIVE = ("excavator", "second_plant", "second_plant_sinker")      # --live: the machines with one boom section
 LOOSEST = RestWatchConfig(**{k: hi for k, (lo, hi) in LIMITS.items() if k != "withdraw_s"}, one_way=False)
 
 
@@ -83,7 +85,18 @@ def score(t, angle_deg, accel, t_release):
     return vib, drift_after_stop(t, angle_deg, t_release, t_release + AFTER_S), float(angle_deg[end].mean() - angle_deg[i])
 
 
-def live(name: str, loads, sched_path: str, variant: str) -> list[tuple[str, list]]:
+def live_graph(name: str, load: float, description: str):
+    """The plant's node and its parameters, the description the estimator and controller run on, the
+    accelerometer scored: the second plant's node, or the suite's plant node on the excavator."""
+    if name.startswith("second_plant"):
+        variant = "sinker" if name.endswith("sinker") else "nominal"
+        return ("hydrodamp_second_plant.boom_node", [f"variant:={variant}", f"load_kg:={load:g}", "initial_deg:=35.0"],
+                "open_centre_boom", "tip")
+    return ("hydrodamp_plant.plant_node", [f"machine:={description}", f"load_kg:={load:g}", "initial_deg:=[35.0]"],
+            description, "bucket")
+
+
+def live(name: str, loads, sched_path: str, description: str) -> list[tuple[str, list]]:
     """One graph per load and mode in real time; per stop (tag, [(vib, drift, from_release) open loop, damped])."""
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ.setdefault("ROS_DOMAIN_ID", str(70 + os.getpid() % 20))
@@ -107,7 +120,8 @@ def live(name: str, loads, sched_path: str, variant: str) -> list[tuple[str, lis
     rec: dict[str, list] = {"angle": [], "accel": [], "cmd": []}
     bench.create_subscription(JointState, SIM_JOINT_STATES.pattern,
                               lambda m: rec["angle"].append((time.monotonic(), m.position[0])), SENSOR_QOS)
-    bench.create_subscription(Imu, IMU.name(accelerometer="tip"),
+    accelerometer = live_graph(name, 0.0, description)[3]
+    bench.create_subscription(Imu, IMU.name(accelerometer=accelerometer),
                               lambda m: rec["accel"].append((time.monotonic(), m.linear_acceleration.y)), SENSOR_QOS)
     bench.create_subscription(Float64MultiArray, VALVE_COMMAND.pattern,
                               lambda m: rec["cmd"].append(time.monotonic()), SENSOR_QOS)
@@ -117,10 +131,10 @@ def live(name: str, loads, sched_path: str, variant: str) -> list[tuple[str, lis
         for load in loads:
             per_mode = []
             for mode in ("open_loop", "damping"):
-                procs = [node("hydrodamp_second_plant.boom_node", f"variant:={variant}", f"load_kg:={load:g}",
-                              "initial_deg:=35.0"),
-                         node("hydrodamp_estimator.estimator_node", "machine:=open_centre_boom"),
-                         node("hydrodamp_controller.controller_node", "machine:=open_centre_boom",
+                plant, params, desc, _ = live_graph(name, load, description)
+                procs = [node(plant, *params),
+                         node("hydrodamp_estimator.estimator_node", f"machine:={desc}"),
+                         node("hydrodamp_controller.controller_node", f"machine:={desc}",
                               f"schedule:={sched_path}", f"mode:={mode}")]
                 try:
                     for v in rec.values():
@@ -255,15 +269,14 @@ def main(argv: list[str] | None = None) -> int:
 def main_live(args, table) -> int:
     drift_max, reds = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
-        for name in [m for m in args.machines if m.startswith("second_plant")]:
-            _, sched, _, _, loads, _, _ = table[name]
+        for name in [m for m in args.machines if m in LIVE]:
+            desc, sched, _, _, loads, _, _ = table[name]
             if isinstance(sched, str):
                 path = sched
             else:                         # a schedule built here: the controller node reads a file
                 path = str(Path(tmp) / f"{name}.yaml")
                 Path(path).write_text(sched.to_yaml())
-            variant = "sinker" if name.endswith("sinker") else "nominal"
-            for tag, (ol, dm) in live(name, loads, path, variant):
+            for tag, (ol, dm) in live(name, loads, path, desc if isinstance(desc, str) else "open_centre_boom"):
                 red, drift, _ = report(name, tag, ol, dm)
                 reds.setdefault(name, []).append(red)
                 drift_max[name] = max(drift_max.get(name, 0.0), drift)
@@ -271,7 +284,7 @@ def main_live(args, table) -> int:
         print(f"rest_drift_max_deg_{name}_live: {drift_max[name]:.3f}")
         print(f"stop_reduction_min_pct_{name}_live: {min(reds[name]):.1f}")
     if not drift_max:
-        print("--live runs the second plant: give --machines second_plant and/or second_plant_sinker", file=sys.stderr)
+        print(f"--live runs {', '.join(LIVE)}: give one of them in --machines", file=sys.stderr)
         return 2
     print(f"rest_drift_max_deg: {max(drift_max.values()):.3f}")
     return 0

@@ -61,6 +61,7 @@ sections:
       - [-0.0028182918568894545, -0.002815464349396369]
       - [-0.0037605454956035774, -0.002667829122029231]
       - [-0.002756987056239649, -0.0012962690974038338]
+rest_watch: {travel_deg: 3.0, creep_deg: 0.1, settle_s: 1.0, withdraw_s: 0.2, one_way: true, hold_deg: 5.0}
 tuning:
   plan: tuning_excavator.yaml
   section: boom

@@ -20,6 +20,11 @@ hp_cutoff_hz: 1.0
 supervisor: {authority: 0.3, slew_rate: 20.0}
 # sample-to-command latency of the node graph: 1 sample (2 ms) more than in-process
 delay_samples: 1
+# the rest tables were tuned before the controller held a stop to its release angle: held at 0.3 deg
+# (the default hold_deg), the 45 deg / 0 kg stop after a lowering ended 0.35 deg off the open loop's
+# angle (0.3 allowed) and the 45 deg / 500 kg one after a raise restarted for two samples 2.6 s after
+# the release; the hold stays at its ceiling until the plan is tuned again with it
+rest_watch: {hold_deg: 5.0}
 # share of the valve's full opening per MPa (P*), per MPa/s (D*); start 0. `scale`: a second search
 # in asinh(gain / scale) units, fine near zero; each point keeps the better search.
 gains:

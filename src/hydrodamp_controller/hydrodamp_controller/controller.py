@@ -27,7 +27,10 @@ A section with a boom angle compensator in the schedule (``angle_hold``, Fig. 80
 demand towards the angle at which its lever returned to zero. A schedule's ``lowering_balance``
 (gain_schedule.LoweringBalance) scales a lowering demand while the lever is inside the overlap by
 the ratio of the valve's flow gains at the measured raise pressure, so the correction moves as
-much oil down as up. Every section's output goes through its :class:`SectionSupervisor`, and its
+much oil down as up. With the lever at rest :mod:`rest_watch` holds the correction to the release
+position and withdraws it when the boom travels, creeps or the correction keeps metering one way
+(on the machine's angle sensor, else the estimator's angle). Every section's output goes through its
+:class:`SectionSupervisor`, and its
 workport readings through :mod:`hydrodamp_common.sensor_plausibility` (a frozen or contradictory
 reading is a fault, like a stale one).
 """
@@ -125,13 +128,17 @@ class DampingController:
     def __init__(self, sections: list[str], dt: float, schedule: GainSchedule,
                  supervisor: SupervisorConfig | None = None, limits: InputLimits | None = None,
                  deadband: float | None = None, maps: list[MeteringMap] | None = None,
-                 plausibility: list[PlausibilityConfig] | None = None, rest_watch: RestWatchConfig | None = None):
+                 plausibility: list[PlausibilityConfig] | None = None, rest_watch: RestWatchConfig | None = None,
+                 watch_at_rest: bool = True):
         """``maps``: each section's metering map (valve_command.metering_maps of the machine
         description); None: an opening linear in the current beyond the schedule's ``valve_overlap``.
         ``plausibility``: each section's sensor-plausibility settings (sensor_plausibility.config_for);
         None: no plausibility checks (a core fed with synthetic signals); :meth:`for_machine`, which
         the node and the in-process loop use, always sets them. ``rest_watch``: the bounds of the
-        watch on the boom at rest (:mod:`rest_watch`), its defaults if None."""
+        watch on the boom at rest (:mod:`rest_watch`), the schedule's or the defaults if None;
+        ``watch_at_rest`` False runs without it - only for an analysis of the loop itself (the tuner's
+        stability check asks whether a rest table is stable, which the watch would hide by
+        withdrawing it); no node parameter reaches it."""
         missing = [s for s in sections if s not in schedule.tables]
         if missing:
             raise ValueError(f"gain schedule has no tables for section {missing[0]}")
@@ -149,7 +156,8 @@ class DampingController:
         # a schedule's lowering_balance acts only for a controller built without one
         self.balance = schedule.lowering_balance if all(m.at_rest is None for m in self.maps) else None
         self.supervisors = [SectionSupervisor(cfg, dt) for _ in sections]
-        self.watches = [RestWatch(rest_watch or schedule.rest_watch or RestWatchConfig(), dt) for _ in sections]
+        self.watches = [RestWatch(rest_watch or schedule.rest_watch or RestWatchConfig(), dt) if watch_at_rest else None
+                        for _ in sections]
         self.overrides: dict[tuple[str, str], np.ndarray] = {}
         self.status = [SectionStatus(Mode.FALLBACK, s.reason) for s in self.supervisors]
         self._direction = ["raise"] * n
@@ -180,7 +188,8 @@ class DampingController:
     @classmethod
     def for_machine(cls, machine, dt: float, schedule: GainSchedule, supervisor: SupervisorConfig | None = None,
                     limits: InputLimits | None = None, deadband: float | None = None,
-                    balance_at_rest: bool = True, rest_watch: RestWatchConfig | None = None) -> "DampingController":
+                    balance_at_rest: bool = True, rest_watch: RestWatchConfig | None = None,
+                    watch_at_rest: bool = True) -> "DampingController":
         """The controller for a machine description: its sections, their metering maps (the
         schedule's ``valve_overlap`` as an override of the edges' overlap; ``balance_at_rest`` False
         leaves the flows at rest unbalanced, to show what the balance is for) and the plausibility
@@ -190,12 +199,13 @@ class DampingController:
         if not balance_at_rest:
             maps = [MeteringMap(m.raise_edge, m.lower_edge) for m in maps]
         return cls(machine.section_names, dt, schedule, supervisor, limits, deadband, maps,
-                   [plausibility_config(machine, k) for k in range(len(machine.sections))], rest_watch)
+                   [plausibility_config(machine, k) for k in range(len(machine.sections))], rest_watch, watch_at_rest)
 
     def set_rest_watch(self, cfg: RestWatchConfig) -> None:
         """New bounds for the watch at rest (a live parameter): they apply from the next release."""
         for w in self.watches:
-            w.cfg = cfg
+            if w is not None:
+                w.cfg = cfg
 
     def set_override(self, section: str, table: str, gains: np.ndarray | None) -> None:
         """Gains set live (ROS parameters) for one of the section's tables (raise, lower, or a rest
@@ -291,17 +301,21 @@ class DampingController:
                 comp.reset()
                 u = 0.0
             # 4. shaping and limits
-            if c == 0.0:
-                u = self.watches[k].hold(u)
+            watch = self.watches[k]
+            if c == 0.0 and watch is not None:
+                # after the quieting: a demand the hold cuts still counts as a demand there, so the
+                # correction is not taken for quiet while the boom swings out of the band (held before
+                # it, the excavator's 45 deg / 0 kg stop after a lowering ended 0.35 deg off the open loop's)
+                u = watch.hold(u)
             dm = self.supervisors[k].limited(u, fault, open_loop)
-            share = self.watches[k].step(c, self._watched_angle(k, angles, estimate_age, sensed_angles, sensed_age),
-                                         dm or 0.0)
-            if dm is not None and share < 1.0:
-                dm *= share
+            if watch is not None:
+                share = watch.step(c, self._watched_angle(k, angles, estimate_age, sensed_angles, sensed_age), dm or 0.0)
+                if dm is not None and share < 1.0:
+                    dm *= share
             out[k] = self._limit_step(k, c, c if dm is None else self.maps[k].command(c, dm, pr))
             self._sent[k] = out[k]
             st.mode, st.reason, st.table = self.supervisors[k].mode, self.supervisors[k].reason, table
-            st.withdrawn = self.watches[k].reason
+            st.withdrawn = watch.reason if watch is not None else None
             if st.withdrawn is not None and self.supervisors[k].healthy:
                 st.reason = st.withdrawn
             st.gains, st.correction = comp.gains, out[k] - c

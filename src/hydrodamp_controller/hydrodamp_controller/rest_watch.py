@@ -6,8 +6,12 @@ close before the pump reaches the load, a larger meter-out edge, an overlap othe
 description's) a correction that looks symmetric in current moves oil down, and a boom damped
 after a stop sinks while a high-passed accelerometer sees nothing. No model of the valve can rule
 that out on a machine it does not describe exactly, so the watch measures the boom itself - the
-joint angle of the estimator (H9, from the workport pressures and the current) or of the machine's
-angle sensor - against two bounds, per section:
+joint angle of the machine's angle sensor where it has one, else the estimator's (H9, from the
+workport pressures and the current, integrated through the same description's valve model) - per
+section:
+
+- **hold**: once the boom is more than ``hold_deg`` from the angle at which the lever returned to
+  zero, a demand that would move it further out is cut (:meth:`RestWatch.hold`);
 
 - **travel**: from the angle at which the lever returned to zero, |theta - theta_release| may not
   exceed ``travel_deg`` (the stop's own travel: the shipped machines' open loops go 0.4-1.3 deg past
@@ -20,7 +24,7 @@ angle sensor - against two bounds, per section:
   ``ONE_WAY_MIN`` (share of the full opening x s) the net of its demands may not exceed
   ``ONE_WAY_SHARE`` of their sum (a damping correction swings about zero).
 
-Beyond either bound the correction is withdrawn, ramped to zero over ``withdraw_s`` (a correction cut
+Beyond travel, creep or one way the correction is withdrawn, ramped to zero over ``withdraw_s`` (a correction cut
 in one sample would itself kick the boom), and stays withdrawn until the lever moves again; the
 reason goes to /diagnostics. Without a usable angle (no estimator, a stale or NaN one) the watch is
 blind, and a correction at rest lasts at most until ``settle_s`` after the release: the stop's

@@ -128,3 +128,23 @@ def test_the_controller_drops_to_the_lever_when_the_boom_creeps_with_a_correctio
     moving = [ctl.step([0.5], [100e5 + 15e5 * math.sin(2 * math.pi * 3.0 * i * DT)], [20e5], [0.0],
                        angles=[0.6], estimate_age=0.0)[0] for i in range(250)]
     assert ctl.status[0].withdrawn is None and np.any(np.array(moving) != 0.5)
+
+
+def test_the_hold_cuts_demands_that_carry_the_boom_away_from_its_release_angle():
+    """The motion before the stop tells which way the angle goes for a raise; at rest, beyond
+    hold_deg from the release angle, a demand outwards is cut and one back passes."""
+    for sense in (1.0, -1.0):                                   # a boom whose angle falls when it raises, too
+        w = RestWatch(RestWatchConfig(hold_deg=0.3), DT)
+        for i in range(250):                                    # raising for 0.5 s: the angle moves 2 deg
+            w.step(0.8, 0.6 + sense * math.radians(4.0) * i * DT)
+        release = 0.6 + sense * math.radians(4.0) * 250 * DT
+        assert w.step(0.0, release) == 1.0 and w.sense == sense
+        assert w.hold(0.2) == 0.2 and w.hold(-0.2) == -0.2       # at the release: damping as it is
+        w.step(0.0, release + sense * math.radians(0.5))        # 0.5 deg beyond it, on the raise side
+        assert w.hold(0.2) == 0.0 and w.hold(-0.2) == -0.2       # raising further: cut; back: passes
+        w.step(0.0, release - sense * math.radians(0.5))        # 0.5 deg on the lowering side
+        assert w.hold(-0.2) == 0.0 and w.hold(0.2) == 0.2
+    w = RestWatch(RestWatchConfig(), DT)                        # no motion seen: no sense, no hold
+    w.step(0.0, 0.6)
+    w.step(0.0, 0.7)
+    assert w.hold(0.3) == 0.3

@@ -118,3 +118,28 @@ def test_with_noise_the_sensors_read_like_transducers():
     p = np.array([r.p_wr[0] for r in rd])
     assert 0.2e5 < p.std() < 0.4e5                            # 0.3 bar of noise
     assert np.allclose(np.round(p / 0.12e5) * 0.12e5, p)     # quantised at 0.12 bar
+
+
+def test_the_first_guess_is_20_to_50_percent_off_where_data_sheets_are_loose():
+    """The commissioning path's starting point (config/open_centre_boom_first_guess.yaml) against the
+    plant itself: wrong by 20-50 % in what data sheets give loosely, never by chance right."""
+    from hydrodamp_common.config_files import resolve_config
+    from hydrodamp_common.description import load_machine
+    guess = load_machine(resolve_config("open_centre_boom_first_guess"))
+    lumped = load_machine(resolve_config("open_centre_boom"))   # the plant's hoses and oil as one bulk modulus
+    b = BoomParams()
+    s = guess.sections[0]
+    hose = math.pi / 4 * (b.hose_diameter_mm * 1e-3) ** 2 * b.hose_length_m
+    truth_and_guess = {
+        "bulk modulus": (lumped.fluid.bulk_modulus_p0, guess.fluid.bulk_modulus_p0),
+        "line volume": (b.port_volume_l * 1e-3 + hose, s.line_raise.volume),
+        "spool bandwidth": (b.spool_hz, s.valve.spool_frequency),
+        "supply edge area": (b.raise_in.area_mm2 * 1e-6, s.valve.supply_to_workport.max_area),
+        "tank edge area": (b.lower_out.area_mm2 * 1e-6, s.valve.workport_to_tank.max_area),
+        "supply overlap": (b.raise_in.start, s.valve.supply_to_workport.start),
+        "tank overlap": (b.lower_out.start, s.valve.workport_to_tank.start),
+        "mass": (b.boom_mass_kg + b.tip_mass_kg, s.link.mass),
+    }
+    for name, (true, guessed) in truth_and_guess.items():
+        off = abs(guessed / true - 1.0)
+        assert 0.15 <= off <= 0.55, (name, true, guessed)

@@ -337,13 +337,13 @@ def evaluate(args) -> int:
             "(open loop) | verdict |", "|---|---|---|---|---|---|---|"]
     results = evaluate_schedule(plan, sched, select_episodes(plan, args.points))
     for r in results:
-        drift = "-" if math.isnan(r.drift_deg) else f"{r.drift_deg:+.3f} ({r.drift_open_loop_deg:+.3f})"
-        rows.append(f"| {r.episode.name} | {r.open_loop_cost:.4g} | {r.cost:.4g} | {r.reduction_pct:.1f} | "
-                    f"{r.final_angle_diff_deg:+.2f} | {drift} | {'fails: ' + r.fails if r.fails else 'ok'} |")
+        cells = r.position.cells() if r.position.fails or not math.isnan(r.position.final_diff_deg) else (
+            f"{r.final_angle_diff_deg:+.2f} | - | ok")
+        rows.append(f"| {r.episode.name} | {r.open_loop_cost:.4g} | {r.cost:.4g} | {r.reduction_pct:.1f} | {cells} |")
     print("\n".join(rows))
-    failing = [r for r in results if r.fails]
+    failing = [r for r in results if r.position.fails]
     # a reduction bought with a boom that sinks or ends elsewhere counts as none
-    worst = min(0.0 if r.fails else r.reduction_pct for r in results)
+    worst = min(0.0 if r.position.fails else r.reduction_pct for r in results)
     print(f"failing_stops: {len(failing)}")
     print(f"worst_point_reduction_pct: {worst:.1f}")
     return 0

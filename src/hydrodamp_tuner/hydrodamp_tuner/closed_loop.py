@@ -41,14 +41,16 @@ def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSc
                     load: float = 0.0, dt: float = 0.002, noise: bool = True, seed: int = 1,
                     supervisor: SupervisorConfig | None = None, delay_samples: int = 0,
                     deadband: float | None = None, balance_at_rest: bool = True,
-                    rest_watch: RestWatchConfig | None = None, plant: Callable | None = None) -> LoopRun:
+                    rest_watch: RestWatchConfig | None = None, plant: Callable | None = None,
+                    watch_at_rest: bool = True) -> LoopRun:
     """``schedule`` None: open loop (the valve gets the lever). The load mass and the cylinder
     strokes are given to the controller as known (the estimator's job is tested on its own); the
     acceleration feedback gets the first accelerometer's second reading (across the boom on the crane,
     vertical on the wheel loader: its cab). ``deadband``: the compensators' soft dead band (signal
     units), the feedback's default if None. ``plant``: the machine the loop runs on, if not the
     description's own simulator - ``plant(load, seed, noise, initial_angles)`` returning an object
-    stepped like one (hydrodamp_second_plant): the controller still knows only ``machine``."""
+    stepped like one (hydrodamp_second_plant): the controller still knows only ``machine``.
+    ``watch_at_rest`` False: the controller without its watch at rest (an analysis of the loop itself)."""
     m = machine.with_load(load)
     make = plant or (lambda _load, seed, noise, initial_angles: make_simulator(m, seed=seed, noise=noise,
                                                                                initial_angles=initial_angles))
@@ -58,7 +60,7 @@ def run_closed_loop(machine: Machine, profile: OperatorProfile, schedule: GainSc
     if schedule is not None:
         sup = supervisor or SupervisorConfig(recovery_hold_s=0.0, recovery_ramp_s=0.0)
         ctl = DampingController.for_machine(m, dt, schedule, sup, deadband=deadband, balance_at_rest=balance_at_rest,
-                                            rest_watch=rest_watch)
+                                            rest_watch=rest_watch, watch_at_rest=watch_at_rest)
     n = int(round(profile.duration / dt))
     k = len(names)
     t, energy, power = np.empty(n), np.empty(n), np.empty(n)

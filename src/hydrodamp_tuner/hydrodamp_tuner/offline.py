@@ -70,6 +70,7 @@ class PointResult:
     error: str = ""              # why the point failed, if it did
     note: str = ""               # why it is not converged, if the search can tell
     stability: dict | None = None   # stability.StabilityResult.record() of the written gains
+    position: "StopPosition | None" = None   # a stop's: where the boom went with the written gains
 
     @property
     def flagged(self) -> bool:
@@ -267,8 +268,12 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
     if stab["flagged"] and plan.on_flagged == "safe":
         gains, j, stab, why = safe_candidate(plan, machine, episode, ran, j_ol, score.zero_cost, motion, score)
         note = (note + "; " if note else "") + why
+    position = None
+    open_loop = getattr(score, "open_loop_run", None)     # (a scorer without runs: the tests' static costs)
+    if open_loop is not None and episode.t_release < episode.profile.duration:   # a stop: where did the boom go?
+        position = StopPosition.of(episode, run_episode(plan, machine, episode, gains, motion), open_loop, score.k)
     return PointResult(episode, names, gains, j, j_ol, len(history), is_converged, history, note=note,
-                       stability=stab)
+                       stability=stab, position=position)
 
 
 SAFE_CANDIDATES = 12
@@ -331,33 +336,60 @@ def stability_record(plan: TuningPlan, machine: Machine, episode: Episode, gains
     return r.record()
 
 
+@dataclass(frozen=True)
+class StopPosition:
+    """Where the boom went after a stop, damped against open loop (deg; NaN: the episode has no
+    stop): the final angles' difference, the drift once the stop had rung out
+    (performance.drift_after_stop) and the final angle from each run's own release angle."""
+    final_diff_deg: float = math.nan
+    drift_deg: float = math.nan
+    drift_open_loop_deg: float = math.nan
+    from_release_deg: float = math.nan
+    open_loop_from_release_deg: float = math.nan
+
+    @classmethod
+    def of(cls, episode: Episode, run: LoopRun, open_loop: LoopRun, k: int) -> "StopPosition":
+        if episode.t_release >= episode.profile.duration:
+            return cls()
+        runs = (run, open_loop)
+        drift = [drift_after_stop(r.time, np.degrees(r.angles[:, k]), episode.t_release) for r in runs]
+        i = int(np.searchsorted(run.time, episode.t_release))
+        rel = [math.degrees(r.angles[-1, k] - r.angles[min(i, len(r.time) - 1), k]) for r in runs]
+        return cls(math.degrees(run.angles[-1, k] - open_loop.angles[-1, k]), *drift, *rel)
+
+    @property
+    def fails(self) -> str:
+        """Why the stop fails on where the boom went ('' if it does not, or there is no stop)."""
+        if math.isnan(self.final_diff_deg):
+            return ""
+        return stop_fails(self.drift_deg, self.drift_open_loop_deg, self.final_diff_deg, self.from_release_deg,
+                          self.open_loop_from_release_deg)
+
+    def cells(self) -> str:
+        """Table cells: final angle diff, drift (open loop's), verdict."""
+        if math.isnan(self.final_diff_deg):
+            return "- | - | -"
+        return (f"{self.final_diff_deg:+.2f} | {self.drift_deg:+.3f} ({self.drift_open_loop_deg:+.3f}) | "
+                + (f"fails: {self.fails}" if self.fails else "ok"))
+
+
 @dataclass
 class Evaluation:
     episode: Episode
     open_loop_cost: float
     cost: float
     final_angle_diff_deg: float      # tuned minus open loop, at the end of the episode
-    drift_deg: float = math.nan      # after the stop had rung out (performance.drift_after_stop); NaN: no stop
-    drift_open_loop_deg: float = math.nan
-    from_release_deg: float = math.nan           # the final angle against the angle at the release, tuned
-    open_loop_from_release_deg: float = math.nan
+    position: StopPosition = StopPosition()
 
     @property
     def reduction_pct(self) -> float:
         return 100.0 * (1.0 - self.cost / self.open_loop_cost)
 
-    @property
-    def fails(self) -> str:
-        """Why the stop fails on where the boom went ('' if it does not, or the episode has no stop)."""
-        if self.episode.t_release >= self.episode.profile.duration:
-            return ""
-        return stop_fails(self.drift_deg, self.drift_open_loop_deg, self.final_angle_diff_deg, self.from_release_deg,
-                          self.open_loop_from_release_deg)
-
 
 def evaluate_schedule(plan: TuningPlan, schedule, episodes: list[Episode] | None = None) -> list[Evaluation]:
     """Each episode with the schedule as the controller uses it (table lookup at the episode's load
-    and the boom's angle as it moves) against open loop, scored by the plan's cost."""
+    and the boom's angle as it moves) against open loop, scored by the plan's cost, and for a stop
+    where the boom went."""
     machine = load_machine(resolve_config(plan.machine))
     out = []
     for ep in episodes if episodes is not None else plan.episodes:
@@ -366,9 +398,6 @@ def evaluate_schedule(plan: TuningPlan, schedule, episodes: list[Episode] | None
                               delay_samples=plan.delay_samples)
         k = machine.section_names.index(ep.section)
         fd = math.degrees(run.angles[-1, k] - score.open_loop_run.angles[-1, k])
-        runs = (run, score.open_loop_run)
-        drift = [drift_after_stop(r.time, np.degrees(r.angles[:, k]), ep.t_release) for r in runs]
-        i = int(np.searchsorted(run.time, ep.t_release))
-        rel = [math.degrees(r.angles[-1, k] - r.angles[min(i, len(r.time) - 1), k]) for r in runs]
-        out.append(Evaluation(ep, score.open_loop_cost, score.score(run), fd, *drift, *rel))
+        out.append(Evaluation(ep, score.open_loop_cost, score.score(run), fd,
+                              StopPosition.of(ep, run, score.open_loop_run, k)))
     return out

@@ -71,14 +71,48 @@ def no_stop_worse_than_open_loop(results: list[PointResult]) -> list[PointResult
         why = (f"no better than the open loop after tuning (J/J_ol {r.cost / r.open_loop_cost:.3f}): zero gains "
                f"here and at the {moving} table's point of the same load and angle")
         out[i] = dataclasses.replace(r, gains=np.zeros_like(r.gains), cost=r.open_loop_cost, converged=False,
-                                     stability=None, note="; ".join(n for n in (r.note, why) if n))
+                                     stability=None, position=None, note="; ".join(n for n in (r.note, why) if n))
+        for j, m in enumerate(out):
+            e = m.episode
+            if (not e.at_rest and e.direction == moving and e.load == r.episode.load
+                    and e.angle_deg == r.episode.angle_deg and np.any(m.gains)):
+                out[j] = dataclasses.replace(m, gains=np.zeros_like(m.gains), cost=m.open_loop_cost, stability=None, position=None,
+                                             note="; ".join(n for n in (m.note, f"zero gains: the stop after it "
+                                                                        f"({r.episode.name}) was {why}") if n))
+    return out
+
+
+MOTION_SPOILS = 1.05      # a stop behind its damped motion may cost this much more than behind the open loop's
+
+
+def no_motion_spoils_its_stop(plan: TuningPlan, results: list[PointResult], kept: list[PointResult]) -> list[PointResult]:
+    """The moving tables with the stop that follows in view: each stop point's gains are scored once
+    more behind an undamped motion; where the damped motion makes the stop cost more than
+    MOTION_SPOILS times that (ring more, end elsewhere, creep: the stop's cost has all three), the
+    moving point of its load and angle gets zero gains, reported in both notes. A motion's gains may
+    not buy its own vibration with the stop's."""
+    motion = motion_tables(plan, [*kept, *results])
+    if motion is None:
+        return results
+    machine = load_machine(resolve_config(plan.machine))
+    out = list(results)
+    for i, r in enumerate(out):
+        if not r.episode.at_rest or r.error or not np.any(r.gains):
+            continue
+        behind_open_loop = offline.EpisodeScorer(plan, machine, r.episode, None)(r.gains)
+        if not r.cost > MOTION_SPOILS * behind_open_loop:
+            continue
+        moving = r.episode.direction.removeprefix("rest_after_")
+        why = (f"behind the damped {moving} the stop costs {r.cost / behind_open_loop:.2f} x what it costs behind "
+               f"the undamped one")
         for j, m in enumerate(out):
             e = m.episode
             if (not e.at_rest and e.direction == moving and e.load == r.episode.load
                     and e.angle_deg == r.episode.angle_deg and np.any(m.gains)):
                 out[j] = dataclasses.replace(m, gains=np.zeros_like(m.gains), cost=m.open_loop_cost, stability=None,
-                                             note="; ".join(n for n in (m.note, f"zero gains: the stop after it "
-                                                                        f"({r.episode.name}) was {why}") if n))
+                                             note="; ".join(n for n in (m.note, f"zero gains: {why} ({r.episode.name})") if n))
+                out[i] = dataclasses.replace(out[i], cost=behind_open_loop, position=None,
+                                             note="; ".join(n for n in (out[i].note, f"{why}: the motion's gains zeroed") if n))
     return out
 
 
@@ -104,6 +138,6 @@ def tune_plan(plan: TuningPlan, executor: Executor | None = None, progress: Prog
     if stops:
         motion = motion_tables(plan, [*(kept or []), *out])
         out += _tune_points(plan, executor, progress, on_result, stops, motion, incumbents)
-        out = no_stop_worse_than_open_loop(out)
+        out = no_motion_spoils_its_stop(plan, no_stop_worse_than_open_loop(out), kept or [])
     order = {e.name: i for i, e in enumerate(eps)}
     return sorted(out, key=lambda r: order[r.episode.name])

@@ -41,6 +41,14 @@ def point_record(r: PointResult) -> dict:
     if r.stability is not None:
         rec["stability"] = r.stability
         rec["flagged"] = r.flagged
+    if r.position is not None:
+        p = r.position
+        rec["stop_position"] = {"final_diff_deg": round(p.final_diff_deg, 4), "drift_deg": round(p.drift_deg, 4),
+                                "drift_open_loop_deg": round(p.drift_open_loop_deg, 4),
+                                "from_release_deg": round(p.from_release_deg, 4),
+                                "open_loop_from_release_deg": round(p.open_loop_from_release_deg, 4)}
+        if p.fails:
+            rec["stop_fails"] = p.fails
     return rec
 
 
@@ -193,17 +201,19 @@ def plot_response(path: Path, r: PointResult, t: np.ndarray, open_loop: dict, tu
 
 def table(results: list[PointResult]) -> str:
     head = ("| point | dir | M_L kg | angle deg | " + " | ".join(f"{n}*" for n in GAIN_NAMES if any(n in r.gain_names for r in results))
-            + " | J open loop | J tuned | reduction % | iterations | converged |")
+            + " | J open loop | J tuned | reduction % | iterations | converged | final angle diff deg | "
+            "drift after the stop deg (open loop) | stop |")
     names = [n for n in GAIN_NAMES if any(n in r.gain_names for r in results)]
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in results:
         ep = r.episode
         if r.error:
             lines.append(f"| {ep.name} | {ep.direction} | {ep.load:g} | {ep.angle_deg:g} | " + " | ".join("-" for _ in names)
-                         + f" | failed: {r.error} | | | | |")
+                         + f" | failed: {r.error} | | | | | | | |")
             continue
         lines.append(f"| {ep.name} | {ep.direction} | {ep.load:g} | {ep.angle_deg:g} | "
                      + " | ".join(f"{r.gain(n):.4g}" for n in names)
                      + f" | {r.open_loop_cost:.4g} | {r.cost:.4g} | {r.reduction_pct:.1f} | {r.iterations} | "
-                     + ("yes" if r.converged else "no") + " |")
+                     + ("yes" if r.converged else "no") + " | "
+                     + (r.position.cells() if r.position is not None else "- | - | -") + " |")
     return "\n".join(lines)

@@ -381,7 +381,10 @@ def check_rest(machine, section: str, load: float, angles: dict[str, float], dir
     k = machine.section_names.index(section)
     tails = []
     for sched in (None, schedule):
-        run = run_closed_loop(machine, prof, sched, load, dt, noise=True, delay_samples=delay_samples)
+        # without the watch at rest: it would withdraw a rest table that rings or creeps on, and the
+        # check is whether the table itself is stable and quiet
+        run = run_closed_loop(machine, prof, sched, load, dt, noise=True, delay_samples=delay_samples,
+                              watch_at_rest=False)
         tail = run.time > prof.duration - REST_TAIL_S
         if sched is not None:
             quiet = bool(np.all(run.currents[tail, k] == 0.0))

@@ -63,3 +63,31 @@ def test_a_stop_point_no_better_than_the_open_loop_gets_zero_gains_there_and_in_
     assert np.all(by[motion.name].gains == 0.0) and stop.name in by[motion.name].note
     assert np.all(by[other.name].gains == results[1].gains)           # another load: untouched
     assert np.all(by[good_stop.name].gains == results[3].gains)
+
+
+def test_a_motion_whose_gains_spoil_the_stop_after_it_gets_zero_gains(monkeypatch):
+    """The stop behind the damped motion costs more than behind the undamped one: the motion's
+    point is zeroed; a stop the motion does not spoil keeps its motion's gains."""
+    from hydrodamp_tuner import offline
+    from hydrodamp_tuner.plan_tuning import no_motion_spoils_its_stop
+    plan = load_plan("tuning_excavator")
+    stops = [e for e in plan.episodes if e.direction == "rest_after_raise"][:2]
+    motions = [next(e for e in plan.episodes if e.direction == "raise" and e.load == s.load and e.angle_deg == s.angle_deg)
+               for s in stops]
+
+    class Behind:                       # J of a stop's gains behind an undamped motion
+        def __init__(self, plan, machine, episode, motion):
+            assert motion is None
+            self.episode = episode
+
+        def __call__(self, gains):
+            return 0.5
+
+    monkeypatch.setattr(offline, "EpisodeScorer", Behind)
+    results = [point(motions[0], [-0.1, 0.001], 0.6, 1.0), point(motions[1], [-0.1, 0.001], 0.6, 1.0),
+               point(stops[0], [-0.1, -0.001], 0.8, 1.0),        # 0.8 behind the damped motion: spoilt
+               point(stops[1], [-0.1, -0.001], 0.51, 1.0)]       # within 5 %: kept
+    by = {r.episode.name: r for r in no_motion_spoils_its_stop(plan, results, [])}
+    assert np.all(by[motions[0].name].gains == 0.0) and "zero gains" in by[motions[0].name].note
+    assert by[stops[0].name].cost == 0.5 and np.any(by[stops[0].name].gains)
+    assert np.all(by[motions[1].name].gains == results[1].gains) and by[stops[1].name].cost == 0.51
