@@ -40,6 +40,7 @@ BENCHMARKS = [
     ("es_convergence", [], {"iterations_to_5pct": "about 1000 iterations to converge (Fig. 30)"}),
     ("schedule_quality", [], {}),
     ("stop_damping", [], {"stop_reduction_pct_crane_rest_after_raise": "about 30 % on the sudden stop after a raise (7.4, test condition 2)"}),
+    ("rest_hold", [], {}),
     ("wheel_loader_ride", [], {"cab_reduction_pressure_fb_pct": "17.3 % (10.3, pressure feedback, cab)",
                                "cab_reduction_accel_fb_pct": "38.6 % (10.3, acceleration feedback, cab)"}),
     ("sim_speed", [], {}),
