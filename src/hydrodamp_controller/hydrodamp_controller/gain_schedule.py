@@ -306,6 +306,13 @@ def parse_schedule(data: dict, sections: list[str] | None = None, source: str = 
         tuning = data.get("tuning")
         if tuning is not None and not isinstance(tuning, dict):
             raise ConfigError("tuning", tuning, "must be the tuner's mapping of point records")
+        for i, rec in enumerate((tuning or {}).get("points") or []):
+            # the tuner writes every record whole, ``tuned`` last: a record without it, or with an
+            # empty value, is a file cut short (a truncated copy whose cut lands in the record still
+            # parses as YAML)
+            if not isinstance(rec, dict) or "tuned" not in rec or any(v is None for v in rec.values()):
+                raise ConfigError(f"tuning.points[{i}]", rec if not isinstance(rec, dict) else rec.get("episode"),
+                                  "an incomplete record: the file is truncated or damaged")
         if tuning is not None and not allow_flagged:
             for i, rec in enumerate(tuning.get("points") or []):
                 if isinstance(rec, dict) and rec.get("flagged"):
