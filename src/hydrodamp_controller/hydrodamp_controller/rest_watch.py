@@ -79,8 +79,9 @@ class RestWatch:
         Fig. 80, as a bound rather than a second loop): once the boom is more than ``hold_deg`` from
         where the lever returned to zero, a demand that would move it further out is cut to zero
         (one that brings it back passes). The pressure feedback keeps damping inside the band and on
-        the way back; it can no longer carry the boom away (the damped stops of a valve the
-        description does not know ended 0.6-1.5 deg off the open loop's angle). A PI towards the
+        the way back; it can no longer carry the boom away (on the second plant's sinker, held at 0.3
+        deg every stop ended within 0.5 deg of the open loop's from the release, at 0.5 deg five of
+        twelve did not: bench/rest_hold.py). A PI towards the
         release angle instead, the loader's compensator, is a relay at rest: every correction jumps
         the overlap, and on that valve it kept metering and moved the boom 0.2-0.6 deg."""
         if self.sense == 0.0 or self._angle != self._angle or self._release != self._release:
