@@ -388,6 +388,15 @@ def main(argv=None) -> int:
                 state["lever"], state["fault"] = 0.0, None
             healthy = wait_damping(8.0)
             if not healthy:
+                # a fault at rest can leave a held load the controller no longer trusts until the
+                # valve opens (as when a load is picked up at rest): the operator moves the lever once
+                with lock:
+                    state["lever"] = 0.45
+                time.sleep(1.0)
+                with lock:
+                    state["lever"] = 0.0
+                healthy = wait_damping(8.0)
+            if not healthy:
                 print(f"cell {n}: not damping before it: {modes[-1][2][:160] if modes else ''}"
                       + (f" [bridge: {bridge_said[-1][:160]}]" if can and bridge_said else ""), file=sys.stderr)
             with lock:
@@ -407,8 +416,12 @@ def main(argv=None) -> int:
             reason = next((msg for t, m, msg in modes if t >= t_inject and m == "fallback"), "")
             outside = 0
             window = [(t, c) for t, c in cmds if t_inject <= t <= t_end]
+            # the mode each command was sent in: the last one reported 50 ms before it (a fault that
+            # clears within the cell ends the fallback; the recovery's ramp is not the lever's own)
+            mode_t = [t for t, _, _ in modes]
             for t, c in window:
-                in_fallback = fell and t > fell[0] + 0.05
+                j = bisect_right(mode_t, t - 0.05) - 1
+                in_fallback = fell and t > fell[0] + 0.05 and j >= 0 and modes[j][1] == "fallback"
                 if st == "rest":
                     if in_fallback and c != 0.0:
                         outside += 1

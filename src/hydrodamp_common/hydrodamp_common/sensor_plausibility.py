@@ -12,6 +12,13 @@ tens of microseconds):
   of the same section moves by more than ``moving_pa``. A live sensor's noise moves it past its
   quantisation within a few samples; an ideal, noise-free reading of a boom at rest with the valve
   closed is constant and is not flagged.
+- **frozen after it was alive**: a reading whose noise moved it past its step ``r`` times a second
+  (a low-pass of its moves over ``live_tau_s``) that then stays within its step for
+  max(``window_s``, ``missed_moves`` / r) - a live sensor misses that many expected moves in a row
+  with a chance of about e^-missed_moves. It is how a sensor that freezes with the boom at rest is
+  found (the noise is the only thing that moves then); a noise-free sensor never arms it. At a range
+  limit only with the valve closed: a workport that cavitates while the valve meters reads its
+  floor without noise, and so may one that is emptied to tank.
 - **supply contradicts a workport**: with the valve open beyond its saturation into a workport W
   (spool fully open, ``window_s`` long), oil flows from the pump to W through the fully open edge,
   so p_P >= p_W - tol (no pump pushes oil into a higher pressure; a load-check valve holds it, and
@@ -19,7 +26,9 @@ tens of microseconds):
   is the drop of the pump's whole flow across the fully open edge, rho/2 (Q_P / (c_d A_max))^2.
 
 - **stuck at a range limit**: a jump of more than ``flicker_pa`` in one sample onto a range limit
-  (a broken wire or a shorted transducer; at once); a reading at full scale (within a step of ``range_max``) for
+  (a broken wire or a shorted transducer; at once; ``rest_jump_pa`` with the valve closed on a
+  section whose workports are trapped chambers, where a chamber's pressure moves only with the
+  piston and the other chamber with it); a reading at full scale (within a step of ``range_max``) for
   ``window_s`` (a 4-20 mA transducer with a broken wire reads over range; no workport of the suite's
   machines reaches its sensor's full scale, the reliefs lie far below it); a raise reading at the
   range's floor for ``window_s`` while the valve meters into the raise workport (the supply lifts
@@ -36,7 +45,8 @@ tens of microseconds):
   than ``drift_pa`` on the raise side's area: the pair is named, which one drifted cannot be told).
   Only for a standing machine's sections whose workports are the cylinder's chambers (no
   counterbalance valves, whose pilot chambers trap the workports' oil at rest; not a wheel loader,
-  whose boom's load moves with the road); ``drift_pa`` 0 switches it off.
+  whose boom's load moves with the road); ``drift_pa`` 0 switches it off. A sample another check
+  finds faulty starts the held load afresh: it settles again on healthy readings after the fault.
 - **supply too low for damping**: below ``supply_min_pa``, half the supply's pressure with every
   section at rest (the load-sensing standby, or the constant flow's drop across the open centres):
   the pump is off or unloaded. The valve can then still let oil out of the raise chamber but not in,
@@ -73,6 +83,10 @@ class PlausibilityConfig:
     area_ratio: float = 1.0         # A_L / A_R: the load force in raise-side pressure, p_WR - ratio p_WL
     hold_settle_s: float = 2.0      # valve closed this long before the held load counts as settled
     hold_tau_s: float = 1.0         # its low-pass (the ringing after a stop dies out meanwhile)
+    rest_jump_pa: float = 5e5       # a jump onto a range limit with the trapped chambers' valve closed
+    live_rate: float = 20.0         # moves per second past its step that make a reading 'alive'
+    live_tau_s: float = 2.0         # the low-pass of its moves per second
+    missed_moves: float = 30.0      # expected moves a live reading may miss before it is frozen
     range_pa: tuple[float, float] = (-math.inf, math.inf)   # a reading at a range limit is clipped, not frozen
 
     def __post_init__(self) -> None:
@@ -87,21 +101,32 @@ class PlausibilityConfig:
 
 
 class FrozenReading:
-    """One pressure signal: how long it has stayed within its quantisation step."""
+    """One pressure signal: how long it has stayed within its quantisation step, and how often it
+    moved past it before (its moves per second, low-passed over ``tau_s``)."""
 
-    def __init__(self, step_pa: float):
-        self.step = step_pa
+    def __init__(self, step_pa: float, tau_s: float = 2.0):
+        self.step, self.tau = step_pa, tau_s
         self.anchor = math.nan      # the value it last moved to
         self.unchanged_s = 0.0
+        self.rate = 0.0             # moves per second
+        self.rate_at_anchor = 0.0   # ... when it last moved
 
     def update(self, value: float, dt: float) -> bool:
         """Returns True when the reading moved past its step (a new anchor)."""
+        k = min(dt / self.tau, 1.0)
         if not abs(value - self.anchor) <= self.step:       # also true for the first (NaN) anchor
+            if self.anchor == self.anchor:
+                self.rate += (1.0 / dt - self.rate) * k
             self.anchor = value
             self.unchanged_s = 0.0
+            self.rate_at_anchor = self.rate
             return True
+        self.rate -= self.rate * k
         self.unchanged_s += dt
         return False
+
+    def reset(self) -> None:
+        self.anchor, self.unchanged_s, self.rate, self.rate_at_anchor = math.nan, 0.0, 0.0, 0.0
 
 
 class Flicker:
@@ -158,7 +183,7 @@ class SectionPlausibility:
     def __init__(self, cfg: PlausibilityConfig, labels: tuple[str, str] = ("raise pressure", "lower pressure")):
         self.cfg = cfg
         self.labels = labels
-        self.readings = (FrozenReading(cfg.step_pa), FrozenReading(cfg.step_pa))
+        self.readings = (FrozenReading(cfg.step_pa, cfg.live_tau_s), FrozenReading(cfg.step_pa, cfg.live_tau_s))
         self.flicker = (Flicker(cfg), Flicker(cfg))
         self.held = HeldLoad(cfg)
         self.other_at_anchor = [math.nan, math.nan]   # the other workport when this one last moved
@@ -166,11 +191,19 @@ class SectionPlausibility:
         self.open_s = [0.0, 0.0]                      # fully open into raise / lower this long
         self.feed_s = [0.0, 0.0]                      # metering into raise / lower this long
         self.suspect: list[str | None] = [None, None]  # found frozen or stuck: the reason, until it moves
+        self.held_drifted = False
 
     def step(self, p_raise: float, p_lower: float, current: float, dt: float,
              p_supply: float | None = None) -> str | None:
         """One sample (Pa, normalised valve current as sent); the reason it is implausible, or None."""
+        why = self._check(p_raise, p_lower, current, dt, p_supply)
+        if why is not None and not self.held_drifted:
+            self.held.reset()       # a faulty sample is no load held: it settles again after the fault
+        return why
+
+    def _check(self, p_raise: float, p_lower: float, current: float, dt: float, p_supply: float | None) -> str | None:
         cfg = self.cfg
+        self.held_drifted = False
         a = abs(current)
         self.metering_s = self.metering_s + dt if a > cfg.overlap else 0.0
         into = 0 if current > 0.0 else 1
@@ -186,6 +219,7 @@ class SectionPlausibility:
         if cfg.drift_pa > 0.0:
             drift = self.held.update(p_raise, p_lower, a <= cfg.overlap, dt)
             if abs(drift) > cfg.drift_pa:
+                self.held_drifted = True
                 return (f"{self.labels[0]} and {self.labels[1]} drift apart with the valve closed: the load they "
                         f"hold moved {drift / 1e5:+.1f} bar (raise side) since it settled")
         if p_supply is not None and p_supply < cfg.supply_min_pa:
@@ -197,7 +231,8 @@ class SectionPlausibility:
                 self.other_at_anchor[k] = values[1 - k]
                 self.suspect[k] = None       # it moved: alive again
                 limit = self._at_limit(values[k])
-                if limit and abs(values[k] - last) > cfg.flicker_pa:
+                trapped = cfg.drift_pa > 0.0 and a <= cfg.overlap
+                if limit and abs(values[k] - last) > (cfg.rest_jump_pa if trapped else cfg.flicker_pa):
                     # a held pressure does not fall 20 bar onto the range floor in one sample: a
                     # broken wire, a shorted transducer (or a burst hose: a fault all the same)
                     self.suspect[k] = (f"{self.labels[k]}: jumped from {last / 1e5:.1f} bar to {limit} "
@@ -234,6 +269,10 @@ class SectionPlausibility:
         if r.unchanged_s < cfg.window_s:
             return None
         limit = self._at_limit(r.anchor)
+        if (r.rate_at_anchor >= cfg.live_rate and r.unchanged_s >= cfg.missed_moves / r.rate_at_anchor
+                and (not limit or a <= cfg.overlap)):
+            return (f"{self.labels[k]}: frozen at {r.anchor / 1e5:.2f} bar for {r.unchanged_s:.2f} s "
+                    f"(its noise moved it {r.rate_at_anchor:.0f} times a second before)")
         if limit == "full scale":
             return f"{self.labels[k]}: stuck at full scale ({r.anchor / 1e5:.1f} bar) for {r.unchanged_s:.2f} s"
         if limit == "zero":
@@ -253,7 +292,7 @@ class SectionPlausibility:
     def reset(self) -> None:
         self.suspect = [None, None]
         for r in self.readings:
-            r.anchor, r.unchanged_s = math.nan, 0.0
+            r.reset()
         self.flicker = (Flicker(self.cfg), Flicker(self.cfg))
         self.held.reset()
         self.metering_s = 0.0

@@ -182,3 +182,61 @@ def test_a_jump_onto_a_range_limit_is_a_fault_at_once():
     ramp = np.linspace(70e5, 0.0, 400)                     # a chamber emptying over 0.8 s: no fault
     why, _ = run(SectionPlausibility(CFG), ramp, noisy(20e5, 400, 1), np.zeros(400))
     assert why is None
+
+
+def test_a_live_reading_that_freezes_with_the_boom_at_rest_is_found():
+    """At rest the noise is all that moves a reading: one that stops moving after it moved a few
+    hundred times a second is frozen; a minute of a live one at rest is not, nor an ideal one."""
+    n = int(4.0 / DT)
+    raise_ = noisy(80e5, n)
+    raise_[n // 2:] = raise_[n // 2]                    # the ADC sticks at 2 s
+    why, i = run(SectionPlausibility(CFG), raise_, noisy(20e5, n, 1), np.zeros(n))
+    assert why is not None and "raise pressure: frozen at" in why and "times a second before" in why
+    assert 2.0 + 0.24 <= i * DT <= 2.0 + 0.3
+    n = int(60.0 / DT)
+    assert run(SectionPlausibility(CFG), noisy(80e5, n), noisy(20e5, n, 1), np.zeros(n))[0] is None
+
+
+def test_a_quiet_sensor_does_not_arm_the_frozen_at_rest_check():
+    # noise a third of the step: it rarely moves, a pause of a second is no fault
+    n = int(30.0 / DT)
+    why, _ = run(SectionPlausibility(CFG), noisy(80e5, n, sigma=0.04e5), noisy(20e5, n, 1), np.zeros(n))
+    assert why is None
+
+
+def test_a_workport_that_cavitates_while_the_valve_meters_is_not_frozen():
+    n = int(3.0 / DT)
+    # the load overruns the lowering: the lower workport falls over 0.2 s onto the floor and stays
+    # there, clipped (no noise below it)
+    t = np.arange(n) * DT
+    lower = np.clip(noisy(20e5, n, 1) - 25e5 * np.clip((t - 1.0) / 0.2, 0.0, 1.0), 0.0, None)
+    why, _ = run(SectionPlausibility(CFG), noisy(120e5, n), lower, np.full(n, 0.8))
+    assert why is None
+
+
+def trapped_cfg():
+    return PlausibilityConfig(resolution_pa=0.12e5, overlap=0.42, saturation=0.87, range_pa=(0.0, 500e5),
+                              drift_pa=15e5, area_ratio=0.5)
+
+
+def test_a_trapped_chamber_that_falls_onto_zero_with_the_valve_closed_is_found_at_once():
+    n = 1000
+    raise_ = noisy(11.8e5, n)
+    raise_[500:] = 0.0
+    why, i = run(SectionPlausibility(trapped_cfg()), raise_, noisy(240e5, n, 1), np.zeros(n))
+    assert why is not None and "jumped from" in why and "to zero" in why and i == 500
+    # without trapped chambers (a counterbalance valve's, say) such a fall is no fault at once
+    why, i = run(SectionPlausibility(CFG), raise_, noisy(240e5, n, 1), np.zeros(n))
+    assert why is None or i > 500 + 0.24 / DT
+
+
+def test_the_held_load_settles_again_after_another_fault():
+    """A fault at rest does not leave the held load's reference on faulty readings: after a second
+    of a sensor at full scale the pair is plausible again once the reading is back."""
+    n = int(12.0 / DT)
+    raise_ = noisy(100e5, n)
+    raise_[int(1.5 / DT):int(3.0 / DT)] = 500e5             # during the held load's settling
+    check = SectionPlausibility(trapped_cfg())
+    reasons = [check.step(pr, pl, 0.0, DT) for pr, pl in zip(raise_, noisy(30e5, n, 1))]
+    assert reasons[int(1.6 / DT)] is not None and "full scale" in reasons[int(1.6 / DT)]
+    assert all(r is None for r in reasons[int(3.5 / DT):]), next(r for r in reasons[int(3.5 / DT):] if r)
