@@ -290,7 +290,9 @@ def main(argv=None) -> int:
                                                    "input_timeout_s": 0.3, "authority": authority})
     rclpy.init()
     node = Node(f"fault_matrix_{os.getpid()}")
-    fresh = QoSProfile(depth=250, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+    # the relay forwards the newest samples: behind by more than a few (a loaded machine), the ones it
+    # never got to are dropped as a late sample would be, not sent on in a burst half a second old
+    fresh = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
     pubs = {name: node.create_publisher(FluidPressure, topic, fresh) for name, topic in SENSORS.items()}
     joy = node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
     state = {"fault": None, "since": 0.0, "lever": 0.0, "k": 0, "frozen": []}
@@ -419,16 +421,18 @@ def main(argv=None) -> int:
             # the mode each command was sent in: the last one reported 50 ms before it (a fault that
             # clears within the cell ends the fallback; the recovery's ramp is not the lever's own)
             mode_t = [t for t, _, _ in modes]
+            first_outside = ""
             for t, c in window:
                 j = bisect_right(mode_t, t - 0.05) - 1
                 in_fallback = fell and t > fell[0] + 0.05 and j >= 0 and modes[j][1] == "fallback"
                 if st == "rest":
-                    if in_fallback and c != 0.0:
-                        outside += 1
-                    elif not in_fallback:
-                        outside += not rest_lo - 1e-9 <= c <= rest_hi + 1e-9
-                elif in_fallback and abs(c - lever) > 1e-6:
-                    outside += 1
+                    out = (in_fallback and c != 0.0) or (not in_fallback and not rest_lo - 1e-9 <= c <= rest_hi + 1e-9)
+                else:
+                    out = in_fallback and abs(c - lever) > 1e-6
+                outside += out
+                if out and not first_outside:
+                    first_outside = (f" [first outside: {c:+.4f} at {(t - t_inject) * 1e3:.0f} ms, lever {lever:+.2f}, "
+                                     f"mode {modes[j][1] if j >= 0 else '?'} since {(t - modes[j][0]) * 1e3:.0f} ms]")
             moved_deg = math.nan
             if st == "rest":
                 ang_t = [t for t, _ in angles]
@@ -443,7 +447,7 @@ def main(argv=None) -> int:
             print(f"{sensor}.{kind}.{st}: {'%.0f ms' % detect_ms if fell else 'NOT DETECTED'}, {outside} outside"
                   f"{', boom %.3f deg' % moved_deg if st == 'rest' else ''}{'' if healthy else ', from fallback'}",
                   flush=True)
-            print(f"cell {n}/{len(cells)} {sensor}/{kind}/{st}: {reason[:120]}"
+            print(f"cell {n}/{len(cells)} {sensor}/{kind}/{st}: {reason[:120]}{first_outside}"
                   + (f" [bridge: {bridge_said[-1][:160]}]" if kind in CAN_FAULTS and bridge_said else ""),
                   file=sys.stderr, flush=True)
     finally:

@@ -39,10 +39,14 @@ JOY_PERIOD = 10          # samples between lever messages (the operator node's 5
 
 
 def record(machine, profile: OperatorProfile, path: str | Path, seed: int = 7, noise: bool = True,
-           dt: float = 0.002) -> int:
+           dt: float = 0.002, plant=None) -> int:
     """Write ``profile`` on ``machine`` (its load as given) to a new bag directory; returns the
     number of messages. The valve current applied over a sample is logged at the sample's start,
-    the readings at its end (as the plant node answers a command with the next sample)."""
+    the readings at its end (as the plant node answers a command with the next sample).
+
+    ``plant``: another simulator to record instead of the description's (the second plant, which
+    the description only names the topics of), stepped and read as the suite's; its angle sensors
+    in its reading's ``angles``."""
     T = TYPESTORE.types
     FP, IMU, JS, JOY = (T[n] for n in ("sensor_msgs/msg/FluidPressure", "sensor_msgs/msg/Imu",
                                        "sensor_msgs/msg/JointState", "sensor_msgs/msg/Joy"))
@@ -53,7 +57,7 @@ def record(machine, profile: OperatorProfile, path: str | Path, seed: int = 7, n
     angle_names = [s.joint.angle_name for s in machine.sections]
     has_angles = any(getattr(machine.sensors, a, None) is not None for a in ("angles", "boom_angle"))
     var = machine.sensors.pressure.noise ** 2
-    sim = make_simulator(machine, seed=seed, noise=noise, initial_angles=profile.initial_angles or None)
+    sim = plant or make_simulator(machine, seed=seed, noise=noise, initial_angles=profile.initial_angles or None)
     w = BagWriter(path)
     topics = {}
 
@@ -109,7 +113,8 @@ def record(machine, profile: OperatorProfile, path: str | Path, seed: int = 7, n
                                                  angular_velocity=V3(**ang), angular_velocity_covariance=cov0,
                                                  linear_acceleration=V3(**lin), linear_acceleration_covariance=cov0), t_ns)
         if has_angles:
-            put(JOINT_STATES.pattern, JS(header=hdr, name=angle_names, position=sim.measured_angles(),
+            measured = sim.measured_angles() if plant is None else np.asarray(rd.angles, float)
+            put(JOINT_STATES.pattern, JS(header=hdr, name=angle_names, position=measured,
                                               velocity=np.zeros(0), effort=np.zeros(0)), t_ns)
         tr = sim.truth()
         put(SIM_JOINT_STATES.pattern,

@@ -63,6 +63,7 @@ LEVEL = {Mode.DAMPING: DiagnosticStatus.OK, Mode.OPEN_LOOP: DiagnosticStatus.OK,
          Mode.RECOVERING: DiagnosticStatus.WARN, Mode.FALLBACK: DiagnosticStatus.ERROR}
 
 
+FIGURES = str.maketrans("", "", "0123456789.+-")   # deleted from a reason to compare it with the last one
 ANGLE_PARSE_S = 0.02     # s: how old the scheduling angle may be at most
 # what the controller reads once: changing them under a running supervisor would change what a
 # timeout or a sample means mid-way (use_sim_time is refused by the runner for every node)
@@ -545,8 +546,10 @@ class ControllerNode(Node):
         self.pub_cmd.publish(self.msg_cmd)
         if key is not None and not self.sim_time:      # on /clock the stamps are simulated: no latency
             self.latency.append(time.time() - (key[0] + 1e-9 * key[1]))
-        modes = [(s.mode, s.withdrawn is not None) for s in self.ctl.status]
-        if modes != self.last_modes:          # a change of mode is reported at once, not at the next second
+        # a change of mode, or of the reason (without the figures in it, which change every sample), is
+        # reported at once, not at the next second: a new fault during a fallback is news too
+        modes = [(s.mode, s.withdrawn is not None, (s.reason or "").translate(FIGURES)) for s in self.ctl.status]
+        if modes != self.last_modes:
             self.last_modes = modes
             self.publish_diagnostics()
 

@@ -15,9 +15,20 @@ Writes into ``--out``:
   (in units of the sensor's noise: 1.0 is as good as the sensor);
 - ``<bag>.png``: measured against simulated before and after, per bag.
 
+``--check BAG ...``: bags held back from the fit (another load, another motion). The description as
+it would be written must predict them better than the original (their residual RMS over every
+signal, each one's load fitted from its statics on both alike unless ``--check-loads-kg`` gives
+it), and a check bag's known load must hold the boom where the calibrated description's statics
+need it (within 15 % of the rated load); if not, nothing but the report and the plots is written
+and the command exits 3 with the reason: a fit that explains its own bags with wrong parameters (a
+model of another structure than the machine) is not passed on to the tuner.
+
 Ctrl-C stops the search and writes the best parameters met so far.
 
-    hydrodamp calibrate BAG [BAG ...] --machine excavator --out out/calibration
+    hydrodamp calibrate BAG [BAG ...] --machine excavator --out out/calibration [--check BAG ...]
+
+Exit code: 0 written; 1 the run failed or was interrupted; 2 bad input; 3 refused: the calibrated
+description does not predict the check bags better than the original.
 """
 from __future__ import annotations
 
@@ -25,6 +36,7 @@ import math
 import os
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -44,15 +56,20 @@ from hydrodamp_common.topics import (
     VALVE_COMMAND,
 )
 from hydrodamp_tuner.calibration import (
+    Check,
     Fit,
     Recording,
     apply,
     calibrate,
     calibrated_description,
+    check,
     default_parameters,
     select,
     simulate,
+    written_x,
 )
+
+EXIT_REFUSED = 3
 
 COMMAND = VALVE_COMMAND.pattern
 JOY = OPERATOR_JOY.pattern
@@ -159,7 +176,16 @@ def _plot(path: Path, rec: Recording, before, after, names: list[str]) -> None:
     plt.close(fig)
 
 
-def report_text(fit: Fit, machine_name: str, source: str, recordings: list[Recording], seconds: float) -> str:
+def refusal(fit: Fit, checked: Check) -> str | None:
+    """Why the calibrated description is not to be written after the held-out check, or None."""
+    if not checked.ratio < 1.0:
+        return (f"the calibrated description does not predict the check bags better than the original (residual "
+                f"{checked.after['all']:.3g} against {checked.before['all']:.3g} noise units)")
+    return checked.load_disagreement()
+
+
+def report_text(fit: Fit, machine_name: str, source: str, recordings: list[Recording], seconds: float,
+                checked: Check | None = None) -> str:
     lines = [f"# Calibration of {machine_name}", "",
              f"From {source}, {len(recordings)} recording(s): " + ", ".join(f"{r.name} ({r.t[-1]:.1f} s)" for r in recordings)
              + f"; {fit.evaluations} simulations in {seconds:.0f} s" + (" (interrupted: the best met so far)" if fit.interrupted else "") + ".",
@@ -175,6 +201,20 @@ def report_text(fit: Fit, machine_name: str, source: str, recordings: list[Recor
     not_id = [p.name for p in fit.parameters if not fit.identifiable.get(p.name)]
     lines += ["", "Not identified from these recordings (kept at the description's value): "
               + (", ".join(not_id) if not_id else "none") + ".", ""]
+    if checked is not None:
+        names = ", ".join(f"{n} ({checked.loads_before[n]:.0f} / {checked.loads_after[n]:.0f} kg)" for n in checked.loads_before)
+        lines += [f"Held-out check on {names} (loads on the description / the calibrated one), "
+                  "residual RMS in units of the sensor's noise:", "",
+                  "| signal | description | calibrated |", "|---|---|---|"]
+        for k in checked.before:
+            lines.append(f"| {k} | {checked.before[k]:.3g} | {checked.after.get(k, math.nan):.3g} |")
+        for n, fitted in checked.statics_after.items():
+            lines.append(f"\n{n}: known load {checked.loads_after[n]:.0f} kg; the calibrated description's statics "
+                         f"give {fitted:.0f} kg.")
+        why = refusal(fit, checked)
+        verdict = ("is the original (nothing identified): written" if not written_x(fit).any()
+                   else f"is NOT written (exit 3): {why}" if why else "predicts them better: written")
+        lines += ["", f"The calibrated description {verdict}; residual calibrated / description {checked.ratio:.3f}.", ""]
     return "\n".join(lines)
 
 
@@ -198,6 +238,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--params", nargs="*", default=None, metavar="NAME",
                     help="fit only the parameters whose name contains one of these (default: all of the declared set)")
     ap.add_argument("--loads-kg", default="", help="each bag's known load, comma-separated (default: fitted per bag)")
+    ap.add_argument("--check", nargs="+", default=[], metavar="BAG",
+                    help="bags held back from the fit that the calibrated description must predict better (exit 3 if not)")
+    ap.add_argument("--check-loads-kg", default="", help="each check bag's known load, comma-separated (default: from its statics)")
     ap.add_argument("--max-evaluations", type=int, default=40, help="solver iterations (each one Jacobian)")
     ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1), help="processes for the Jacobian")
     ap.add_argument("--scheduler", default="", help="a Dask scheduler's address to run the simulations on (default: this PC)")
@@ -213,10 +256,17 @@ def main(argv: list[str] | None = None) -> int:
         loads = [float(v) for v in a.loads_kg.split(",")] if a.loads_kg else [None] * len(a.bags)
         if len(loads) != len(a.bags):
             raise ConfigError("--loads-kg", a.loads_kg, f"needs one load per bag ({len(a.bags)})")
+        check_loads = [float(v) for v in a.check_loads_kg.split(",")] if a.check_loads_kg else [None] * len(a.check)
+        if len(check_loads) != len(a.check):
+            raise ConfigError("--check-loads-kg", a.check_loads_kg, f"needs one load per check bag ({len(a.check)})")
+        both = {Path(b).resolve().name for b in a.bags} & {Path(b).resolve().name for b in a.check}
+        if both:
+            raise ConfigError("--check", sorted(both)[0], "is a bag of the fit too: hold it back from the fit")
         out = Path(a.out)
         desc_out = out / f"{path.stem}_calibrated.yaml"
         cli.refuse_existing(desc_out, a.force)
         recs = [read_recording(b, machine, ld) for b, ld in zip(a.bags, loads)]
+        checks = [read_recording(b, machine, ld) for b, ld in zip(a.check, check_loads)]
         params = select(default_parameters(data, recs), a.params)
         print(f"calibrating {len(params)} parameters of {machine.name} on {len(recs)} recording(s)", file=sys.stderr)
         t0 = time.monotonic()
@@ -232,19 +282,36 @@ def main(argv: list[str] | None = None) -> int:
             if client is not None:
                 client.close()
         print(file=sys.stderr)
+        checked = None
+        if checks:
+            print(f"checking on {len(checks)} held-out recording(s)", file=sys.stderr)
+            checked = check(data, fit, checks)
         out.mkdir(parents=True, exist_ok=True)
-        rel = os.path.relpath(path, out.resolve())
-        header = (f"# {machine.name} calibrated by `hydrodamp calibrate` from {', '.join(r.name for r in recs)}:\n"
-                  f"# only the identified parameters (see calibration.md beside this file)\n")
-        desc_out.write_text(calibrated_description(rel, fit, header))
         for rec in recs:
             before = simulate(apply(data, params, fit.values0, np.zeros(len(params)), rec), rec)
             after = simulate(apply(data, params, fit.values0, fit.x, rec), rec)
             _plot(out / f"{rec.name}.png", rec, before, after, machine.section_names)
-        text = report_text(fit, machine.name, str(path), recs, time.monotonic() - t0)
+        written = apply(data, params, fit.values0, written_x(fit))
+        for rec in checks:
+            before = simulate(apply(data, [], {}, np.zeros(0), replace(rec, load_kg=checked.loads_before[rec.name])), rec)
+            after = simulate(apply(written, [], {}, np.zeros(0), replace(rec, load_kg=checked.loads_after[rec.name])), rec)
+            _plot(out / f"{rec.name}.png", rec, before, after, machine.section_names)
+        text = report_text(fit, machine.name, str(path), recs, time.monotonic() - t0, checked)
         (out / "calibration.md").write_text(text)
         print(text)
-        print(f"wrote {desc_out}, {out / 'calibration.md'} and {len(recs)} PNG(s)")
+        pngs = len(recs) + len(checks)
+        why = refusal(fit, checked) if checked is not None and written_x(fit).any() else None
+        if why:
+            print(f"hydrodamp calibrate: refused: {why}; {desc_out.name} not written, see {out / 'calibration.md'}",
+                  file=sys.stderr)
+            if desc_out.exists():
+                desc_out.unlink()         # --force: an earlier run's file is not left to be taken for this one's
+            return EXIT_REFUSED
+        rel = os.path.relpath(path, out.resolve())
+        header = (f"# {machine.name} calibrated by `hydrodamp calibrate` from {', '.join(r.name for r in recs)}:\n"
+                  f"# only the identified parameters (see calibration.md beside this file)\n")
+        desc_out.write_text(calibrated_description(rel, fit, header))
+        print(f"wrote {desc_out}, {out / 'calibration.md'} and {pngs} PNG(s)")
         return 130 if fit.interrupted else 0
     return cli.run("hydrodamp calibrate", body, a.debug)
 

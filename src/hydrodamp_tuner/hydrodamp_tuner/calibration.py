@@ -22,6 +22,13 @@ cov = s^2 (J^T J)^-1 with s^2 the residual variance; a parameter whose 1-sigma e
 bound, is reported as one the data cannot identify and is not written.
 
 The result is a description that ``extends:`` the original with only the fitted keys.
+
+A fit on a model of another structure than the machine's compensates what the model lacks with
+wrong parameters and still lowers its own residual; the Jacobian's 1-sigma, which assumes white
+residuals and a right model, does not show it. So the fit is checked on recordings it never saw
+(:func:`check`: another load or motion, held back): the description as it would be written -
+only the identified machine parameters - must predict them better than the original, each check
+recording's load fitted from its statics on each description alike where it is not known.
 """
 from __future__ import annotations
 
@@ -29,7 +36,7 @@ import copy
 import math
 from collections.abc import Callable
 from concurrent.futures import Executor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -449,3 +456,78 @@ def calibrated_description(extends: str, fit: Fit, header: str = "") -> str:
         d["sections"] = [{"name": s["name"], **{k: v for k, v in s.items() if k != "name"}} for s in d["sections"]]
     body = yaml.safe_dump({"extends": extends, **d}, sort_keys=False)
     return header + body
+
+
+LOAD_TOLERANCE = 0.15         # share of the rated load: a known load the statics put further off is not explained
+
+
+@dataclass
+class Check:
+    """The held-out recordings' residual RMS (sensor-noise units) on the original description and on
+    the one written (per signal and over all); each one's load as used (known or fitted, kg) and,
+    where it is known, the load the written description's statics give it."""
+    before: dict[str, float]
+    after: dict[str, float]
+    loads_before: dict[str, float]
+    loads_after: dict[str, float]
+    statics_after: dict[str, float] = field(default_factory=dict)
+    rated_kg: float = math.inf
+
+    @property
+    def ratio(self) -> float:
+        """after / before over every signal: below 1 the written description predicts them better."""
+        return self.after["all"] / self.before["all"]
+
+    def load_disagreement(self) -> str | None:
+        """Why a known load disagrees with the written description's statics (beyond
+        ``LOAD_TOLERANCE`` of the rated load), or None."""
+        for name, fitted in self.statics_after.items():
+            known = self.loads_after[name]
+            if abs(fitted - known) > LOAD_TOLERANCE * self.rated_kg:
+                return (f"{name}: its known load {known:.0f} kg holds the boom where the calibrated description "
+                        f"needs {fitted:.0f} kg (beyond {LOAD_TOLERANCE:.0%} of the rated {self.rated_kg:.0f} kg)")
+        return None
+
+
+def written_x(fit: Fit) -> np.ndarray:
+    """x as :func:`calibrated_description` writes it: the identified machine parameters, zero (the
+    original's value) for the rest and for every recording's own."""
+    return np.array([xi if p.recording is None and fit.identifiable.get(p.name) else 0.0
+                     for p, xi in zip(fit.parameters, fit.x)])
+
+
+def _with_own_load(data: dict, rec: Recording) -> tuple[Recording, float]:
+    """``rec`` with its load: the known one, else the one that best holds its statics on ``data``."""
+    if rec.load_kg is not None:
+        return rec, rec.load_kg
+    p = default_parameters(data, [rec])[-1]
+    v0 = {p.name: float(data["load"]["mass_kg"])}
+    x = first_guess(data, [p], v0, [rec])
+    load = value_of(p, v0[p.name], float(x[0]))
+    return replace(rec, load_kg=load), load
+
+
+def check(data: dict, fit: Fit, checks: list[Recording]) -> Check:
+    """The held-out recordings ``checks`` on the original description ``data`` and on the one the
+    fit writes (module docstring)."""
+    if not checks:
+        raise CalibrationError("no recordings to check the calibration on")
+    clash = [r.name for r in checks if any(p.recording == r.name for p in fit.parameters)]
+    if clash:
+        raise CalibrationError(f"{clash[0]}: a check recording was fitted too; hold it back from the fit")
+    after_data = apply(data, fit.parameters, fit.values0, written_x(fit))
+    out = []
+    for d in (data, after_data):
+        recs, loads = zip(*(_with_own_load(d, r) for r in checks))
+        by_signal: dict[str, list[np.ndarray]] = {}
+        for rec in recs:
+            dd = apply(d, [], {}, np.zeros(0), rec)
+            for k, v in residual_parts(dd, rec, simulate(dd, rec)).items():
+                by_signal.setdefault(k, []).append(v)
+        rms = {k: float(np.sqrt(np.mean(np.concatenate(v) ** 2))) for k, v in by_signal.items()}
+        every = np.concatenate([np.concatenate(v) for v in by_signal.values()])
+        rms["all"] = float(np.sqrt(np.mean(every ** 2)))
+        out.append((rms, {r.name: float(ld) for r, ld in zip(checks, loads)}))
+    statics = {r.name: _with_own_load(after_data, replace(r, load_kg=None))[1] for r in checks if r.load_kg is not None}
+    return Check(out[0][0], out[1][0], out[0][1], out[1][1], statics, float(data["load"]["max_mass_kg"]))
+

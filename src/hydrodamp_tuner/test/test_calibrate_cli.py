@@ -86,3 +86,81 @@ def test_bad_input_is_refused_with_the_reason(lowering_bag, tmp_path):
     r = subprocess.run(CALIBRATE + [str(lowering_bag), "--machine", "wheel_loader", "--out", str(tmp_path / "o")],
                        capture_output=True, text=True, timeout=120, cwd=REPO)
     assert r.returncode != 0 and "crane-type" in r.stderr, r.stderr
+
+
+@pytest.fixture(scope="module")
+def raising_bag(tmp_path_factory):
+    """Held back from the fit: another motion (a raise and its stop), the same machine and load."""
+    bag = tmp_path_factory.mktemp("bags") / "raising"
+    record(true_machine(), load_profiles(CONFIG / "cycles.yaml")["excavator_stop_after_raise"], bag, seed=9)
+    return bag
+
+
+def test_a_fit_that_predicts_the_held_out_bag_better_is_written(lowering_bag, raising_bag, tmp_path):
+    out = tmp_path / "cal"
+    r = subprocess.run(CALIBRATE + [str(lowering_bag), "--machine", "excavator", "--out", str(out), "--params",
+                                    "bulk_modulus", "load.mass", "--jobs", "2", "--check", str(raising_bag)],
+                       capture_output=True, text=True, timeout=600, cwd=REPO)
+    assert r.returncode == 0, r.stderr[-2000:]
+    report = (out / "calibration.md").read_text()
+    assert "Held-out check on raising" in report and "predicts them better: written" in report, report
+    row = next(x for x in report.split("Held-out check")[1].splitlines() if x.startswith("| all"))
+    before, after = (float(v) for v in row.split("|")[2:4])
+    assert after < 0.8 * before, row                       # the softer oil shows in the raise's stop too
+    # the check bag's load, from its statics on the calibrated description: the true 300 kg
+    load = float(report.split("Held-out check on raising (")[1].split("/")[1].split("kg")[0])
+    assert abs(load - 300.0) < 40.0, report
+    assert (out / "excavator_calibrated.yaml").exists() and (out / "raising.png").exists()
+
+
+def test_a_fit_that_predicts_the_held_out_bag_worse_is_refused(lowering_bag, tmp_path):
+    """The check bag is of an oil stiffer than the description's (0.85 against 0.7 GPa) while the
+    fit's bag says softer (0.56): the fitted oil predicts its own bag better and the check bag worse
+    than the original, and is not written."""
+    data = read_yaml_extends(CONFIG / "excavator.yaml")
+    C.set_value(data, "fluid.bulk_modulus_p0_pa", 0.85e9)
+    C.set_value(data, "load.mass_kg", 300.0)
+    stiff = tmp_path / "stiff_raising"
+    record(machine_from_data(data), load_profiles(CONFIG / "cycles.yaml")["excavator_stop_after_raise"], stiff, seed=9)
+    out = tmp_path / "cal"
+    out.mkdir()
+    (out / "excavator_calibrated.yaml").write_text("extends: an earlier run's\n")
+    r = subprocess.run(CALIBRATE + [str(lowering_bag), "--machine", "excavator", "--out", str(out), "--params",
+                                    "bulk_modulus", "--loads-kg", "300", "--jobs", "2", "--force",
+                                    "--check", str(stiff), "--check-loads-kg", "300"],
+                       capture_output=True, text=True, timeout=600, cwd=REPO)
+    assert r.returncode == 3, r.stderr[-2000:]
+    last = r.stderr.strip().splitlines()[-1]
+    assert last.startswith("hydrodamp calibrate: refused: the calibrated description does not predict the check bags "
+                           "better"), last
+    assert "Traceback" not in r.stderr
+    report = (out / "calibration.md").read_text()
+    assert "NOT written (exit 3)" in report, report
+    row = next(x for x in report.splitlines() if x.startswith("| fluid.bulk_modulus_p0_pa"))
+    assert abs(float(row.split("|")[3]) - 0.56e9) < 0.02e9, row             # the fit bag's oil, identified
+    fit_row = next(x for x in report.splitlines() if x.startswith("| p_raise"))
+    assert float(fit_row.split("|")[3]) < float(fit_row.split("|")[2])     # its own bag: better
+    assert not (out / "excavator_calibrated.yaml").exists()                # the earlier run's file gone too
+    assert (out / "stiff_raising.png").exists()
+
+
+def test_a_check_bag_that_is_a_fit_bag_is_refused(lowering_bag, tmp_path):
+    r = subprocess.run(CALIBRATE + [str(lowering_bag), "--machine", "excavator", "--out", str(tmp_path / "o"),
+                                    "--check", str(lowering_bag)], capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert r.returncode == 2 and "--check" in r.stderr and "hold it back" in r.stderr, r.stderr
+
+
+def test_a_check_bag_whose_known_load_the_statics_do_not_hold_is_refused(lowering_bag, raising_bag, tmp_path):
+    """The check bag carries 300 kg; told 100, the calibrated statics need about 300: refused, though
+    the softer oil predicts its pressures better."""
+    out = tmp_path / "cal"
+    r = subprocess.run(CALIBRATE + [str(lowering_bag), "--machine", "excavator", "--out", str(out), "--params",
+                                    "bulk_modulus", "--loads-kg", "300", "--jobs", "2",
+                                    "--check", str(raising_bag), "--check-loads-kg", "100"],
+                       capture_output=True, text=True, timeout=600, cwd=REPO)
+    assert r.returncode == 3, r.stderr[-2000:]
+    last = r.stderr.strip().splitlines()[-1]
+    assert last.startswith("hydrodamp calibrate: refused: raising: its known load 100 kg holds the boom where"), last
+    report = (out / "calibration.md").read_text()
+    assert "raising: known load 100 kg; the calibrated description's statics give" in report, report
+    assert not (out / "excavator_calibrated.yaml").exists()
