@@ -178,7 +178,10 @@ def default_parameters(data: dict, recordings: list[Recording]) -> list[Paramete
     """The uncertain values of a crane-type description a data sheet leaves open: per section the
     two line (dead) volumes, the two metering edges' areas and overlaps, the main spool's bandwidth and
     the cylinder's viscous friction; the oil's effective bulk modulus, the pressure sensors' offset;
-    and the load of each recording whose load is not known."""
+    and the load of each recording whose load is not known. With every recording's load known, each
+    section's link mass too (its static moment about the joint: a drawing's mass or centre of
+    gravity off by a fifth moves the held pressures as a load of a few hundred kg would; with a
+    load unknown the two cannot be told apart)."""
     if data.get("kind", "boom") != "boom":
         raise CalibrationError(f"calibration fits crane-type descriptions (crane, excavator); this one is kind {data['kind']!r}")
     out = [Parameter("fluid.bulk_modulus_p0_pa", bound=0.7)]
@@ -193,6 +196,8 @@ def default_parameters(data: dict, recordings: list[Recording]) -> list[Paramete
             out.append(Parameter(f"{base}.valve.{edge}.start", bound=0.4, lower=0.0, upper=float(e["end"]) - 0.05))
         out.append(Parameter(f"{base}.valve.spool_frequency_hz", bound=0.7))
         out.append(Parameter(f"{base}.cylinder.viscous_friction_n_s_m", bound=1.0))
+        if recordings and all(r.load_kg is not None for r in recordings) and "link" in s:
+            out.append(Parameter(f"{base}.link.mass_kg", bound=0.7))
     out.append(Parameter("sensors.pressure.offset_bar", kind="offset", bound=5.0, step=1.0, lower=-50, upper=50))
     max_load = float(data["load"]["max_mass_kg"])
     for r in recordings:
