@@ -13,6 +13,10 @@ from sensor_msgs.msg import FluidPressure, JointState, Joy
 from std_msgs.msg import Float64MultiArray
 
 
+def stamp_of(m) -> float:
+    return m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+
+
 def test_a_stop_on_the_second_plant_is_damped_live_and_the_boom_stays_put(processes, ros_node):
     procs = [processes.node("hydrodamp_second_plant.boom_node", "plant", {"load_kg": 300.0}),
              processes.node("hydrodamp_estimator.estimator_node", "estimator", {"machine": "open_centre_boom"}),
@@ -52,9 +56,12 @@ def test_a_stop_on_the_second_plant_is_damped_live_and_the_boom_stays_put(proces
     lever[0] = 0.0
     stamp_release = ros_node.get_clock().now().nanoseconds * 1e-9       # the plant stamps on the same clock
     spin_until(ros_node, play, 4.5)
+    # on a loaded machine this process reads the 500 Hz topics behind the plant: wait until the
+    # plant's samples of 4.5 s after the release have been read, not for 4.5 s of this clock only
+    spin_until(ros_node, lambda: play() or (truth and stamp_of(truth[-1]) > stamp_release + 4.5), 30.0)
     for p in procs:
         assert p.poll() is None, processes.log(p)
-    stamps = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in truth])
+    stamps = np.array([stamp_of(m) for m in truth])
     angles = np.degrees([m.position[0] for m in truth])
     released = float(np.interp(stamp_release, stamps, angles))
     assert released - start > 4.0                                   # the boom rose

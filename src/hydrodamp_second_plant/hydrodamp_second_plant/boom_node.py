@@ -12,6 +12,7 @@ deadlines (a late sample is still taken), as the suite's plant node does.
 from __future__ import annotations
 
 import math
+import sys
 import threading
 import time
 from dataclasses import replace
@@ -96,6 +97,10 @@ class BoomNode(Node):
             self.loop.join(timeout=2.0)
 
     def run_loop(self) -> None:
+        # the executor thread must hand the GIL back when a sample is due: with the default 5 ms
+        # switch interval the loop lost ticks beside the 500 Hz command callbacks on a loaded
+        # machine and the simulated boom fell behind the wall clock (as hydrodamp_plant's node)
+        sys.setswitchinterval(2e-4)
         next_t = time.monotonic()
         while not self.stopping.is_set() and rclpy.ok():
             next_t += self.period
