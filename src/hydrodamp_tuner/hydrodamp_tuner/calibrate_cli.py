@@ -28,7 +28,8 @@ Ctrl-C stops the search and writes the best parameters met so far.
     hydrodamp calibrate BAG [BAG ...] --machine excavator --out out/calibration [--check BAG ...]
 
 Exit code: 0 written; 1 the run failed or was interrupted; 2 bad input; 3 refused: the calibrated
-description does not predict the check bags better than the original.
+description does not predict the check bags better than the original, or a check bag's known load
+does not hold the boom where its statics need.
 """
 from __future__ import annotations
 
@@ -176,7 +177,7 @@ def _plot(path: Path, rec: Recording, before, after, names: list[str]) -> None:
     plt.close(fig)
 
 
-def refusal(fit: Fit, checked: Check) -> str | None:
+def refusal(checked: Check) -> str | None:
     """Why the calibrated description is not to be written after the held-out check, or None."""
     if not checked.ratio < 1.0:
         return (f"the calibrated description does not predict the check bags better than the original (residual "
@@ -211,7 +212,7 @@ def report_text(fit: Fit, machine_name: str, source: str, recordings: list[Recor
         for n, fitted in checked.statics_after.items():
             lines.append(f"\n{n}: known load {checked.loads_after[n]:.0f} kg; the calibrated description's statics "
                          f"give {fitted:.0f} kg.")
-        why = refusal(fit, checked)
+        why = refusal(checked)
         verdict = ("is the original (nothing identified): written" if not written_x(fit).any()
                    else f"is NOT written (exit 3): {why}" if why else "predicts them better: written")
         lines += ["", f"The calibrated description {verdict}; residual calibrated / description {checked.ratio:.3f}.", ""]
@@ -300,7 +301,7 @@ def main(argv: list[str] | None = None) -> int:
         (out / "calibration.md").write_text(text)
         print(text)
         pngs = len(recs) + len(checks)
-        why = refusal(fit, checked) if checked is not None and written_x(fit).any() else None
+        why = refusal(checked) if checked is not None and written_x(fit).any() else None
         if why:
             print(f"hydrodamp calibrate: refused: {why}; {desc_out.name} not written, see {out / 'calibration.md'}",
                   file=sys.stderr)
