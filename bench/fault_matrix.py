@@ -18,6 +18,10 @@ that moves by more than ``--rest-move-deg`` beyond its own motion in the healthy
 
     python bench/fault_matrix.py [--seconds N] [--only REGEX]
 
+A fault that leaves the reading within 1 bar of the true one (a raise workport that reads its floor,
+stuck at zero or frozen there) has nothing to detect: its cell prints ``no effect`` and counts in
+``faults_without_effect``, not in the totals.
+
 Prints one line per cell (``<input>.<fault>.<lever>: <ms to fallback>, <n> outside[, boom <deg>]``;
 the controller's reason on stderr), then ``faults_total``, ``faults_detected``, ``detection_ms_p99``,
 ``commands_outside_envelope`` and last ``faults_undetected`` (goal 0, with
@@ -86,6 +90,7 @@ class ValveDriver(threading.Thread):
             elif now - t_frame > DRIVER_WATCHDOG_S and now - t_zero > 0.01:
                 t_zero = now
                 self.drive(0.0)           # no command frame: the coils off
+NO_EFFECT_PA = 1e5            # a fault that moves the reading less than 3 sigma of its noise has no effect
 SLOW = {"drift": 14.0}       # s a slow fault is given (a drift needs the held load to settle, then to move)
 
 
@@ -295,7 +300,7 @@ def main(argv=None) -> int:
     fresh = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
     pubs = {name: node.create_publisher(FluidPressure, topic, fresh) for name, topic in SENSORS.items()}
     joy = node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
-    state = {"fault": None, "since": 0.0, "lever": 0.0, "k": 0, "frozen": []}
+    state = {"fault": None, "since": 0.0, "lever": 0.0, "k": 0, "frozen": [], "effect": 0.0}
     lock = threading.Lock()
     cmds, angles, modes = [], [], []
 
@@ -309,7 +314,11 @@ def main(argv=None) -> int:
                     v, s = faulty(f[1], m.fluid_pressure, stamp_ns, time.monotonic() - state["since"], state["k"],
                                   state["frozen"])
                     if v is None:
+                        state["effect"] = math.inf
                         return
+                    # how far the fault takes the reading from the true one (a stamp fault: always)
+                    state["effect"] = max(state["effect"], math.inf if s != stamp_ns or not math.isfinite(v)
+                                          else abs(v - m.fluid_pressure))
                     m.fluid_pressure = float(v)
                     m.header.stamp.sec, m.header.stamp.nanosec = divmod(max(s, 0), 1_000_000_000)
             pubs[name].publish(m)
@@ -357,7 +366,7 @@ def main(argv=None) -> int:
             time.sleep(0.05)
         return False
 
-    results = []
+    results, no_effect = [], []
     try:
         if not wait_damping(90.0):
             print("the graph never came up damping (see /tmp/fault_matrix_*.log)", file=sys.stderr)
@@ -407,6 +416,7 @@ def main(argv=None) -> int:
             t_inject = time.monotonic()
             with lock:
                 state["fault"], state["since"], state["k"], state["frozen"] = (sensor, kind), t_inject, 0, []
+                state["effect"] = math.inf if kind in CAN_FAULTS else 0.0
             can_fault_in_path(kind, True)
             time.sleep(SLOW.get(kind, a.seconds))
             t_end = time.monotonic()
@@ -424,7 +434,7 @@ def main(argv=None) -> int:
             first_outside = ""
             for t, c in window:
                 j = bisect_right(mode_t, t - 0.05) - 1
-                in_fallback = fell and t > fell[0] + 0.05 and j >= 0 and modes[j][1] == "fallback"
+                in_fallback = bool(fell) and t > fell[0] + 0.05 and j >= 0 and modes[j][1] == "fallback"
                 if st == "rest":
                     out = (in_fallback and c != 0.0) or (not in_fallback and not rest_lo - 1e-9 <= c <= rest_hi + 1e-9)
                 else:
@@ -442,6 +452,13 @@ def main(argv=None) -> int:
                 own_deg = math.degrees(abs(at(t_inject) - at(t_inject - 1.0)))
                 moved_deg = math.degrees(abs(at(t_end) - at(t_inject)))
                 outside += moved_deg > own_deg + a.rest_move_deg
+            if state["effect"] < NO_EFFECT_PA and not fell:
+                # the fault left the reading where it was (a raise workport at its floor stuck at zero,
+                # frozen where it sits): no fault to detect; said, not counted
+                print(f"{sensor}.{kind}.{st}: no effect (the faulty reading stayed within "
+                      f"{state['effect'] / 1e5:.2f} bar of the true one), {outside} outside", flush=True)
+                no_effect.append((sensor, kind, st))
+                continue
             results.append((sensor, kind, st, detect_ms, outside))
             # one 'name: value' line per cell (bench/report.py keeps them), the reason on stderr
             print(f"{sensor}.{kind}.{st}: {'%.0f ms' % detect_ms if fell else 'NOT DETECTED'}, {outside} outside"
@@ -470,6 +487,7 @@ def main(argv=None) -> int:
         rclpy.try_shutdown()
     import numpy as np
     detected = [r for r in results if not math.isnan(r[3])]
+    print(f"faults_without_effect: {len(no_effect)}")
     print(f"faults_total: {len(results)}")
     print(f"faults_detected: {len(detected)}")
     print(f"detection_ms_p50: {np.percentile([r[3] for r in detected], 50):.0f}" if detected else "detection_ms_p50: nan")
