@@ -22,8 +22,12 @@ $(STAMP): requirements.txt $(foreach p,$(PACKAGES),src/$(p)/setup.py)
 	$(PY) -m pip install -q --no-deps $(foreach p,$(PACKAGES),-e src/$(p))
 	touch $(STAMP)
 
+# pytest-xdist workers: the real-time tests one after another on one, the CPU-bound ones beside
+# them at a low priority (conftest.py); TEST_JOBS=0 runs everything in this process
+TEST_JOBS ?= auto
+
 test: $(STAMP)
-	$(PY) -m pytest $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(TEST_JOBS) $(PYTEST_ARGS)
 
 demo: $(STAMP)
 	$(PY) -m hydrodamp_bringup.demo --out out/demo --force

@@ -61,23 +61,88 @@ def warm_numba_cache() -> float:
     return time.monotonic() - t0
 
 
-# Tests that run nodes in real time (over DDS, or a bus thread in-process): with pytest-xdist they
-# run one after another on one worker (--dist loadgroup), the CPU-bound in-process tests beside them.
-# Two real-time graphs at once on two cores missed their deadlines (stale samples, timeouts).
+# Tests that run nodes in real time (over DDS, or a bus thread in-process). Under pytest-xdist they
+# run one after another on one worker, the CPU-bound tests beside them on the other at a low
+# priority: two real-time graphs at once on two cores missed their deadlines (stale samples,
+# timeouts), and so did one graph beside a CPU-bound test at the same priority. The grouping is by
+# module, from the node id alone, because the scheduler in the controlling process never sees the
+# tests' fixtures or marks (xdist's own `--dist loadgroup` relies on a node-id rewrite that pytest
+# 9.2 ignores: pytest-xdist#1386); a test that takes a real-time fixture outside these modules is a
+# collection error.
+REALTIME = "realtime"
 REALTIME_FIXTURES = {"processes", "ros_node"}
 REALTIME_MODULES = {"test_can_bridge_node", "test_lean_executor", "test_crane_graph", "test_excavator_graph",
-                    "test_wheel_loader_graph", "test_launcher", "test_parameter_fuzz", "test_colcon_build",
-                    "test_estimator_node", "test_plant_node", "test_inspect_and_param", "test_commissioning_guide",
-                    "test_ros_runtime", "test_recorder", "test_player", "test_tuner_live", "test_controller_node"}
+                    "test_wheel_loader_graph", "test_second_plant_graph", "test_launcher", "test_parameter_fuzz",
+                    "test_colcon_build", "test_estimator_node", "test_plant_node", "test_inspect_and_param",
+                    "test_commissioning_guide", "test_ros_runtime", "test_recorder", "test_player",
+                    "test_tuner_live", "test_controller_node"}
+# CFS weights: a nice-15 thread gets 36/1060 of a core a nice-0 one wants, and every idle moment
+BACKGROUND_NICE = 15
+
+
+def scope_of(nodeid: str) -> str:
+    """The unit a worker takes whole: the real-time group, or the test's file (a module's expensive
+    fixtures - the damaged files of test_bad_input, a tuned schedule - are built once)."""
+    path = nodeid.split("::", 1)[0]
+    return REALTIME if Path(path).stem in REALTIME_MODULES else path
 
 
 def pytest_collection_modifyitems(config, items):
-    # the other tests of a file stay together too: a module's expensive fixtures (the damaged files
-    # of test_bad_input, a tuned schedule) are built once per worker that runs one of its tests
-    for item in items:
-        module = getattr(item.module, "__name__", "").rsplit(".", 1)[-1]
-        realtime = module in REALTIME_MODULES or REALTIME_FIXTURES & set(getattr(item, "fixturenames", ()))
-        item.add_marker(pytest.mark.xdist_group("realtime" if realtime else str(item.path)))
+    stray = sorted({item.nodeid.split("::", 1)[0] for item in items
+                    if REALTIME_FIXTURES & set(getattr(item, "fixturenames", ())) and scope_of(item.nodeid) != REALTIME})
+    if stray:
+        raise pytest.UsageError(f"{', '.join(stray)}: uses a real-time fixture ({', '.join(sorted(REALTIME_FIXTURES))}) "
+                                "but is not in conftest.REALTIME_MODULES")
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_make_scheduler(config, log):
+    """`-n N` (with `--dist load`, the default, or `loadgroup`): the real-time group first, on one
+    worker, each other file whole on any."""
+    if config.getoption("dist") not in ("load", "loadgroup"):
+        return None
+    from xdist.scheduler import LoadScopeScheduling
+
+    class RealTimeFirst(LoadScopeScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            return scope_of(nodeid)
+
+        def _assign_work_unit(self, node) -> None:
+            if REALTIME in self.workqueue:
+                self.workqueue.move_to_end(REALTIME, last=False)
+            super()._assign_work_unit(node)
+    return RealTimeFirst(config, log)
+
+
+def pytest_runtest_setup(item):
+    """On a worker, a CPU-bound test runs at BACKGROUND_NICE, a real-time one at 0 where the worker
+    may raise its priority again (niceness only goes up without privileges: the real-time group is
+    handed out first, so its worker meets the CPU-bound tests after it)."""
+    if os.environ.get("PYTEST_XDIST_WORKER") is None:
+        return
+    want = 0 if scope_of(item.nodeid) == REALTIME else BACKGROUND_NICE
+    if os.getpriority(os.PRIO_PROCESS, 0) == want:
+        return
+    if want:
+        # with the kernel's autogroups (sched_autogroup_enabled) CFS shares the CPU between
+        # sessions first and only then by nice within each: every node a real-time test starts
+        # runs in a session of its own, so the worker takes one too and lowers that session's
+        # weight (measured: thread nices alone left the graphs' samples 200 ms stale)
+        try:
+            os.setsid()
+        except OSError:
+            pass            # already a session leader
+    try:
+        Path("/proc/self/autogroup").write_text(str(want))
+    except OSError:
+        pass                # no autogroups, or not allowed to lower the nice again
+    # niceness is per thread on Linux: every thread of the worker (BLAS and numba pools started at
+    # import spin at the old one); what they start later inherits it
+    for tid in os.listdir("/proc/self/task"):
+        try:
+            os.setpriority(os.PRIO_PROCESS, int(tid), want)
+        except (PermissionError, ProcessLookupError):
+            pass
 
 
 def pytest_sessionstart(session):
