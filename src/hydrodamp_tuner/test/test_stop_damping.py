@@ -76,17 +76,22 @@ def test_the_excavators_stops_are_damped_at_every_load_and_the_boom_stays_put():
 def test_the_cranes_damped_stops_leave_the_boom_where_the_open_loop_does_and_quiet():
     """Every crane stop in its plan, the whole shipped schedule (the moving tables during the motion,
     the rest tables after it): the boom ends within 0.3 deg of the open loop's angle, creeps less than
-    0.1 deg in the 10 s after, gets no command once settled, and rings no more than open loop over
-    the stop (nor much more after it). Rest tables tuned after an undamped motion left it up to 1.7 deg off here
+    0.1 deg in the 10 s after, gets no command once settled, and rings less than the open loop over
+    the stop, at every stop by 5 % and over the set by 20 % on average (nor much more after it). Rest tables tuned after an undamped motion left it up to 1.7 deg off here
     (100 deg, 1000 kg, after a raise); tuned on the 2.5 s alone, at 130 deg / 1000 kg the boom crept
     0.23 deg with its rod chamber cavitated, and at 100 deg / 500 kg the tip rang on 1.2 x the open
     loop's after the window."""
     plan, machine, schedule = shipped("crane")
     stops = [e for e in plan.episodes if e.at_rest]
     assert {e.direction for e in stops} == {"rest_after_raise", "rest_after_lower"}
+    ratios = []
     for ep in stops:
         t0, k, ol, cl, settled = damped_stop(plan, machine, schedule, ep)
-        assert tip_vibration(cl, t0) < 1.02 * tip_vibration(ol, t0), ep.name
+        ratios.append(tip_vibration(cl, t0) / tip_vibration(ol, t0))
+        # damped, not merely no worse: the open loop (and zero gains) score 1.0 here; the shipped
+        # schedule's worst stop measured 0.91 (100 deg, 500 kg, after a raise), short of the seed's
+        # "about 30 %" (0.7)
+        assert ratios[-1] < 0.95, (ep.name, ratios[-1])
         t1 = t0 + WINDOW_S
         late = [integral_abs(r.time, r.accelerometers[:, 0, 1], t1, t1 + CREEP_S, highpass_hz=0.5) for r in (ol, cl)]
         # no ringing on; behind its moving tables 100 deg / 500 kg after a raise rings on 1.31 x the open
@@ -96,3 +101,4 @@ def test_the_cranes_damped_stops_leave_the_boom_where_the_open_loop_does_and_qui
         assert abs(np.degrees(cl.angles[end, k].mean() - ol.angles[end, k].mean())) < 0.3, ep.name
         assert abs(np.degrees(cl.angles[-10:, k].mean() - cl.angles[end, k].mean())) < 0.1, ep.name   # no creep
         assert np.count_nonzero(cl.currents[settled:, k]) == 0, ep.name
+    assert np.mean(ratios) < 0.8, ratios         # measured 0.74 over the 12 stops
