@@ -88,8 +88,8 @@ def scope_of(nodeid: str) -> str:
 
 
 def pytest_collection_modifyitems(config, items):
-    stray = sorted({item.nodeid.split("::", 1)[0] for item in items
-                    if REALTIME_FIXTURES & set(getattr(item, "fixturenames", ())) and scope_of(item.nodeid) != REALTIME})
+    stray = sorted({item.nodeid.split("::", 1)[0] for item in items if scope_of(item.nodeid) != REALTIME
+                    and REALTIME_FIXTURES & set(getattr(item, "fixturenames", ()))})
     if stray:
         raise pytest.UsageError(f"{', '.join(stray)}: uses a real-time fixture ({', '.join(sorted(REALTIME_FIXTURES))}) "
                                 "but is not in conftest.REALTIME_MODULES")

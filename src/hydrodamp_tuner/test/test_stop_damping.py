@@ -77,8 +77,9 @@ def test_the_cranes_damped_stops_leave_the_boom_where_the_open_loop_does_and_qui
     """Every crane stop in its plan, the whole shipped schedule (the moving tables during the motion,
     the rest tables after it): the boom ends within 0.3 deg of the open loop's angle, creeps less than
     0.1 deg in the 10 s after, gets no command once settled, and rings less than the open loop over
-    the stop, at every stop by 5 % and over the set by 20 % on average (nor much more after it). Rest tables tuned after an undamped motion left it up to 1.7 deg off here
-    (100 deg, 1000 kg, after a raise); tuned on the 2.5 s alone, at 130 deg / 1000 kg the boom crept
+    the stop, at every stop by 5 % and over the set by 20 % on average (nor much more after it).
+    Rest tables tuned after an undamped motion left it up to 1.7 deg off here (100 deg, 1000 kg,
+    after a raise); tuned on the 2.5 s alone, at 130 deg / 1000 kg the boom crept
     0.23 deg with its rod chamber cavitated, and at 100 deg / 500 kg the tip rang on 1.2 x the open
     loop's after the window."""
     plan, machine, schedule = shipped("crane")
