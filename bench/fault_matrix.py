@@ -90,6 +90,8 @@ class ValveDriver(threading.Thread):
             elif now - t_frame > DRIVER_WATCHDOG_S and now - t_zero > 0.01:
                 t_zero = now
                 self.drive(0.0)           # no command frame: the coils off
+
+
 NO_EFFECT_PA = 1e5            # a fault that moves the reading less than 3 sigma of its noise has no effect
 SLOW = {"drift": 14.0}       # s a slow fault is given (a drift needs the held load to settle, then to move)
 

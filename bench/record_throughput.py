@@ -6,11 +6,14 @@ controller at the crane suite's SCHED_FIFO priority unless `--normal-scheduler`)
 ``--seconds`` (default 600), then stops the plant first, then the others, and reads the bag back.
 What was published is counted exactly: the plant runs on the simulated clock (in real time), so every
 sample's stamp is a whole multiple of the 2 ms period - a sequence number - and its final
-/diagnostics (in the bag) name the last sample it sent. Every topic of the plant (its sensor and
+/diagnostics (in the bag) name the last sample it sent (or, where they are missing, the newest stamp
+in the bag bounds it). Every topic of the plant (its sensor and
 truth topics: nine at 500 Hz, the bulk of the suite's traffic) must be in the bag without a gap from
 the first sample its subscription got to that last one; no slack. (The estimator publishes only the
 samples it steps, so a gap in its outputs is its own, counted as ``missed`` in its diagnostics.)
-Prints per topic published and recorded, the recorder's own dropped count, the CPU share of every
+Prints per topic published and recorded, the recorder's own counts (``recorder_dropped``: its
+writer's queue full; ``recorder_lost``: what DDS lost before the recorder took it, from the writers'
+sequence numbers - the two together should account for what is missing), the CPU share of every
 process, and last `dropped: N` (samples missing from the bag over all those topics).
 """
 from __future__ import annotations
@@ -46,6 +49,7 @@ def main() -> None:
     ap.add_argument("--without", nargs="*", default=[], choices=["estimator", "controller"],
                     help="leave these out (to see what the recorder does with more CPU)")
     ap.add_argument("--normal-scheduler", action="store_true", help="no SCHED_FIFO for plant and controller")
+    ap.add_argument("--reader-depth", type=int, default=None, help="the recorder's reader_depth (default: its own)")
     args = ap.parse_args()
     from hydrodamp_bags.reader import read_messages
     rt = {n: f"realtime_priority:={0 if args.normal_scheduler else suite_priority(n)}"
@@ -58,7 +62,8 @@ def main() -> None:
         procs["estimator"] = node("hydrodamp_estimator.estimator_node", rt["estimator"], sim)
     if "controller" not in args.without:
         procs["controller"] = node("hydrodamp_controller.controller_node", rt["controller"], sim)
-    procs["recorder"] = node("hydrodamp_bags.recorder_node", f"output:={bag}", rt["recorder"], sim)
+    depth = [] if args.reader_depth is None else [f"reader_depth:={args.reader_depth}"]
+    procs["recorder"] = node("hydrodamp_bags.recorder_node", f"output:={bag}", rt["recorder"], sim, *depth)
     time.sleep(8.0)                                   # start-up, discovery, first compiled calls
     c0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
     t0 = time.monotonic()
@@ -76,7 +81,7 @@ def main() -> None:
     checked = TOPICS
     stamps = {t: [] for t in checked}
     last = None
-    rec_dropped = 0
+    rec_dropped, rec_lost = 0, {}
     for topic, t_ns, m in read_messages(bag, [*checked, "/diagnostics"]):
         if topic == "/diagnostics":
             for st in m.status:
@@ -85,25 +90,30 @@ def main() -> None:
                     last = int(vals["last_sample_stamp_ns"])
                 elif st.name == "hydrodamp_recorder":
                     rec_dropped = int(vals["dropped"])
+                    rec_lost = dict((t, int(n)) for t, _, n in (x.rpartition(": ") for x in vals["lost_topics"].split(", ") if x))
         elif topic == "/hydrodamp/sim/supply_power":
             stamps[topic].append(round(m.data[0] * 1e9))
         else:
             stamps[topic].append(m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)
-    if last is None:
-        raise SystemExit("the plant's final diagnostics are not in the bag: nothing to count against")
-    missing = 0
-    for t in checked:
-        k = {round(x / PERIOD_NS) for x in stamps[t]}
+    samples = {t: {round(x / PERIOD_NS) for x in stamps[t]} for t in checked}
+    for t, k in samples.items():
         if not k:
             raise SystemExit(f"{t}: not in the bag at all")
-        published = round(last / PERIOD_NS) - min(k) + 1
-        recorded = len([x for x in k if x <= round(last / PERIOD_NS)])
+    # the last sample sent: the plant's final word, or (a plant starved of its executor thread under
+    # load has published no diagnostics for the last seconds: measured) the newest stamp in the bag
+    end = max([max(k) for k in samples.values()] + ([round(last / PERIOD_NS)] if last is not None else []))
+    missing = 0
+    for t, k in samples.items():
+        published, recorded = end - min(k) + 1, len(k)
         missing += published - recorded
-        print(f"{t}: published {published}, recorded {recorded}")
+        print(f"{t}: published {published}, recorded {recorded}, the recorder says lost {rec_lost.get(t, 0)}")
     for n, share in cpu.items():
         print(f"cpu_{n}_pct: {100 * share:.0f}")
     print(f"cpu_suite_cores: {sum(cpu.values()):.2f}")
     print(f"recorder_dropped: {rec_dropped}")
+    print(f"recorder_lost: {sum(rec_lost.get(t, 0) for t in checked)}")
+    print(f"recorder_lost_all_topics: {sum(rec_lost.values())}")
+    print(f"plant_final_diagnostics_in_bag: {int(last is not None and round(last / PERIOD_NS) >= end)}")
     print(f"seconds_compared: {len(stamps[TOPICS[0]]) * PERIOD_NS * 1e-9:.0f}")
     print(f"dropped: {missing}")
 

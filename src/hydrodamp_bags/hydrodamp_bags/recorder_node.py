@@ -7,8 +7,10 @@ durability where it offers one. Callbacks only hand the bytes to :class:`BagWrit
 receive time is the message's log time, as rosbag2's recorder does: DDS's receive stamp (the
 system clock), or on /clock the node's clock when the callback runs - one clock either way, never
 going back on a topic. SIGINT and SIGTERM close the bag; after a SIGKILL ``bag_recover BAG`` makes a
-readable bag of what was flushed (and fsynced: :mod:`writer`). Dropped messages (queue full) are
-counted on /diagnostics; there should be none at the suite's rates. A writer that fails (disk full,
+readable bag of what was flushed (and fsynced: :mod:`writer`). Dropped messages (the writer's
+queue full) are counted on /diagnostics, and so are the messages DDS lost before the recorder took
+them (a subscription's ``reader_depth`` overflowed while the recorder was starved; counted from the
+writers' sequence numbers, :mod:`dds_losses`); either is a WARN and is said again when the bag closes. A writer that fails (disk full,
 an I/O error) is an ERROR on /diagnostics within ``WRITER_CHECK_S`` and ends the recorder: one line,
 exit 1.
 
@@ -33,6 +35,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from hydrodamp_common.errors import BagError
 from hydrodamp_common.ros_runtime import declare_table, describe, spin_node
 
+from .dds_losses import DdsLosses
 from .writer import BagWriter, offered_qos
 
 DEFAULT_TOPICS = r"^/hydrodamp/.*|^/diagnostics$|^/clock$"
@@ -59,6 +62,8 @@ PARAMETERS = (
     ("output", "", describe("bag directory to create; empty = out/bags/<date-time>")),
     ("topics", DEFAULT_TOPICS, describe("regular expression of the topics to record")),
     ("discovery_period_s", 0.5, describe("how often new topics are looked for", 0.05, 60.0)),
+    ("reader_depth", 1000, describe("messages each topic's subscription holds until the recorder takes them; "
+     "DDS drops the oldest beyond (counted as lost)", 10, 1_000_000, integer=True)),
     ("queue_size", 200000, describe("messages waiting for the writer before new ones are dropped",
      1000, 10_000_000, integer=True)),
     ("flush_period_s", 1.0, describe("close the MCAP chunk and flush this often (what a SIGKILL can lose)", 0.1, 60.0)),
@@ -80,7 +85,9 @@ class RecorderNode(Node):
         self.writer = BagWriter(out, queue_size=gp("queue_size").value, flush_period_s=gp("flush_period_s").value,
                                 split_seconds=gp("split_seconds").value, split_bytes=int(gp("split_mb").value * 2**20))
         self.subs: dict[str, object] = {}
+        self.reader_depth = gp("reader_depth").value
         self.received = 0
+        self.losses = DdsLosses()
         self.sim_time = bool(self.get_parameter("use_sim_time").value)
         self.last_log_ns: dict[str, int] = {}
         self.not_recorded: list[str] = []
@@ -94,6 +101,8 @@ class RecorderNode(Node):
 
     def discover(self) -> None:
         for topic, types in self.get_topic_names_and_types():
+            if self.subs.get(topic) is not None:
+                self.losses.writers(topic, self.count_publishers(topic))
             if topic in self.subs or not self.pattern.search(topic) or len(types) != 1:
                 continue
             try:
@@ -105,9 +114,10 @@ class RecorderNode(Node):
                 continue
             latched = any(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
                           for i in self.get_publishers_info_by_topic(topic))
-            qos = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
+            qos = QoSProfile(depth=self.reader_depth, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self.writer.add_topic(topic, types[0], offered_qos(transient_local=latched))
+            self.losses.writers(topic, self.count_publishers(topic))
             self.subs[topic] = self.create_subscription(
                 cls, topic, lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
 
@@ -118,6 +128,7 @@ class RecorderNode(Node):
         hundreds of times per topic); never before the topic's last (a sample the executor took
         late is logged with the one before it)."""
         self.received += 1
+        self.losses.received(topic, info.get("publication_sequence_number"))
         t = self.get_clock().now().nanoseconds if self.sim_time else info["received_timestamp"]
         # before the first /clock the node clock reads 0: what arrives then is logged at 0, the
         # start of the simulation (negative times cannot be stored)
@@ -141,18 +152,29 @@ class RecorderNode(Node):
             self.failed = True
             print(f"recorder: {e}", file=sys.stderr, flush=True)
             return
-        self.get_logger().info(f"closed {', '.join(stats.bags)}: {stats.written} messages, {stats.dropped} dropped")
+        self.get_logger().info(f"closed {', '.join(stats.bags)}: {stats.written} messages, {stats.dropped} dropped, "
+                               f"{self.losses.total} lost in DDS")
+        if self.losses.total:     # said where the engineer looks when the recording ends, not only in the log
+            print(f"recorder: {self.losses.total} messages lost before the recorder took them "
+                  f"({self.lost_topics()}): raise reader_depth or give the recorder more CPU", file=sys.stderr, flush=True)
+
+    def lost_topics(self) -> str:
+        return ", ".join(f"{t}: {n}" for t, n in self.losses.by_topic().items())
 
     def publish_diagnostics(self) -> None:
         s = self.writer.stats
         st = DiagnosticStatus(name="hydrodamp_recorder", hardware_id=s.bags[-1] if s.bags else "")
-        st.level = DiagnosticStatus.WARN if s.dropped else DiagnosticStatus.OK
-        st.message = f"{s.dropped} messages dropped" if s.dropped else "recording"
+        lost = self.losses.total
+        st.level = DiagnosticStatus.WARN if s.dropped or lost else DiagnosticStatus.OK
+        st.message = "; ".join([f"{s.dropped} messages dropped"] * bool(s.dropped)
+                               + [f"{lost} messages lost in DDS before the recorder took them"] * bool(lost)) or "recording"
         if self.writer.error is not None:
             st.level = DiagnosticStatus.ERROR
             st.message = f"bag writer failed, recording stopped: {self.writer.error!r}"
         vals = {"topics": str(sum(1 for v in self.subs.values() if v is not None)), "received": str(self.received),
-                "written": str(s.written), "dropped": str(s.dropped), "queued": str(self.writer.queued),
+                "written": str(s.written), "dropped": str(s.dropped), "lost": str(lost), "lost_topics": self.lost_topics(),
+                "unchecked_topics": ", ".join(self.losses.unchecked()),
+                "queued": str(self.writer.queued),
                 "bag": s.bags[-1] if s.bags else "", "not_recorded": ", ".join(self.not_recorded)}
         st.values = [KeyValue(key=k, value=v) for k, v in vals.items()]
         arr = DiagnosticArray(status=[st])

@@ -1,5 +1,6 @@
 """The recorder node with the plant in separate processes: round trip, clean stop, SIGKILL + recovery."""
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -11,7 +12,8 @@ import pytest
 from conftest import REPO, Inbox, spin_until
 
 rclpy = pytest.importorskip("rclpy")
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader
 from sensor_msgs.msg import FluidPressure
 
@@ -144,6 +146,47 @@ def test_ctrl_c_pressed_again_while_the_bag_closes_keeps_the_bag(processes, ros_
     _, msgs = recorded(bag)          # closed: read with its metadata, the 500 Hz pressure in it
     assert len(msgs) > 100
     processes.stop(plant)
+
+
+def test_what_dds_lost_before_the_recorder_took_it_is_counted_and_said(processes, ros_node, tmp_path):
+    """A subscription of 10 messages and a burst of 3000: DDS drops most of the burst at the
+    recorder's reader, and its writer never sees them. The recorder counts them from the publisher's
+    sequence numbers: what the bag holds plus what it says it lost is every message published from
+    the first it got to the last, exactly - on /diagnostics as a WARN, and again when it stops."""
+    topic = "/hydrodamp/test/burst"
+    pub = ros_node.create_publisher(FluidPressure, topic, QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE))
+    diag = Inbox()
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    bag = tmp_path / "burst"
+    rec = processes.node("hydrodamp_bags.recorder_node", "recorder", {"output": str(bag), "reader_depth": 10})
+    sent = 0
+
+    def send(n: int, pause_s: float) -> None:
+        nonlocal sent
+        for _ in range(n):
+            pub.publish(FluidPressure(fluid_pressure=float(sent)))
+            sent += 1
+            if pause_s:
+                spin_until(ros_node, lambda: False, pause_s)
+    assert spin_until(ros_node, lambda: pub.get_subscription_count() > 0, 30.0), processes.log(rec)
+    send(20, 0.02)                                   # the pair is up and carrying
+    send(3000, 0.0)
+    send(20, 0.02)                                   # a loss at the burst's end shows as a jump here
+    assert spin_until(ros_node, lambda: any(kv.key == "lost" and int(kv.value) > 0 for d in diag[-3:]
+                                            for st in d.status for kv in st.values), 5.0), processes.log(rec)
+    warn = [st for d in diag for st in d.status if st.name == "hydrodamp_recorder"][-1]
+    assert warn.level == DiagnosticStatus.WARN and "lost in DDS" in warn.message, warn
+    assert processes.stop(rec) == 0, processes.log(rec)
+    said = re.search(r"recorder: (\d+) messages lost before the recorder took them \(([^)]*)\)", processes.log(rec))
+    assert said, processes.log(rec)
+    lost = int(said.group(1))
+    assert said.group(2) == f"{topic}: {lost}"
+    with AnyReader([bag]) as r:
+        c = next(c for c in r.connections if c.topic == topic)
+        got = [round(r.deserialize(raw, c.msgtype).fluid_pressure) for _, _, raw in r.messages([c])]
+    assert got == sorted(set(got)) and got[-1] == sent - 1, (got[:5], got[-5:], sent)
+    assert lost > 1000, lost                                              # the case happened
+    assert len(got) + lost == got[-1] - got[0] + 1, (len(got), lost, got[0], got[-1])
 
 
 def check_mcap_independently(mcap_path: Path) -> dict[str, list[int]]:

@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 from .can_mapping import DriverFeedback, Mapping
 
-
 SENT_KEPT = 3       # frames of the command a report is compared with (30 ms at the 10 ms frame period)
 
 

@@ -28,6 +28,7 @@ from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
 )
+from rclpy.duration import Duration
 from rclpy.exceptions import InvalidHandle, ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -55,6 +56,8 @@ STOP_POLL_S = 0.1
 # process exits 1 and says so. A launcher waits its grace (5 s) before SIGKILL; run alone, the
 # node has no other way out, its signals being ignored during the teardown (spin_node).
 TEARDOWN_LIMIT_S = 15.0
+# s a stopping node waits, at most, for its readers to acknowledge its last messages
+ACK_LIMIT_S = 1.0
 
 # Parameters rclpy or the runner declare on every node (not in the nodes' tables).
 RUNNER_PARAMETERS = ("use_sim_time", "realtime_priority", "start_type_description_service")
@@ -380,6 +383,7 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
         if node is not None:
             if hasattr(node, "stop"):
                 node.stop()
+            wait_for_acks(node, ACK_LIMIT_S)
             node.destroy_node()
         rclpy.try_shutdown()
         # stopped: ignored from here on, or the interpreter's exit (which puts SIG_DFL back in place
@@ -388,6 +392,21 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
         watchdog.cancel()
     return 1 if getattr(node, "failed", False) else 0
+
+
+def wait_for_acks(node, limit_s: float) -> None:
+    """Wait, at most ``limit_s`` in all, until every reliable reader has acknowledged what the node's
+    publishers sent: destroyed at once, a writer takes its last samples with it (a plant's final
+    /diagnostics, which a recording is checked against, missed the bag now and then)."""
+    end = time.monotonic() + limit_s
+    for pub in list(node.publishers):
+        left = end - time.monotonic()
+        if left <= 0.0:
+            return
+        try:
+            pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9)))
+        except (InvalidHandle, _rclpy.RCLError):
+            return    # the context is already shut down: nothing more goes out
 
 
 def _hung_teardown(prog: str) -> None:
