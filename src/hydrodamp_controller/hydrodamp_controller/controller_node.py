@@ -136,6 +136,21 @@ class ControllerNode(Node):
         declare_table(self, PARAMETERS)
         self.now = monotonic_or_sim_clock(self)   # ages in simulated time on a lockstep graph
         self.sim_time = self.get_parameter("use_sim_time").value
+        self._configure()
+        self._clear_inputs()
+        self._subscribe()
+        gp = self.get_parameter
+        self.pub_cmd = self.create_publisher(Float64MultiArray, VALVE_COMMAND.pattern, SENSOR_PUB_QOS)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.msg_cmd = Float64MultiArray()
+        self.create_timer(1.0 / gp("watchdog_hz").value, self.watchdog)
+        self.create_timer(1.0, self.publish_diagnostics)
+        self.get_logger().info(f"damping controller for {self.machine.name} ({', '.join(self.names)}), "
+                               f"feedback={self.schedule.feedback}, mode={gp('mode').value}")
+
+    def _configure(self) -> None:
+        """The machine, the schedule and the controller from the start-up parameters; the live
+        gain parameters of the schedule's tables; the ceilings and the commissioning state."""
         gp = self.get_parameter
         if gp("mode").value not in MODES:
             raise ConfigError("mode", gp("mode").value, f"must be one of {', '.join(MODES)}")
@@ -175,6 +190,9 @@ class ControllerNode(Node):
         self.add_on_set_parameters_callback(self.on_set_parameters)
         self.add_post_set_parameters_callback(self.after_set_parameters)
 
+    def _clear_inputs(self) -> None:
+        """No input yet: every latest value unknown and infinitely old, the stamp checks' history empty."""
+        gp = self.get_parameter
         n = len(self.names)
         self.command = np.zeros(n)
         self.t_command = -math.inf
@@ -204,6 +222,10 @@ class ControllerNode(Node):
         self.pending: dict[tuple[int, int], dict[int, float]] = {}
         self.last_modes = None
 
+    def _subscribe(self) -> None:
+        """The inputs this schedule and this machine need, and no more."""
+        gp = self.get_parameter
+        n = len(self.names)
         # shallow queues: a controller that fell behind must act on the newest sample, not work
         # through a backlog (with depth 200 the command lagged its sample by 0.2-2 s under load)
         fresh = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
@@ -249,13 +271,6 @@ class ControllerNode(Node):
             # the second reading: across the boom on the crane (Imu y), vertical on the loader (Imu z)
             self.accel_axis = cfg.message_axes[1] if cfg is not None else "y"
             self.create_subscription(Imu, IMU.name(accelerometer=acc), self.on_imu, SENSOR_QOS)
-        self.pub_cmd = self.create_publisher(Float64MultiArray, VALVE_COMMAND.pattern, SENSOR_PUB_QOS)
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self.msg_cmd = Float64MultiArray()
-        self.create_timer(1.0 / gp("watchdog_hz").value, self.watchdog)
-        self.create_timer(1.0, self.publish_diagnostics)
-        self.get_logger().info(f"damping controller for {self.machine.name} ({', '.join(self.names)}), "
-                               f"feedback={self.schedule.feedback}, mode={gp('mode').value}")
 
     # -- parameters --------------------------------------------------------------------------
     def _apply_overrides(self, changed: dict) -> None:
