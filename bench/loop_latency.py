@@ -14,6 +14,7 @@ Prints `name: value` lines; last line `latency_p99_ratio_vs_echo: N`.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import signal
 import subprocess
@@ -66,7 +67,7 @@ while not stop:
 print(" ".join(f"{x:.6f}" for x in lat[1000:]))
 '''
 PROBE = r'''
-import sys, time, rclpy
+import json, sys, time, rclpy
 from rclpy.node import Node
 from diagnostic_msgs.msg import DiagnosticArray
 rclpy.init(); n = Node("bench_loop_probe"); last = {}
@@ -78,7 +79,7 @@ n.create_subscription(DiagnosticArray, "/diagnostics", cb, 50)
 end = time.monotonic() + float(sys.argv[1])
 while time.monotonic() < end:
     rclpy.spin_once(n, timeout_sec=0.1)
-print(" ".join(f"{k}={v}" for k, v in last.items()))
+print(json.dumps(last))   # values may hold spaces (a reason, the last live changes)
 '''
 
 
@@ -114,7 +115,7 @@ def main() -> None:
     dt = time.monotonic() - t0
     cpu = {p.pid: (cpu_seconds(p.pid) - c0[p.pid]) / dt for p in (plant, est, ctl)}
     stop(ctl, est, plant)
-    vals = dict(kv.split("=", 1) for kv in out.split())
+    vals = json.loads(out) if out.strip() else {}
     if "latency_p99_ms" not in vals:
         print("controller reported no latency (did it receive samples?)", file=sys.stderr)
         raise SystemExit(1)
