@@ -179,6 +179,9 @@ def test_the_can_suite_runs_a_recorded_drive_through_bridge_estimator_controller
     assert not any(alive(q) for q in children)
     with AnyReader([bag]) as r:
         counts = {c.topic: c.msgcount for c in r.connections}
-    for topic in ("/hydrodamp/outer_boom/pressure/raise", "/hydrodamp/operator/joy", "/hydrodamp/valve/command",
-                  "/hydrodamp/estimator/joint_states"):
+    for topic in ("/hydrodamp/outer_boom/pressure/raise", "/hydrodamp/operator/joy", "/hydrodamp/valve/command"):
         assert counts.get(topic, 0) > 500, (topic, counts)
+    # the estimator steps the newest sample and skips what it cannot keep up with (counted as missed
+    # on its diagnostics): beside the bridge, controller and recorder it stepped 1509 of 4887 samples
+    # alone on this 2-core machine, 275 of 7450 in a full parallel test run
+    assert counts.get("/hydrodamp/estimator/joint_states", 0) > 100, counts

@@ -74,9 +74,6 @@ def parameter(name, v) -> Parameter:
     return Parameter(name=name, value=pv)
 
 
-@pytest.mark.xfail(strict=False, reason="known, open (issue 30): behind a flood of parameter calls the controller "
-                   "takes its Joy up to more than 1 s late, so a released lever is passed through late (measured "
-                   "2026-12-20, on this commit and on the one before it)")
 def test_no_live_setting_breaks_the_envelope(processes, ros_node):
     machine = load_machine(config_dir() / "excavator.yaml")
     shaper = metering_maps(machine)[0]
@@ -91,11 +88,15 @@ def test_no_live_setting_breaks_the_envelope(processes, ros_node):
     executor = SingleThreadedExecutor()
     executor.add_node(observer)
     joy = observer.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
-    t0 = time.monotonic()
+    # every time on one clock, the system clock DDS stamps a sample with as its writer sends it: the
+    # commands and pressures are timed by their publishers' sending (MessageInfo source_timestamp),
+    # not by when this process got round to them - a stall of this observer's thread behind the
+    # hypothesis work would otherwise date commands sent before a lever change after it
+    t0 = time.time()
     levers: list[tuple[float, float]] = []      # (when published, lever): the timer runs late while hypothesis works
 
     def publish_lever():
-        now = time.monotonic()
+        now = time.time()
         levers.append((now, lever_at(now - t0)))
         j = Joy(axes=[levers[-1][1]])
         j.header.stamp = observer.get_clock().now().to_msg()    # a lever queued behind the calls ages out
@@ -103,9 +104,9 @@ def test_no_live_setting_breaks_the_envelope(processes, ros_node):
     observer.create_timer(0.02, publish_lever)
     cmds, pressures = [], []
     observer.create_subscription(Float64MultiArray, "/hydrodamp/valve/command",
-                                 lambda m: cmds.append((time.monotonic(), m.data[0])), 2000)
+                                 lambda m, info: cmds.append((info["source_timestamp"] * 1e-9, m.data[0])), 2000)
     observer.create_subscription(FluidPressure, "/hydrodamp/boom/pressure/raise",
-                                 lambda m: pressures.append((time.monotonic(), m.fluid_pressure)), 2000)
+                                 lambda m, info: pressures.append((info["source_timestamp"] * 1e-9, m.fluid_pressure)), 2000)
     spinning = threading.Event()
     spinning.set()
 
@@ -167,10 +168,8 @@ def run_fuzz(processes, ros_node, ctl, plant, cmds, pressures, levers, t0, shape
     for (ta, a), (tb, b) in zip(cmds, cmds[1:]):
         assert math.isfinite(b) and -1.0 <= b <= 1.0, (tb, b)
         c = lever(tb)
-        # the lever reaches the controller, and its command this observer, late on two loaded cores
-        # (a Float64MultiArray has no stamp: the observer can only time a command by its arrival):
-        # 0.35 s measured once. A lever counts once it has been the same for SETTLE_S. (With 1.0 s
-        # the test still fails: the lag behind the parameter calls is the controller's, see the xfail.)
+        # the lever reaches the controller late on two loaded cores (a command is timed by its
+        # sending, a lever by its publishing): a lever counts once it has been the same for SETTLE_S
         i, j = bisect_right(lever_t, ta - SETTLE_S), bisect_right(lever_t, tb)
         if i < 1 or any(v != c for _, v in levers[i - 1:j]):
             continue                                   # near a lever change: which lever applies is unclear
