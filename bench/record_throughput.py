@@ -90,7 +90,7 @@ def main() -> None:
                     last = int(vals["last_sample_stamp_ns"])
                 elif st.name == "hydrodamp_recorder":
                     rec_dropped = int(vals["dropped"])
-                    rec_lost = dict((t, int(n)) for t, _, n in (x.rpartition(": ") for x in vals["lost_topics"].split(", ") if x))
+                    rec_lost = {t: int(n) for t, _, n in (x.rpartition(": ") for x in vals["lost_topics"].split(", ") if x)}
         elif topic == "/hydrodamp/sim/supply_power":
             stamps[topic].append(round(m.data[0] * 1e9))
         else:

@@ -39,7 +39,9 @@ class DdsLosses:
 
     def received(self, topic: str, seq: int | None) -> None:
         """A sample with publication sequence number ``seq`` (None: the rmw gives none) arrived."""
-        s = self.topics.setdefault(topic, TopicSequence())
+        s = self.topics.get(topic)      # a topic no discovery has seen yet is not counted
+        if s is None:
+            return
         if seq is None or not s.single_writer or s.suspended:
             s.last = None
             return
