@@ -52,7 +52,9 @@ def test_a_stop_on_the_second_plant_is_damped_live_and_the_boom_stays_put(proces
     assert sensor[-1].name == ["theta"] and 20e5 < p_raise[-1].fluid_pressure < 80e5     # the load on the bore
     start = np.degrees(truth[-1].position[0])
     lever[0] = 1.0
-    spin_until(ros_node, play, 1.0)
+    # on until the boom rose 5 deg (about 1 s): a plant that loses ticks on a loaded machine (it gives
+    # a lag of more than ten samples up, as a real-time loop must) rose 2.5 deg in one second once
+    spin_until(ros_node, lambda: play() or np.degrees(truth[-1].position[0]) - start > 5.0, 5.0)
     lever[0] = 0.0
     stamp_release = ros_node.get_clock().now().nanoseconds * 1e-9       # the plant stamps on the same clock
     spin_until(ros_node, play, 4.5)

@@ -360,7 +360,11 @@ def test_a_bad_stamp_or_a_dead_supply_sends_the_sample_to_fallback(processes, ro
     # (the last 0.3 s of the 0.8 s), whatever the loaded test loop's own pace
     late = cmd[-150:] if case == "driver_silent" else cmd[n + 50:]
     assert len(late) > 50 and all(m.data[0] == 0.0 for m in late)   # pass-through of the lever at rest: no current
-    send(1.0)
-    assert spin_until(ros_node, lambda: values(boom()[-1])["mode"] == "damping", 3.0) or \
-        values(boom()[-1])["mode"] in ("damping", "recovering")
+    # healthy again: back to damping (the report of a change comes at once; fed all along, since an
+    # input left alone goes stale within 0.1 s and sends it back to fallback)
+    m = len(boom())
+    deadline = time.monotonic() + 5.0
+    while time.monotonic() < deadline and not any(values(s)["mode"] == "damping" for s in boom()[m:]):
+        send(0.2)
+    assert any(values(s)["mode"] == "damping" for s in boom()[m:]), [s.message for s in boom()[m:]]
     assert processes.stop(proc) == 0, processes.log(proc)

@@ -8,6 +8,7 @@ the gains the tuner reports, that episodes wait for the enable and a release dro
 vibration limit.
 """
 import csv
+import math
 import re
 import sys
 import time
@@ -204,17 +205,24 @@ def test_every_episode_plays_the_lever_for_exactly_the_profiles_time(processes, 
     assert spin_until(ros_node, lambda: tuner.poll() is not None, 180), processes.log(tuner)
     assert tuner.returncode == 0, processes.log(tuner)
     # the lever's own stamps (the tuner's clock: /clock in lockstep): on at 0.3 s, off at 1.3 s
-    runs, on = [], None
+    # A run the observer joined late (its first message already off zero: discovery of the tuner's
+    # publisher by this node came after the tuner's by the controller, 0.9 s late once under CI's
+    # load) cannot be timed; it is counted, not measured.
+    runs, on, joined_late, last = [], None, 0, None
     for m in inbox:
         t = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
         if m.axes[1] != 0.0 and on is None:
-            on = t
+            if last is None:
+                joined_late += 1
+                on = math.nan
+            else:
+                on = t
         elif m.axes[1] == 0.0 and on is not None:
-            runs.append(t - on)
+            if on == on:
+                runs.append(t - on)
             on = None
-    # three episodes (open loop, two iterations), each with the lever on 1.0 for one second
-    # (within a period: in lockstep the tuner polls /clock, and under CI's load a poll came 6 ms late)
-    assert len(runs) == 3 and all(abs(d - 1.0) < 0.011 for d in runs), runs
+        last = m.axes[1]
+    assert len(runs) + joined_late == 3 and len(runs) >= 2 and all(abs(d - 1.0) < 0.011 for d in runs), (runs, joined_late)
 
 
 def test_a_result_is_written_only_if_better_beyond_the_runs_spread():
