@@ -12,8 +12,9 @@ without a frame, as real drivers do). The ``valve`` input's faults are the bus g
 cannot reopen it while the fault lasts), the driver's feedback missing, a fault code, and a driver
 that measures 0 mA whatever it is sent. Per cell it records the time from the
 injection to the controller's fallback on /diagnostics, and the commands outside the envelope:
-with the lever at rest, any command while in fallback that is not the lever's own, any command
-before the fallback beyond the band the authority allows through the metering map, and a boom
+with the lever at rest, any command while in fallback that is not zero, any command outside it
+beyond the band the authority allows through the metering map; while metering, any command in
+fallback that is neither the lever passed through nor zero (a lever message gone stale); and a boom
 that moves by more than ``--rest-move-deg`` beyond its own motion in the healthy second before.
 
     python bench/fault_matrix.py [--seconds N] [--only REGEX]
@@ -327,19 +328,23 @@ def main(argv=None) -> int:
         return cb
     for name, topic in SENSORS.items():
         node.create_subscription(FluidPressure, f"/raw{topic}", relay(name), fresh)
+    # commands, angles and modes are timed by their publishers' sending (the DDS source timestamp, on
+    # the system clock), not by when this process's one thread got round to them: behind the 500 Hz
+    # relay on a loaded machine it took a diagnostics array before commands sent earlier, and those
+    # commands, dated after the fallback's report, counted as outside the envelope
     node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command",
-                             lambda m: cmds.append((time.monotonic(), m.data[0])), 2000)
+                             lambda m, info: cmds.append((info["source_timestamp"] * 1e-9, m.data[0])), 2000)
     node.create_subscription(JointState, "/hydrodamp/sim/joint_states",
-                             lambda m: angles.append((time.monotonic(), m.position[0])), 2000)
+                             lambda m, info: angles.append((info["source_timestamp"] * 1e-9, m.position[0])), 2000)
 
     bridge_said = []
 
-    def on_diag(d):
+    def on_diag(d, info):
         for s in d.status:
             if s.name == "hydrodamp_can_bridge: bus":
                 bridge_said.append(s.message)
             if s.name == "hydrodamp_controller: boom":
-                modes.append((time.monotonic(), {kv.key: kv.value for kv in s.values}.get("mode"), s.message))
+                modes.append((info["source_timestamp"] * 1e-9, {kv.key: kv.value for kv in s.values}.get("mode"), s.message))
     node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 100)
 
     def send_lever():
@@ -415,13 +420,13 @@ def main(argv=None) -> int:
             with lock:
                 state["lever"] = lever
             time.sleep(1.0)                                     # a healthy second: the boom's own motion
-            t_inject = time.monotonic()
+            t_inject = time.time()                   # the observations' clock (above)
             with lock:
-                state["fault"], state["since"], state["k"], state["frozen"] = (sensor, kind), t_inject, 0, []
+                state["fault"], state["since"], state["k"], state["frozen"] = (sensor, kind), time.monotonic(), 0, []
                 state["effect"] = math.inf if kind in CAN_FAULTS else 0.0
             can_fault_in_path(kind, True)
             time.sleep(SLOW.get(kind, a.seconds))
-            t_end = time.monotonic()
+            t_end = time.time()
             with lock:
                 state["fault"], state["lever"] = None, 0.0
             can_fault_in_path(kind, False)
@@ -430,17 +435,22 @@ def main(argv=None) -> int:
             reason = next((msg for t, m, msg in modes if t >= t_inject and m == "fallback"), "")
             outside = 0
             window = [(t, c) for t, c in cmds if t_inject <= t <= t_end]
-            # the mode each command was sent in: the last one reported 50 ms before it (a fault that
-            # clears within the cell ends the fallback; the recovery's ramp is not the lever's own)
+            # the mode each command was sent in: fallback if it was reported from 50 ms before the
+            # command to 50 ms after it (a fault that clears within the cell ends the fallback, and the
+            # recovery's first command - at rest it jumps the overlap - goes out just before its report)
             mode_t = [t for t, _, _ in modes]
             first_outside = ""
             for t, c in window:
                 j = bisect_right(mode_t, t - 0.05) - 1
-                in_fallback = bool(fell) and t > fell[0] + 0.05 and j >= 0 and modes[j][1] == "fallback"
+                k = bisect_right(mode_t, t + 0.05)
+                in_fallback = (bool(fell) and t > fell[0] + 0.05 and j >= 0
+                               and all(m == "fallback" for _, m, _ in modes[j:k]))
                 if st == "rest":
                     out = (in_fallback and c != 0.0) or (not in_fallback and not rest_lo - 1e-9 <= c <= rest_hi + 1e-9)
                 else:
-                    out = in_fallback and abs(c - lever) > 1e-6
+                    # the lever passed through, or zero: a lever message older than the controller's
+                    # timeout (the bench's own timer late on a loaded machine) closes the valve
+                    out = in_fallback and c != 0.0 and abs(c - lever) > 1e-6
                 outside += out
                 if out and not first_outside:
                     first_outside = (f" [first outside: {c:+.4f} at {(t - t_inject) * 1e3:.0f} ms, lever {lever:+.2f}, "

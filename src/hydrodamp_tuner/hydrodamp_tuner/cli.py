@@ -204,11 +204,12 @@ def offline(args) -> int:
             _response_plot(plan, r, out, [q for q in kept + finished if not q.episode.at_rest])
 
     interrupted = False
+    results: list[PointResult] | None = None
     t0 = time.monotonic()
     try:
         if args.scheduler:
             with dask_executor(args.scheduler) as ex:
-                tune_plan(plan, ex, None, on_result, eps, kept, incumbents)
+                results = tune_plan(plan, ex, None, on_result, eps, kept, incumbents)
         elif args.jobs > 1 and len(eps) > 1:
             with multiprocessing.Manager() as mgr:
                 q = mgr.Queue()
@@ -224,11 +225,11 @@ def offline(args) -> int:
                 th.start()
                 ctx = multiprocessing.get_context("forkserver")
                 with ProcessPoolExecutor(max_workers=args.jobs, mp_context=ctx) as ex:
-                    tune_plan(plan, ex, QueueProgress(q), on_result, eps, kept, incumbents)
+                    results = tune_plan(plan, ex, QueueProgress(q), on_result, eps, kept, incumbents)
                 stop.set()
                 th.join()
         else:
-            tune_plan(plan, None, progress, on_result, eps, kept, incumbents)
+            results = tune_plan(plan, None, progress, on_result, eps, kept, incumbents)
     except KeyboardInterrupt:
         interrupted = True
         save()
@@ -236,6 +237,12 @@ def offline(args) -> int:
         signal.signal(signal.SIGINT, previous_handler)
     if interrupted:
         print(f"\ninterrupted: {len(finished)} finished point(s) kept in {sched_path}", file=sys.stderr)
+    elif results is not None:
+        # what tune_plan made of the points once all had run (a stop no better than the open loop
+        # zeroed with the motion before it, a motion that spoils its stop zeroed) is what is written:
+        # the points as they finished, saved one by one above, are the searches' raw ends
+        finished = list(results)
+        save()
     order = {e.name: i for i, e in enumerate(eps)}
     finished.sort(key=lambda r: order[r.episode.name])
     print(table(finished))

@@ -188,6 +188,36 @@ def test_tuner_offline_keep_hands_a_re_tuned_points_old_gains_to_its_search(monk
     assert seen["kept"] == set(shipped) - set(seen["eps"])
 
 
+def test_tuner_offline_writes_what_tune_plan_made_of_the_points_not_their_raw_ends(monkeypatch, tmp_path):
+    """The points are saved as each search ends (an interrupt keeps them); once all have run, the
+    schedule written is tune_plan's result, in which a stop no better than the open loop was zeroed
+    with the motion before it. The CLI once kept the raw ends: the shipped crane schedule held a
+    stop 3 % worse than the open loop by its own tuning record."""
+    import hydrodamp_tuner.cli as cli
+    import hydrodamp_tuner.offline as offline
+    from hydrodamp_controller.gain_schedule import load_schedule
+    from hydrodamp_tuner.plan_tuning import no_stop_worse_than_open_loop
+    from hydrodamp_tuner.results import results_from_schedule
+    plan = load_plan(config_dir() / "tuning_crane.yaml")
+    names = ("raise_100_100pct_500kg", "stop_after_raise_100_500kg")
+
+    def fake(plan_, executor, progress, on_result, eps, kept, incumbents):
+        raw = [offline.PointResult(e, ["P", "D"], np.array([-0.05, 0.001]), 1.55 if e.at_rest else 0.8, 1.5 if e.at_rest else 1.0,
+                                   10, True) for e in eps]
+        for r in raw:
+            on_result(r)
+        return no_stop_worse_than_open_loop(raw)
+    monkeypatch.setattr(cli, "tune_plan", fake)
+    monkeypatch.setattr(cli, "plot_history", lambda *a, **k: None)
+    monkeypatch.setattr(cli, "_response_plot", lambda *a, **k: None)
+    assert cli.main(["offline", "tuning_crane", "--points", "^(" + "|".join(names) + ")$", "--out", str(tmp_path),
+                     "--jobs", "1"]) == 0
+    written = {r.episode.name: r for r in results_from_schedule(plan, load_schedule(tmp_path / "schedule.yaml"))}
+    for name in names:
+        assert np.all(written[name].gains == 0.0), (name, written[name].gains)
+    assert written["stop_after_raise_100_500kg"].cost == pytest.approx(1.5)      # the open loop's, not 1.55
+
+
 def test_the_halving_grid_is_fine_near_zero_and_leaves_zero_gains_out():
     from hydrodamp_tuner.extremum_seeking import GainBounds
     from hydrodamp_tuner.offline import halving_grid
