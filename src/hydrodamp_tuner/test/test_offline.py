@@ -256,3 +256,27 @@ def test_a_flagged_stop_falls_back_to_the_best_passing_gains_even_above_the_open
     r = offline.tune_point(plan, next(e for e in plan.episodes if e.at_rest))
     assert "backed off to 0.5 x" in r.note
     assert abs(r.gains[0]) <= 0.1 and 1.0 < r.cost < 1.2
+
+
+def test_extremum_seeking_from_zero_gains_reaches_fig_30s_optimum_when_the_bounds_bracket_it():
+    """Seed Fig. 29-30 at a reduced size: M_L 1000 kg, the outer boom's full-lever raise step from
+    psi_min (57 deg), the crane plan's cost and seeker from zero gains, D* bounds three times the
+    plan's (over the plan's the best lies on the D* bound, 0.004, where the seeker, which keeps its
+    estimate a dither inside, cannot go: bench/es_convergence.py). A dense grid's best over those
+    bounds is J/J_ol 0.258, over the plan's bounds 0.329: below 0.30 is beyond any gains the plan's
+    bounds allow; the open loop and zero gains score 1.0."""
+    from hydrodamp_common.operator_profile import load_profiles
+    from hydrodamp_tuner.episode import Episode, with_start
+    from hydrodamp_tuner.offline import tune_point
+    plan = load_plan(config_dir() / "tuning_crane.yaml")
+    gains = [b.linear() for b in plan.gains]
+    gains = [replace(b, lower=3 * b.lower, upper=3 * b.upper) if b.name == "D" else b for b in gains]
+    plan = replace(plan, gains=gains, max_iterations=40, min_iterations=40)
+    raise_ep = next(e for e in plan.episodes if e.direction == "raise" and e.current == 1.0)
+    angle = float(np.degrees(load_profiles(config_dir() / "cycles.yaml")["seed_7_3_raise_step"].initial_angles[plan.section]))
+    ep = Episode("fig30_1000kg", plan.section, "raise", 1000.0, angle,
+                 with_start(raise_ep.profile, plan.section, angle, 1000.0), raise_ep.cost)
+    r = tune_point(plan, ep)
+    assert not r.error
+    assert r.cost / r.open_loop_cost < 0.30, (r.gains, r.cost / r.open_loop_cost)
+    assert r.gains[1] > 0.004                     # beyond the plan's bound, where the optimum is
