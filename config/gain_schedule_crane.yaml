@@ -18,8 +18,8 @@ sections:
       P:
       - - [-0.002121722019760066, -0.0023610336925996346]
         - [-0.06047497118683947, -0.032199418780432594]
-      - - [-0.0006362044179579533, -0.0005450818795094464]
-        - [-0.01684100170445704, -0.014951571160069422]
+      - - [0.0, -0.0005450818795094464]
+        - [0.0, -0.014951571160069422]
       - - [-0.0012085760001408266, -0.0009121528326658529]
         - [-0.01405570813254358, -0.01469131687431631]
       I:
@@ -32,8 +32,8 @@ sections:
       D:
       - - [-2.875639214552932e-05, -4.118221510647144e-05]
         - [0.000721927696963732, -0.0008185098940668743]
-      - - [-3.824561846920542e-06, 1.911181971997276e-06]
-        - [0.0007628879475096833, 0.0015617451004081788]
+      - - [0.0, 1.911181971997276e-06]
+        - [0.0, 0.0015617451004081788]
       - - [1.4347471042304964e-05, 2.1192698045367223e-05]
         - [0.0018371312858839167, 0.0005284453709723752]
     lower:
@@ -61,7 +61,7 @@ sections:
     rest_after_raise:
       P:
       - [-0.1224815039089946, 0.025]
-      - [-0.19503552599414783, 0.0125]
+      - [0.0, 0.0125]
       - [0.002122599846729648, 0.0]
       I:
       - [0.0, 0.0]
@@ -69,7 +69,7 @@ sections:
       - [0.0, 0.0]
       D:
       - [-0.002094446587151943, -0.002]
-      - [-0.00022675448237694703, -0.004]
+      - [0.0, -0.004]
       - [-0.0034315521979088478, -0.004]
     rest_after_lower:
       P:
@@ -185,21 +185,15 @@ tuning:
     load_kg: 500.0
     current: 0.8
     angle_deg: 100.0
-    gains: {P: -0.0006362044179579533, D: -3.824561846920542e-06}
-    cost: 0.8965578611324918
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
     open_loop_cost: 1.0
-    reduction_pct: 10.34
+    reduction_pct: 0.0
     iterations: 118
     converged: true
-    note: 'the fine search (asinh scale) won: J/J_ol 0.897 against 1.000'
-    stability:
-      lever: 0.8
-      stable: true
-      flagged: false
-      max_abs_z: 1.0
-      open_loop: {f_hz: 8.502, zeta: 0.1249}
-      closed_loop: {f_hz: 8.505, zeta: 0.1249}
-    flagged: false
+    note: 'the fine search (asinh scale) won: J/J_ol 0.897 against 1.000; zero gains: the stop after it (stop_after_raise_100_500kg)
+      was no better than the open loop after tuning (J/J_ol 1.032): zero gains here and at the raise table''s point
+      of the same load and angle'
     tuned: true
   - episode: raise_130_80pct_500kg
     direction: raise
@@ -227,20 +221,14 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.01684100170445704, D: 0.0007628879475096833}
-    cost: 0.8191142640157871
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.0
     open_loop_cost: 1.0
-    reduction_pct: 18.09
+    reduction_pct: 0.0
     iterations: 88
     converged: true
-    stability:
-      lever: 0.869
-      stable: true
-      flagged: false
-      max_abs_z: 1.000017
-      open_loop: {f_hz: 2.788, zeta: 0.0647}
-      closed_loop: {f_hz: 2.785, zeta: 0.0665}
-    flagged: false
+    note: 'zero gains: the stop after it (stop_after_raise_100_500kg) was no better than the open loop after tuning
+      (J/J_ol 1.032): zero gains here and at the raise table''s point of the same load and angle'
     tuned: true
   - episode: raise_130_100pct_500kg
     direction: raise
@@ -649,26 +637,16 @@ tuning:
     load_kg: 500.0
     current: 1.0
     angle_deg: 100.0
-    gains: {P: -0.19503552599414783, D: -0.00022675448237694703}
-    cost: 1.5475264041324936
+    gains: {P: 0.0, D: 0.0}
+    cost: 1.5
     open_loop_cost: 1.5
-    reduction_pct: -3.17
+    reduction_pct: 0.0
     iterations: 94
-    converged: true
+    converged: false
     note: 'the stop grid''s best (of 76) scored better than the search''s: J/J_ol 0.942 against 1.032; the best
-      gains were flagged by the stability check: iteration 39''s, the best that passes, written'
-    stability:
-      lever: 0.0
-      stable: true
-      flagged: false
-      max_abs_z: 1.144537
-      open_loop: {f_hz: 3.202, zeta: 0.0312}
-      closed_loop: {f_hz: 20.211, zeta: -0.5315}
-      check: nonlinear at rest
-      quiet_tail: true
-      tail_vibration_ratio: 1.3234
-      linear_flagged: true
-    flagged: false
+      gains were flagged by the stability check: iteration 39''s, the best that passes, written; no better than
+      the open loop after tuning (J/J_ol 1.032): zero gains here and at the raise table''s point of the same load
+      and angle'
     tuned: true
   - episode: stop_after_raise_130_500kg
     direction: rest_after_raise

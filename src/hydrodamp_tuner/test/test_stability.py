@@ -162,10 +162,14 @@ def test_a_rest_table_is_checked_behind_the_moving_tables_that_run_before_the_st
     """The controller runs the moving tables during the motion and the rest table after it: on the
     crane at 100 deg / 500 kg these rest gains pass after an undamped motion, and behind the shipped
     moving tables keep the valve cycling at rest (a sustained command near -0.8, the counterbalance
-    valves holding the boom)."""
+    valves holding the boom). The raise table there as the tuner once wrote it (P* -0.0168, D*
+    0.00076 at the full lever; the shipped schedule now has zero gains at that point, whose stop
+    no rest gains brought below the open loop)."""
+    from hydrodamp_controller.gain_schedule import GainTable
     m = load_machine(resolve_config("crane"))
     sched = load_schedule(resolve_config("gain_schedule_crane"), m.section_names)
-    motion = {d: sched.tables["outer_boom"][d] for d in ("raise", "lower")}
+    motion = {"raise": GainTable((), [], np.array([-0.01684100170445704, 0.0, 0.0007628879475096833])),
+              "lower": sched.tables["outer_boom"]["lower"]}
     angles = {"main_boom": math.radians(45), "outer_boom": math.radians(100)}
     gains = (-0.2, 0.0, 0.004)
     alone = check_point(m, "outer_boom", 500.0, angles, "rest_after_raise", gains, 1.0, delay_samples=1, lever=0.0)

@@ -9,6 +9,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+import yaml
 
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
@@ -85,14 +86,23 @@ def test_the_cranes_damped_stops_leave_the_boom_where_the_open_loop_does_and_qui
     plan, machine, schedule = shipped("crane")
     stops = [e for e in plan.episodes if e.at_rest]
     assert {e.direction for e in stops} == {"rest_after_raise", "rest_after_lower"}
+    # the stops the tuner could bring no better than the open loop by its cost (the final offset and
+    # creep included): it zeroed them and the motion before them, and says so in the record
+    record = yaml.safe_load(resolve_config("gain_schedule_crane").read_text())["tuning"]["points"]
+    zeroed = {p["episode"] for p in record
+              if p["direction"].startswith("rest_after") and "no better than the open loop" in (p.get("note") or "")}
+    assert len(zeroed) <= 2, zeroed
     ratios = []
     for ep in stops:
         t0, k, ol, cl, settled = damped_stop(plan, machine, schedule, ep)
         ratios.append(tip_vibration(cl, t0) / tip_vibration(ol, t0))
-        # damped, not merely no worse: the open loop (and zero gains) score 1.0 here; the shipped
-        # schedule's worst stop measured 0.91 (100 deg, 500 kg, after a raise), short of the seed's
-        # "about 30 %" (0.7)
-        assert ratios[-1] < 0.95, (ep.name, ratios[-1])
+        if ep.name in zeroed:
+            assert ratios[-1] == pytest.approx(1.0, abs=1e-9), (ep.name, ratios[-1])   # exactly the open loop
+        else:
+            # damped, not merely no worse: the open loop (and zero gains) score 1.0 here; the
+            # schedule's worst stop measured 0.91 (100 deg, 500 kg, after a raise, before the tuner
+            # zeroed it), short of the seed's "about 30 %" (0.7)
+            assert ratios[-1] < 0.95, (ep.name, ratios[-1])
         t1 = t0 + WINDOW_S
         late = [integral_abs(r.time, r.accelerometers[:, 0, 1], t1, t1 + CREEP_S, highpass_hz=0.5) for r in (ol, cl)]
         # no ringing on; behind its moving tables 100 deg / 500 kg after a raise rings on 1.31 x the open
@@ -102,4 +112,4 @@ def test_the_cranes_damped_stops_leave_the_boom_where_the_open_loop_does_and_qui
         assert abs(np.degrees(cl.angles[end, k].mean() - ol.angles[end, k].mean())) < 0.3, ep.name
         assert abs(np.degrees(cl.angles[-10:, k].mean() - cl.angles[end, k].mean())) < 0.1, ep.name   # no creep
         assert np.count_nonzero(cl.currents[settled:, k]) == 0, ep.name
-    assert np.mean(ratios) < 0.8, ratios         # measured 0.74 over the 12 stops
+    assert np.mean(ratios) < 0.8, ratios         # measured 0.75 over the 12 stops (0.74 before the zeroing)
