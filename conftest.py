@@ -75,7 +75,7 @@ REALTIME_MODULES = {"test_can_bridge_node", "test_lean_executor", "test_crane_gr
                     "test_wheel_loader_graph", "test_second_plant_graph", "test_launcher", "test_parameter_fuzz",
                     "test_colcon_build", "test_estimator_node", "test_plant_node", "test_inspect_and_param",
                     "test_commissioning_guide", "test_ros_runtime", "test_recorder", "test_player",
-                    "test_tuner_live", "test_controller_node"}
+                    "test_tuner_live", "test_controller_node", "test_valve_test_live"}
 # CFS weights: a nice-15 thread gets 36/1060 of a core a nice-0 one wants, and every idle moment
 BACKGROUND_NICE = 15
 

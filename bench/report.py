@@ -35,6 +35,7 @@ LINE = re.compile(r"^([A-Za-z_][\w.\-]*): (\S.*)$")
 # script, arguments, the seed's figures (figure name -> what the seed reports, where)
 BENCHMARKS = [
     ("controller_step", [], {}),
+    ("valve_test", [], {}),
     ("calibration", [], {}),
     ("live_fine_tuning", [], {}),
     ("es_convergence", [], {"iterations_to_5pct": "about 1000 iterations to converge (Fig. 30)"}),

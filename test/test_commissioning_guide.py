@@ -3,8 +3,8 @@
 A line ending in `` &`` starts a process that runs until the guide's ``kill -INT %1`` stops it (which
 must end it cleanly, exit 0); every other line must exit 0. The guide's long runs are shortened by
 appending the limits they document (the offline tuner's iterations, the calibration's solver
-iterations, the live tuner's iterations and confirmations): the commands, flags, files and outputs
-are the guide's own. A command may exit with a code the guide documents
+iterations, the live tuner's iterations and confirmations, the valve test's repeats and ramp): the
+commands, flags, files and outputs are the guide's own. A command may exit with a code the guide documents
 for it (``ALSO_OK``). The working directory is a fresh one with ``config`` and ``src`` linked in, as a
 checkout would have them.
 """
@@ -23,7 +23,9 @@ pytest.importorskip("rclpy")
 GUIDE = REPO / "docs" / "commissioning.md"
 SHORTER = {("tuner", "offline"): ["--max-iterations", "3"],
            ("hydrodamp", "calibrate"): ["--max-evaluations", "3"],
-           ("tuner", "live"): ["--iterations", "2", "--confirm", "1"]}
+           ("tuner", "live"): ["--iterations", "2", "--confirm", "1"],
+           ("hydrodamp", "valve-test"): ["--repeats", "1", "--start-current", "0.25", "--ramp-rate", "0.03",
+                                         "--settle-s", "1"]}
 # exit codes the guide documents besides 0: the stability check exits 1 when it flags a point (the
 # guide's schedule is tuned with three iterations here, its points beyond the grid may be flagged)
 ALSO_OK = {("tuner", "stability"): {1: "flagged_points:"}}
@@ -36,7 +38,8 @@ def guide_commands() -> list[str]:
 
 def test_the_guide_has_every_step():
     cmds = " ".join(guide_commands())
-    for step in ("simulated_bag", "suite_crane_can", "hydrodamp inspect", "recorder.output:=bags/session_a",
+    for step in ("simulated_bag", "suite_crane_can", "hydrodamp inspect", "hydrodamp valve-test",
+                 "recorder.output:=bags/session_a", "--valve-test",
                  "hydrodamp calibrate", "tuner offline", "tuner stability", "authority 0.2", "tuner live",
                  "--compare", "my_schedule_previous.yaml"):
         assert step in cmds, step
@@ -86,8 +89,9 @@ def test_every_command_of_the_guide_runs(tmp_path):
         for _, p, _ in background:
             stop_tree(p, 10.0)
     # what the steps leave behind
-    for f in ("bags/session_a/metadata.yaml", "bags/session_b/metadata.yaml", "out/calibration/calibration.md",
-              "out/calibration/my_excavator_calibrated.yaml", "my_schedule.yaml", "out/live/schedule.yaml",
+    for f in ("out/valve_test/valve_test.yaml", "my_excavator_tested.yaml", "bags/session_a/metadata.yaml",
+              "bags/session_b/metadata.yaml", "out/calibration/calibration.md",
+              "out/calibration/my_excavator_tested_calibrated.yaml", "my_schedule.yaml", "out/live/schedule.yaml",
               "bags/before/metadata.yaml", "bags/after/metadata.yaml"):
         assert (tmp_path / f).exists(), f
     assert list((tmp_path / "out" / "before_after").glob("*.png"))

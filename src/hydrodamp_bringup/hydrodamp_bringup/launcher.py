@@ -5,6 +5,7 @@ them and stop them all; or run one of the suite-level tools.
     hydrodamp report BAG [BAG ...] [--out DIR]      (tables and plots of recorded bags)
     hydrodamp demo [--out DIR]                      (the main job, as `make demo`)
     hydrodamp calibrate BAG [BAG ...] --machine D   (fit a description to open-loop bags)
+    hydrodamp valve-test --machine D                (measure the valve's overlaps on the machine)
     hydrodamp inspect [--once]                      (live view of the running suite)
     hydrodamp param NODE [NAME [VALUE]]             (read or set a running node's parameters)
 
@@ -31,6 +32,7 @@ from .suite import Suite, load_suite
 TOOLS = {"report": "table and plots of recorded bags (hydrodamp report -h)",
          "demo": "the main job: the crane's test conditions, open loop against damped (hydrodamp demo -h)",
          "calibrate": "fit a machine description to recorded open-loop bags (hydrodamp calibrate -h)",
+         "valve-test": "measure the valve's thresholds on the running machine (hydrodamp valve-test -h)",
          "inspect": "live view of the running suite: topics, rates, sections, diagnostics (hydrodamp inspect -h)",
          "param": "read or set a running node's parameters (hydrodamp param -h)"}
 
@@ -55,7 +57,7 @@ def tool_main(name: str):
     they pull in rosbags and matplotlib)."""
     import importlib
     module = {"inspect": "hydrodamp_bringup.inspect_node", "param": "hydrodamp_bringup.param_tool",
-              "calibrate": "hydrodamp_tuner.calibrate_cli"}.get(name, f"hydrodamp_bringup.{name}")
+              "calibrate": "hydrodamp_tuner.calibrate_cli", "valve-test": "hydrodamp_tuner.valve_test_cli"}.get(name, f"hydrodamp_bringup.{name}")
     return importlib.import_module(module).main
 
 

@@ -186,7 +186,7 @@ def kernel_params(b: BoomParams) -> KernelParams:
 
 
 @numba.njit(cache=True)
-def _edge_area(x, start, end, area, notch, width):
+def edge_area(x, start, end, area, notch, width):
     """A notched, progressive metering edge: 0 to ``start``, the notch rising linearly to ``notch``
     over ``width``, then A_n + (A_max - A_n) u^2 up to ``end``."""
     if x <= start:
@@ -200,7 +200,7 @@ def _edge_area(x, start, end, area, notch, width):
 
 
 @numba.njit(cache=True)
-def _orifice(cd, area, dp, rho, dp_lam):
+def orifice(cd, area, dp, rho, dp_lam):
     """Turbulent orifice flow, laminar near zero pressure difference (no infinite conductance)."""
     return cd * area * math.sqrt(2.0 / rho) * dp / (dp * dp + dp_lam * dp_lam) ** 0.25
 
@@ -253,17 +253,17 @@ def _flows(y, x, p):
     q_a = p.leakage * (pt - pa)
     q_b = p.leakage * (pt - pb)
     if x > 0.0:
-        a_in = _edge_area(x, p.pa_start, p.pa_end, p.pa_area, p.pa_notch, p.pa_notch_width)
+        a_in = edge_area(x, p.pa_start, p.pa_end, p.pa_area, p.pa_notch, p.pa_notch_width)
         if pp > pa:                                   # the load check opens only towards the port
-            q_a += _orifice(cd, a_in, pp - pa, rho, dpl)
-        q_b -= _orifice(cd, _edge_area(x, p.bt_start, p.bt_end, p.bt_area, p.bt_notch, p.bt_notch_width),
+            q_a += orifice(cd, a_in, pp - pa, rho, dpl)
+        q_b -= orifice(cd, edge_area(x, p.bt_start, p.bt_end, p.bt_area, p.bt_notch, p.bt_notch_width),
                         pb - pt, rho, dpl)
         a_in_used = a_in
     else:
-        a_in = _edge_area(-x, p.pb_start, p.pb_end, p.pb_area, p.pb_notch, p.pb_notch_width)
+        a_in = edge_area(-x, p.pb_start, p.pb_end, p.pb_area, p.pb_notch, p.pb_notch_width)
         if pp > pb:
-            q_b += _orifice(cd, a_in, pp - pb, rho, dpl)
-        q_a -= _orifice(cd, _edge_area(-x, p.at_start, p.at_end, p.at_area, p.at_notch, p.at_notch_width),
+            q_b += orifice(cd, a_in, pp - pb, rho, dpl)
+        q_a -= orifice(cd, edge_area(-x, p.at_start, p.at_end, p.at_area, p.at_notch, p.at_notch_width),
                         pa - pt, rho, dpl)
         a_in_used = a_in
     q_in = 0.0
@@ -273,13 +273,13 @@ def _flows(y, x, p):
         q_in = max(q_b, 0.0)
     closing = min(abs(x) / p.centre_closed, 1.0)
     a_c = p.centre_area * (1.0 - closing) ** 2 + 2e-8
-    q_centre = _orifice(cd, a_c, pp - pt, rho, dpl)
+    q_centre = orifice(cd, a_c, pp - pt, rho, dpl)
     q_relief = p.relief_gain * max(pp - p.relief_pressure, 0.0)
     # anti-cavitation checks from tank
     for k in range(2):
         pk = pa if k == 0 else pb
         if pk < pt - p.anti_cavitation_crack:
-            q = _orifice(cd, p.anti_cavitation_area, pt - p.anti_cavitation_crack - pk, rho, dpl)
+            q = orifice(cd, p.anti_cavitation_area, pt - p.anti_cavitation_crack - pk, rho, dpl)
             if k == 0:
                 q_a += q
             else:
@@ -336,10 +336,10 @@ def _rhs(y, ref, p, dy):
     # spool: second order towards the pilot's reference, flow force towards centre
     a_out = 0.0
     if x > 0.0:
-        a_out = _edge_area(x, p.bt_start, p.bt_end, p.bt_area, p.bt_notch, p.bt_notch_width) / p.bt_area
+        a_out = edge_area(x, p.bt_start, p.bt_end, p.bt_area, p.bt_notch, p.bt_notch_width) / p.bt_area
         dp_out = y[P_PORT_B] - p.tank_pressure
     else:
-        a_out = _edge_area(-x, p.at_start, p.at_end, p.at_area, p.at_notch, p.at_notch_width) / p.at_area
+        a_out = edge_area(-x, p.at_start, p.at_end, p.at_area, p.at_notch, p.at_notch_width) / p.at_area
         dp_out = y[P_PORT_A] - p.tank_pressure
     target = ref - math.copysign(p.flow_force * a_out * max(dp_out, 0.0) / 1e7, x)
     w = p.spool_w

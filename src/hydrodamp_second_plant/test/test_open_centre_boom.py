@@ -40,7 +40,7 @@ def test_the_boom_at_rest_holds_its_load_on_the_bore_pressure(load):
 
 def test_edges_are_notched_then_progressive_and_differ_per_port():
     e = Edge(0.3, 0.9, 30.0, 3.0, 0.1)
-    area = [ocb._edge_area(x, e.start, e.end, e.area_mm2, e.notch_mm2, e.notch_width) for x in (0.3, 0.35, 0.4, 0.65, 0.9, 1.0)]
+    area = [ocb.edge_area(x, e.start, e.end, e.area_mm2, e.notch_mm2, e.notch_width) for x in (0.3, 0.35, 0.4, 0.65, 0.9, 1.0)]
     assert area[0] == 0.0 and area[1] == pytest.approx(1.5) and area[2] == pytest.approx(3.0)
     assert area[3] == pytest.approx(3.0 + 27.0 * 0.5 ** 2) and area[4] == area[5] == 30.0
     b = BoomParams()

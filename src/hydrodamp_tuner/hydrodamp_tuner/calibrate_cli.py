@@ -23,6 +23,11 @@ need it (within 15 % of the rated load); if not, nothing but the report and the 
 and the command exits 3 with the reason: a fit that explains its own bags with wrong parameters (a
 model of another structure than the machine) is not passed on to the tuner.
 
+``--valve-test FILE``: the ``valve_test.yaml`` of ``hydrodamp valve-test`` on this machine. The
+overlaps it measured (the edges' ``start``) stay fixed - a threshold the valve test read off the
+machine directly is not left to a fit that can trade it against a structure the model lacks - and
+the description must hold them (calibrate the one ``valve-test --write-description`` wrote).
+
 Ctrl-C stops the search and writes the best parameters met so far.
 
     hydrodamp calibrate BAG [BAG ...] --machine excavator --out out/calibration [--check BAG ...]
@@ -231,6 +236,35 @@ def executor_for(jobs: int, scheduler: str):
     return None, None
 
 
+def valve_test_fixed(data: dict, path: str | Path) -> list[str]:
+    """The parameter names a valve test's result fixes (its section's two overlaps); a ConfigError
+    naming the file where the result is malformed or the description does not hold its values."""
+    from hydrodamp_common.config_files import read_yaml
+
+    from .valve_test_cli import EDGES
+    res = read_yaml(path)
+    section = res.get("section")
+    sec = next((s for s in data["sections"] if s.get("name") == section), None)
+    if sec is None:
+        raise ConfigError("section", section, "not a section of the description").at(str(path))
+    names = []
+    for direction, edge in EDGES.items():
+        try:
+            measured = res["thresholds"][direction]["motion"]["mean"]
+        except (KeyError, TypeError):
+            raise ConfigError(f"thresholds.{direction}.motion.mean", None, "missing").at(str(path)) from None
+        if isinstance(measured, bool) or not isinstance(measured, (int, float)):
+            raise ConfigError(f"thresholds.{direction}.motion.mean", measured, "the test found no onset: "
+                              "nothing to fix").at(str(path))
+        described = float(sec["valve"][edge]["start"])
+        if abs(described - measured) > 1e-4:
+            raise ConfigError("--valve-test", str(path), f"measured {edge} start {measured:g}, the description "
+                              f"says {described:g}: calibrate the description `hydrodamp valve-test "
+                              f"--write-description` wrote")
+        names.append(f"sections.{section}.valve.{edge}.start")
+    return names
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = cli.parser("hydrodamp calibrate", __doc__)
     ap.add_argument("bags", nargs="+", help="bag directories of open-loop motions")
@@ -242,6 +276,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--check", nargs="+", default=[], metavar="BAG",
                     help="bags held back from the fit that the calibrated description must predict better (exit 3 if not)")
     ap.add_argument("--check-loads-kg", default="", help="each check bag's known load, comma-separated (default: from its statics)")
+    ap.add_argument("--valve-test", default="", metavar="FILE",
+                    help="valve_test.yaml of `hydrodamp valve-test`: its overlaps stay fixed")
     ap.add_argument("--max-evaluations", type=int, default=40, help="solver iterations (each one Jacobian)")
     ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1), help="processes for the Jacobian")
     ap.add_argument("--scheduler", default="", help="a Dask scheduler's address to run the simulations on (default: this PC)")
@@ -266,9 +302,12 @@ def main(argv: list[str] | None = None) -> int:
         out = Path(a.out)
         desc_out = out / f"{path.stem}_calibrated.yaml"
         cli.refuse_existing(desc_out, a.force)
+        fixed = valve_test_fixed(data, a.valve_test) if a.valve_test else []
         recs = [read_recording(b, machine, ld) for b, ld in zip(a.bags, loads)]
         checks = [read_recording(b, machine, ld) for b, ld in zip(a.check, check_loads)]
-        params = select(default_parameters(data, recs), a.params)
+        params = [p for p in select(default_parameters(data, recs), a.params) if p.path not in fixed]
+        if fixed:
+            print(f"fixed by the valve test: {', '.join(fixed)}", file=sys.stderr)
         print(f"calibrating {len(params)} parameters of {machine.name} on {len(recs)} recording(s)", file=sys.stderr)
         t0 = time.monotonic()
 

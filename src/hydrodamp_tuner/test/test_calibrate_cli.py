@@ -164,3 +164,31 @@ def test_a_check_bag_whose_known_load_the_statics_do_not_hold_is_refused(lowerin
     report = (out / "calibration.md").read_text()
     assert "raising: known load 100 kg; the calibrated description's statics give" in report, report
     assert not (out / "excavator_calibrated.yaml").exists()
+
+
+def test_a_valve_test_fixes_the_overlaps_it_measured(tmp_path):
+    """The overlaps `hydrodamp valve-test` measured are no fitted parameters, and only a description
+    that holds them is calibrated with them."""
+    from hydrodamp_tuner.calibrate_cli import valve_test_fixed
+    data = read_yaml_extends(CONFIG / "excavator.yaml")
+    edges = data["sections"][0]["valve"]
+    result = {"section": "boom", "thresholds": {
+        "raise": {"motion": {"mean": edges["supply_to_workport"]["start"]}},
+        "lower": {"motion": {"mean": edges["workport_to_tank"]["start"]}}}}
+    vt = tmp_path / "valve_test.yaml"
+    vt.write_text(yaml.safe_dump(result))
+    fixed = valve_test_fixed(data, vt)
+    assert fixed == ["sections.boom.valve.supply_to_workport.start", "sections.boom.valve.workport_to_tank.start"]
+    declared = {p.path for p in C.default_parameters(data, [])}
+    assert set(fixed) <= declared                     # they would be fitted otherwise
+    # a description that does not hold the measured values is refused, before any bag is read
+    result["thresholds"]["lower"]["motion"]["mean"] = 0.33
+    vt.write_text(yaml.safe_dump(result))
+    r = subprocess.run(CALIBRATE + [str(tmp_path / "no_bag"), "--machine", "excavator", "--out", str(tmp_path / "cal"),
+                                    "--valve-test", str(vt)], capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert r.returncode == 2 and "workport_to_tank start 0.33" in r.stderr and "Traceback" not in r.stderr, r.stderr
+    # a test that found no onset fixes nothing: said so
+    result["thresholds"]["lower"]["motion"]["mean"] = None
+    vt.write_text(yaml.safe_dump(result))
+    with pytest.raises(Exception, match="found no onset"):
+        valve_test_fixed(data, vt)
