@@ -37,6 +37,7 @@ BENCHMARKS = [
     ("controller_step", [], {}),
     ("valve_test", [], {}),
     ("calibration", [], {}),
+    ("robust_tuning", [], {}),
     ("live_fine_tuning", [], {}),
     ("es_convergence", [], {"iterations_to_5pct": "about 1000 iterations to converge (Fig. 30)"}),
     ("schedule_quality", [], {}),

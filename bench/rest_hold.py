@@ -200,6 +200,28 @@ def stops(loads, angles):
                 yield direction, float(load), float(angle)
 
 
+def stop_in_process(machine, schedule, plant, section: str, direction: float, load: float, angle: float,
+                    lever: float, sup: SupervisorConfig, rest_watch: RestWatchConfig | None = None):
+    """One stop open loop and with ``schedule`` in-process: (reduction %, [drift open loop, damped],
+    final angle off the open loop's, [final from the release open loop, damped], why it fails or "")."""
+    k = machine.section_names.index(section)
+    init = {section: math.radians(angle)}     # the other sections at their descriptions' angles
+    prof = OperatorProfile("stop", T_RELEASE + AFTER_S, {section: np.array([[0.0, 0.0], [T_MOVE, direction * lever],
+                                                                           [T_RELEASE, 0.0]])}, load, init)
+    runs = [run_closed_loop(machine, prof, s, load, supervisor=sup, delay_samples=1, plant=plant,
+                            rest_watch=rest_watch if s is not None else None)
+            for s in (None, schedule)]
+    vib = [integral_abs(r.time, r.accelerometers[:, 0, 1], T_RELEASE, T_RELEASE + WINDOW_S, highpass_hz=0.5)
+           for r in runs]
+    ang = [np.degrees(r.angles[:, k]) for r in runs]
+    drift = [drift_after_stop(r.time, a, T_RELEASE) for r, a in zip(runs, ang)]
+    final = float(np.mean(ang[1][-50:]) - np.mean(ang[0][-50:]))
+    i_rel = int(np.searchsorted(runs[0].time, T_RELEASE))
+    from_release = [float(np.mean(a[-50:]) - a[i_rel]) for a in ang]
+    why = stop_fails(drift[1], drift[0], final, from_release[1], from_release[0])
+    return 100.0 * (1.0 - vib[1] / vib[0]), drift, final, from_release, why
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--machines", nargs="+", default=["excavator", "second_plant", "second_plant_sinker", "crane"])
@@ -221,27 +243,13 @@ def main(argv: list[str] | None = None) -> int:
         desc, sched, plant, section, loads, angles, lever = table[name]
         machine = load_machine(resolve_config(desc)) if isinstance(desc, str) else desc
         schedule = load_schedule(resolve_config(sched), machine.section_names) if isinstance(sched, str) else sched
-        k = machine.section_names.index(section)
         reds, drifts = [], []
         all_stops = list(stops(loads, angles))
         for n, (direction, load, angle) in enumerate(all_stops, 1):
             if args.seconds is not None and time.monotonic() - t_start > args.seconds:
                 break
-            init = {section: math.radians(angle)}     # the other sections at their descriptions' angles
-            prof = OperatorProfile("stop", T_RELEASE + AFTER_S, {section: np.array([[0.0, 0.0], [T_MOVE, direction * lever],
-                                                                                   [T_RELEASE, 0.0]])}, load, init)
-            runs = [run_closed_loop(machine, prof, s, load, supervisor=sup, delay_samples=1, plant=plant,
-                                    rest_watch=LOOSEST if args.no_watch and s is not None else None)
-                    for s in (None, schedule)]
-            vib = [integral_abs(r.time, r.accelerometers[:, 0, 1], T_RELEASE, T_RELEASE + WINDOW_S, highpass_hz=0.5)
-                   for r in runs]
-            ang = [np.degrees(r.angles[:, k]) for r in runs]
-            drift = [drift_after_stop(r.time, a, T_RELEASE) for r, a in zip(runs, ang)]
-            final = float(np.mean(ang[1][-50:]) - np.mean(ang[0][-50:]))
-            i_rel = int(np.searchsorted(runs[0].time, T_RELEASE))
-            from_release = [float(np.mean(a[-50:]) - a[i_rel]) for a in ang]
-            red = 100.0 * (1.0 - vib[1] / vib[0])
-            why = stop_fails(drift[1], drift[0], final, from_release[1], from_release[0])
+            red, drift, final, from_release, why = stop_in_process(machine, schedule, plant, section, direction, load,
+                                                                   angle, lever, sup, LOOSEST if args.no_watch else None)
             tag = f"{name}_{'raise' if direction > 0 else 'lower'}_{load:g}kg_{angle:g}deg"
             print(f"{tag}_reduction_pct: {red:.1f}")
             print(f"{tag}_drift_deg: {drift[1]:+.3f}")

@@ -2,7 +2,7 @@
 
 A line ending in `` &`` starts a process that runs until the guide's ``kill -INT %1`` stops it (which
 must end it cleanly, exit 0); every other line must exit 0. The guide's long runs are shortened by
-appending the limits they document (the offline tuner's iterations, the calibration's solver
+appending the limits they document (the offline tuner's iterations and draws, the calibration's solver
 iterations, the live tuner's iterations and confirmations, the valve test's repeats and ramp): the
 commands, flags, files and outputs are the guide's own. A command may exit with a code the guide documents
 for it (``ALSO_OK``). The working directory is a fresh one with ``config`` and ``src`` linked in, as a
@@ -21,7 +21,7 @@ from conftest import REPO, stop_tree
 
 pytest.importorskip("rclpy")
 GUIDE = REPO / "docs" / "commissioning.md"
-SHORTER = {("tuner", "offline"): ["--max-iterations", "3"],
+SHORTER = {("tuner", "offline"): ["--max-iterations", "3", "--draws", "1"],
            ("hydrodamp", "calibrate"): ["--max-evaluations", "3"],
            ("tuner", "live"): ["--iterations", "2", "--confirm", "1"],
            ("hydrodamp", "valve-test"): ["--repeats", "1", "--start-current", "0.25", "--ramp-rate", "0.03",
@@ -40,7 +40,7 @@ def test_the_guide_has_every_step():
     cmds = " ".join(guide_commands())
     for step in ("simulated_bag", "suite_crane_can", "hydrodamp inspect", "hydrodamp valve-test",
                  "recorder.output:=bags/session_a", "--valve-test",
-                 "hydrodamp calibrate", "tuner offline", "tuner stability", "authority 0.2", "tuner live",
+                 "hydrodamp calibrate", "tuner offline", "--uncertainty", "tuner stability", "authority 0.2", "tuner live",
                  "--compare", "my_schedule_previous.yaml"):
         assert step in cmds, step
 
@@ -91,7 +91,8 @@ def test_every_command_of_the_guide_runs(tmp_path):
     # what the steps leave behind
     for f in ("out/valve_test/valve_test.yaml", "my_excavator_tested.yaml", "bags/session_a/metadata.yaml",
               "bags/session_b/metadata.yaml", "out/calibration/calibration.md",
-              "out/calibration/my_excavator_tested_calibrated.yaml", "my_schedule.yaml", "out/live/schedule.yaml",
+              "out/calibration/my_excavator_tested_calibrated.yaml", "out/calibration/uncertainty.yaml",
+              "out/tuning/draws/draw_1.yaml", "my_schedule.yaml", "out/live/schedule.yaml",
               "bags/before/metadata.yaml", "bags/after/metadata.yaml"):
         assert (tmp_path / f).exists(), f
     assert list((tmp_path / "out" / "before_after").glob("*.png"))

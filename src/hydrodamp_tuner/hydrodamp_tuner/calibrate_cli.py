@@ -3,22 +3,28 @@
 Each bag (the recorder's, of the machine moved open loop: lever steps and stops, any load) is
 replayed through the simulator - its valve currents from ``/hydrodamp/valve/command`` (the lever on
 ``/hydrodamp/operator/joy`` if the bag has no valve command), from rest at the first angle reading -
-and the description's uncertain parameters are fitted by least squares on the workport and supply
-pressures and the angle sensors (hydrodamp_tuner.calibration: which parameters, how, and what
-"identified" means).
+and the description's uncertain parameters are fitted on the workport and supply pressures and the
+angle sensors, each pulled towards the description's value by its data-sheet uncertainty (a MAP fit;
+``--no-prior``: the recordings alone), the residuals weighed by their own spread and correlation
+(hydrodamp_tuner.calibration: which parameters, how, and what "identified" means: a 1-sigma from the
+fit and from a block bootstrap over the recordings' motions, the larger counting).
 
 Writes into ``--out``:
 
 - ``<description>_calibrated.yaml``: ``extends:`` the original with only the identified keys;
-- ``calibration.md``: each parameter with its original and fitted value and 1-sigma, the ones the
-  data cannot identify and why, each recording's load, the residual RMS per signal before and after
+- ``calibration.md``: each parameter with its original and fitted value, its prior and its
+  1-sigma (the fit's and the bootstrap's), the ones the data cannot identify and why, each recording's load, the residual RMS per signal before and after
   (in units of the sensor's noise: 1.0 is as good as the sensor);
-- ``<bag>.png``: measured against simulated before and after, per bag.
+- ``<bag>.png``: measured against simulated before and after, per bag;
+- ``uncertainty.yaml``: each machine parameter's 1-sigma about the description to tune on (the
+  calibrated one if written, else the original), for ``tuner offline --uncertainty``
+  (hydrodamp_tuner.robust).
 
 ``--check BAG ...``: bags held back from the fit (another load, another motion). The description as
 it would be written must predict them better than the original (their residual RMS over every
 signal, each one's load fitted from its statics on both alike unless ``--check-loads-kg`` gives
-it), and a check bag's known load must hold the boom where the calibrated description's statics
+it), ring after their stops no further from them (frequency and damping ratio,
+hydrodamp_tuner.ringing), and a check bag's known load must hold the boom where the calibrated description's statics
 need it (within 15 % of the rated load); if not, nothing but the report and the plots is written
 and the command exits 3 with the reason: a fit that explains its own bags with wrong parameters (a
 model of another structure than the machine) is not passed on to the tuner.
@@ -62,6 +68,8 @@ from hydrodamp_common.topics import (
     VALVE_COMMAND,
 )
 from hydrodamp_tuner.calibration import (
+    RING_F_REL,
+    RING_ZETA,
     Check,
     Fit,
     Recording,
@@ -72,8 +80,10 @@ from hydrodamp_tuner.calibration import (
     default_parameters,
     select,
     simulate,
+    tuning_uncertainty,
     written_x,
 )
+from hydrodamp_tuner.robust import Uncertainty, uncertainty_yaml
 
 EXIT_REFUSED = 3
 
@@ -187,7 +197,14 @@ def refusal(checked: Check) -> str | None:
     if not checked.ratio < 1.0:
         return (f"the calibrated description does not predict the check bags better than the original (residual "
                 f"{checked.after['all']:.3g} against {checked.before['all']:.3g} noise units)")
+    if checked.ringing_ratio > 1.0:
+        return (f"the calibrated description rings after the check bags' stops further from them than the original "
+                f"(frequency and decay {checked.after['ringing']:.3g} against {checked.before['ringing']:.3g} tolerances)")
     return checked.load_disagreement()
+
+
+def _mode(m) -> str:
+    return "no ringing" if m is None else f"{m.f_hz:.2f} Hz / {m.zeta:.3f}"
 
 
 def report_text(fit: Fit, machine_name: str, source: str, recordings: list[Recording], seconds: float,
@@ -195,12 +212,23 @@ def report_text(fit: Fit, machine_name: str, source: str, recordings: list[Recor
     lines = [f"# Calibration of {machine_name}", "",
              f"From {source}, {len(recordings)} recording(s): " + ", ".join(f"{r.name} ({r.t[-1]:.1f} s)" for r in recordings)
              + f"; {fit.evaluations} simulations in {seconds:.0f} s" + (" (interrupted: the best met so far)" if fit.interrupted else "") + ".",
-             "", "| parameter | description | fitted | 1-sigma | identified |", "|---|---|---|---|---|"]
+             "", "| parameter | description | prior 1-sigma | fitted | 1-sigma fit | 1-sigma bootstrap | identified |",
+             "|---|---|---|---|---|---|---|"]
+    nan = math.nan
     for p in fit.parameters:
         n = p.name
         ok = "yes" if fit.identifiable.get(n) else f"no: {fit.why_not.get(n, '')}"
-        lines.append(f"| {n} | {fit.values0[n]:.6g} | {fit.values[n]:.6g} | {fit.sigma[n]:.3g} | {ok} |")
-    lines += ["", "Residual RMS per signal, in units of the sensor's noise (1.0: as good as the sensor):", "",
+        prior = "-" if p.prior is None or not fit.prior else (f"{100 * p.prior:.0f} %" if p.kind == "scale" else f"{p.prior * p.step:.3g}")
+        lines.append(f"| {n} | {fit.values0[n]:.6g} | {prior} | {fit.values[n]:.6g} | {fit.sigma_posterior.get(n, nan):.3g} "
+                     f"| {fit.sigma_bootstrap.get(n, nan):.3g} | {ok} |")
+    s_res, tau = fit.error_model
+    if math.isfinite(tau):
+        lines += ["", f"The residuals at the solution: RMS {s_res:.3g} sensor-noise units, correlated over {tau:.0f} samples "
+                  f"({tau * recordings[0].dt:.2f} s): the fit weighs them as {s_res:.3g} noise units on every "
+                  f"{tau:.0f}th sample."]
+    lines += ["", "Residual RMS per signal, in units of the sensor's noise (1.0: as good as the sensor); ringing: the "
+              f"frequency and damping ratio after each stop, in units of {100 * RING_F_REL:.0f} % and "
+              f"{RING_ZETA:g}:", "",
               "| signal | description | calibrated |", "|---|---|---|"]
     for k in fit.residual_before:
         lines.append(f"| {k} | {fit.residual_before[k]:.3g} | {fit.residual_after.get(k, math.nan):.3g} |")
@@ -214,6 +242,12 @@ def report_text(fit: Fit, machine_name: str, source: str, recordings: list[Recor
                   "| signal | description | calibrated |", "|---|---|---|"]
         for k in checked.before:
             lines.append(f"| {k} | {checked.before[k]:.3g} | {checked.after.get(k, math.nan):.3g} |")
+        if any(checked.rings.values()):
+            lines += ["", "Ringing after the check bags' stops (frequency / damping ratio of the load pressure):", "",
+                      "| bag | stop | measured | description | calibrated |", "|---|---|---|---|---|"]
+            for n, stops in checked.rings.items():
+                for i, (m, b, a) in enumerate(stops, 1):
+                    lines.append(f"| {n} | {i} | {_mode(m)} | {_mode(b)} | {_mode(a)} |")
         for n, fitted in checked.statics_after.items():
             lines.append(f"\n{n}: known load {checked.loads_after[n]:.0f} kg; the calibrated description's statics "
                          f"give {fitted:.0f} kg.")
@@ -278,6 +312,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--check-loads-kg", default="", help="each check bag's known load, comma-separated (default: from its statics)")
     ap.add_argument("--valve-test", default="", metavar="FILE",
                     help="valve_test.yaml of `hydrodamp valve-test`: its overlaps stay fixed")
+    ap.add_argument("--no-prior", action="store_true",
+                    help="fit the recordings alone, without pulling each parameter towards its data-sheet value")
     ap.add_argument("--max-evaluations", type=int, default=40, help="solver iterations (each one Jacobian)")
     ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1), help="processes for the Jacobian")
     ap.add_argument("--scheduler", default="", help="a Dask scheduler's address to run the simulations on (default: this PC)")
@@ -315,7 +351,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"\r  simulation {n}: best cost {cost:.4g}", end="", file=sys.stderr, flush=True)
         ex, client = executor_for(a.jobs, a.scheduler)
         try:
-            fit = calibrate(data, recs, params, ex, progress, a.max_evaluations)
+            fit = calibrate(data, recs, params, ex, progress, a.max_evaluations, prior=not a.no_prior)
         finally:
             if ex is not None:
                 ex.shutdown()
@@ -341,6 +377,12 @@ def main(argv: list[str] | None = None) -> int:
         print(text)
         pngs = len(recs) + len(checks)
         why = refusal(checked) if checked is not None and written_x(fit).any() else None
+        tuned_on = path if why or not written_x(fit).any() else desc_out
+        sigmas = {k: Uncertainty(kind, s) for k, (kind, s) in tuning_uncertainty(fit, tuned_on == desc_out).items()}
+        (out / "uncertainty.yaml").write_text(uncertainty_yaml(
+            sigmas, str(tuned_on.resolve()),
+            f"# what {tuned_on.name} is uncertain by after `hydrodamp calibrate` (see calibration.md): tune robustly\n"
+            f"# with `tuner offline PLAN --machine {tuned_on} --uncertainty {out / 'uncertainty.yaml'}`\n"))
         if why:
             print(f"hydrodamp calibrate: refused: {why}; {desc_out.name} not written, see {out / 'calibration.md'}",
                   file=sys.stderr)
@@ -351,7 +393,7 @@ def main(argv: list[str] | None = None) -> int:
         header = (f"# {machine.name} calibrated by `hydrodamp calibrate` from {', '.join(r.name for r in recs)}:\n"
                   f"# only the identified parameters (see calibration.md beside this file)\n")
         desc_out.write_text(calibrated_description(rel, fit, header))
-        print(f"wrote {desc_out}, {out / 'calibration.md'} and {pngs} PNG(s)")
+        print(f"wrote {desc_out}, {out / 'calibration.md'}, {out / 'uncertainty.yaml'} and {pngs} PNG(s)")
         return 130 if fit.interrupted else 0
     return cli.run("hydrodamp calibrate", body, a.debug)
 

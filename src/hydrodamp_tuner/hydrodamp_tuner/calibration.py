@@ -16,10 +16,33 @@ on one PC, a Dask cluster for a fleet).
 Parameters are declared by their YAML key path (sections addressed by name, as ``extends:`` merges
 them), either as a **scale** theta = theta_0 e^x (volumes, areas, bulk modulus, spool bandwidth,
 friction: |x| <= ``bound``) or as an **offset** theta = theta_0 + x step (the sensors' offset, the
-load mass of one recording). The 1-sigma of each comes from the Jacobian at the solution,
-cov = s^2 (J^T J)^-1 with s^2 the residual variance; a parameter whose 1-sigma exceeds
-``IDENTIFIABLE_SIGMA`` of its value (an offset: of its step), or that the solution leaves at its
-bound, is reported as one the data cannot identify and is not written.
+load mass of one recording).
+
+The residuals of a model of another structure than the machine are neither white nor the sensors'
+noise: what the model lacks leaves errors tens of sensor-noise units large that last through a
+motion. So the fit weighs them by what they are (:func:`error_model`): their variance s^2 and their
+integrated autocorrelation time tau (in samples), so that m samples count as m / tau independent
+ones, each with the residual's own spread. Against that, each machine parameter carries its
+data-sheet uncertainty sigma_0 (``Parameter.prior``; in x: relative for a scale) and the fit is the
+maximum a posteriori one (MAP):
+
+    min_x  |r(x)|^2 / (s^2 tau)  +  |r_ring(x)|^2  +  sum_i (x_i / sigma_0,i)^2
+
+a parameter the recordings say little about stays near the data sheet's value instead of taking up
+what the model lacks. r_ring holds what damping depends on: after each stop of a recording, the
+frequency and damping ratio of the load pressure's ringing in the replay against the recording's
+(:mod:`hydrodamp_tuner.ringing`), in units of ``RING_F_REL`` and ``RING_ZETA``: samples alone let
+a stiffer oil on a heavier link pass for the machine while their phases agree. s^2 and tau are taken at the first guess, then once more half-way through the
+solver's iterations (at that point's residuals). A recording's load has no prior (it is unknown).
+
+Each parameter's uncertainty is taken two ways, and the larger counts: the posterior 1-sigma
+(J^T J)^-1 of the weighted problem at the solution, and the spread of the solution over a block
+bootstrap of the recordings (:func:`bootstrap_sigmas`: ``BLOCK_S`` stretches of each recording,
+about one motion and its stop, drawn with replacement; one Gauss-Newton step from the solution per
+draw), which keeps the residuals' correlation and the structure error as they are. A parameter whose
+1-sigma exceeds ``IDENTIFIABLE_SIGMA`` of its value (an offset: of its step), or that the solution
+leaves at its bound, is reported as one the data cannot identify and is not written: it stays at
+the first guess.
 
 The result is a description that ``extends:`` the original with only the fitted keys.
 
@@ -44,10 +67,18 @@ from scipy.optimize import least_squares
 from hydrodamp_common.description import machine_from_data
 from hydrodamp_common.errors import CalibrationError, ConfigError
 
+from . import ringing
+
 IDENTIFIABLE_SIGMA = 0.05      # relative 1-sigma above which a parameter counts as not identified
+BLOCK_S = 2.0                  # the bootstrap's blocks: about one motion and its stop
+BOOTSTRAP_DRAWS = 400
 REST_S = 0.2                   # the recording's start at rest, where the load's statics are read
 LOAD_GRID = 21                 # candidate loads of the statics' first guess
 DIFF_STEP = 0.01               # forward-difference step in x (1 % of a scaled parameter)
+RING_F_REL = 0.03             # a stop's ringing frequency to within 3 %: its spread over a recording's stops
+RING_ZETA = 0.01               # and its damping ratio to within 0.01
+RING_MISSING = 10.0            # the rows of a stop the replay does not ring after (in those tolerances)
+RING_MIN_NOISE = 5.0           # a stop counts where its ringing is this many times the pressure noise
 MIN_SIGMA_PA = 5e3             # 0.05 bar: the residual weight of an ideal (noise-free) pressure sensor
 MIN_SIGMA_RAD = 1e-4
 
@@ -62,6 +93,7 @@ class Parameter:
     recording: str | None = None   # a value of one recording only (its load), not of the machine
     lower: float | None = None     # the value's own limits (YAML unit), the schema's range
     upper: float | None = None
+    prior: float | None = None     # the data sheet's 1-sigma in x (a scale: relative); None: no prior
 
     @property
     def name(self) -> str:
@@ -115,6 +147,10 @@ class Fit:
     evaluations: int
     interrupted: bool = False
     why_not: dict[str, str] = field(default_factory=dict)   # name -> why it is not identified
+    sigma_posterior: dict[str, float] = field(default_factory=dict)   # name -> 1-sigma of the weighted fit (YAML unit)
+    sigma_bootstrap: dict[str, float] = field(default_factory=dict)   # name -> over the block bootstrap (YAML unit)
+    error_model: tuple[float, float] = (math.nan, math.nan)          # (s, tau): the residual's RMS and correlation (samples)
+    prior: bool = True                 # fitted with the parameters' priors
 
 
 # -- the description as data ----------------------------------------------------------------------
@@ -184,21 +220,26 @@ def default_parameters(data: dict, recordings: list[Recording]) -> list[Paramete
     load unknown the two cannot be told apart)."""
     if data.get("kind", "boom") != "boom":
         raise CalibrationError(f"calibration fits crane-type descriptions (crane, excavator); this one is kind {data['kind']!r}")
-    out = [Parameter("fluid.bulk_modulus_p0_pa", bound=0.7)]
+    # the priors: how far a data sheet's value is typically off (the oil's effective modulus with
+    # hoses and air, a hose's volume, a catalogue spool's areas and overlaps, a friction nobody
+    # measured, a drawing's mass; a transducer's offset within its class)
+    out = [Parameter("fluid.bulk_modulus_p0_pa", bound=0.7, prior=0.4)]
     for s in data["sections"]:
         base = f"sections.{s['name']}"
         for line in ("line_raise", "line_lower"):
-            out.append(Parameter(f"{base}.{line}.volume_l", bound=0.7))
+            out.append(Parameter(f"{base}.{line}.volume_l", bound=0.7, prior=0.4))
         for edge in ("supply_to_workport", "workport_to_tank"):
             e = s["valve"][edge]
-            out.append(Parameter(f"{base}.valve.{edge}.max_area_mm2", bound=0.7))
+            out.append(Parameter(f"{base}.valve.{edge}.max_area_mm2", bound=0.7, prior=0.3))
             # the overlap may not reach the edge's saturation
-            out.append(Parameter(f"{base}.valve.{edge}.start", bound=0.4, lower=0.0, upper=float(e["end"]) - 0.05))
-        out.append(Parameter(f"{base}.valve.spool_frequency_hz", bound=0.7))
-        out.append(Parameter(f"{base}.cylinder.viscous_friction_n_s_m", bound=1.0))
+            out.append(Parameter(f"{base}.valve.{edge}.start", bound=0.4, lower=0.0, upper=float(e["end"]) - 0.05,
+                                 prior=0.25))
+        out.append(Parameter(f"{base}.valve.spool_frequency_hz", bound=0.7, prior=0.3))
+        out.append(Parameter(f"{base}.cylinder.viscous_friction_n_s_m", bound=1.0, prior=0.7))
         if recordings and all(r.load_kg is not None for r in recordings) and "link" in s:
-            out.append(Parameter(f"{base}.link.mass_kg", bound=0.7))
-    out.append(Parameter("sensors.pressure.offset_bar", kind="offset", bound=5.0, step=1.0, lower=-50, upper=50))
+            out.append(Parameter(f"{base}.link.mass_kg", bound=0.7, prior=0.2))
+    out.append(Parameter("sensors.pressure.offset_bar", kind="offset", bound=5.0, step=1.0, lower=-50, upper=50,
+                         prior=2.0))
     max_load = float(data["load"]["max_mass_kg"])
     for r in recordings:
         if r.load_kg is None:
@@ -260,14 +301,40 @@ def sigmas(data: dict) -> tuple[float, float]:
     return max(sp, MIN_SIGMA_PA), max(sa, MIN_SIGMA_RAD)
 
 
+def measured_ringing(rec: Recording, data: dict) -> list[tuple[ringing.Stop, ringing.Mode]]:
+    """The recording's stops whose ringing stands out of the pressure sensors' noise
+    (``RING_MIN_NOISE`` times it), with the mode measured there."""
+    sp, _ = sigmas(data)
+    at = ringing.stops(rec.commands, rec.dt)
+    modes = ringing.stop_modes(rec.commands, rec.p_wr, rec.p_wl, rec.dt, at)
+    return [(st, m) for st, m in zip(at, modes) if m is not None and m.amplitude >= RING_MIN_NOISE * sp]
+
+
+def ringing_rows(measured: list[tuple[ringing.Stop, ringing.Mode]], rec: Recording, sig: Signals) -> np.ndarray:
+    """Two rows per measured stop: the replay's ringing frequency against the recording's (in
+    ``RING_F_REL`` of it) and its damping ratio (in ``RING_ZETA``); a replay that does not ring there
+    scores ``RING_MISSING`` on both."""
+    modes = ringing.stop_modes(rec.commands, sig.p_wr, sig.p_wl, rec.dt, [st for st, _ in measured])
+    out = np.empty(2 * len(measured))
+    for i, ((_, m), mm) in enumerate(zip(measured, modes)):
+        if mm is None:
+            out[2 * i:2 * i + 2] = RING_MISSING
+        else:
+            out[2 * i] = (mm.f_hz - m.f_hz) / (RING_F_REL * m.f_hz)
+            out[2 * i + 1] = (mm.zeta - m.zeta) / RING_ZETA
+    return out
+
+
 def residual_parts(data: dict, rec: Recording, sig: Signals) -> dict[str, np.ndarray]:
-    """r per signal (sensor-noise units)."""
+    """r per signal (sensor-noise units), and last the ringing after the stops (``ringing``: in
+    units of its tolerances, :func:`ringing_rows`)."""
     sp, sa = sigmas(data)
     parts = {"p_raise": ((sig.p_wr - rec.p_wr) / sp).ravel(), "p_lower": ((sig.p_wl - rec.p_wl) / sp).ravel()}
     if rec.p_supply is not None:
         parts["p_supply"] = (sig.p_supply - rec.p_supply) / sp
     if rec.angles is not None:
         parts["angle"] = ((sig.angles - rec.angles) / sa).ravel()
+    parts["ringing"] = ringing_rows(measured_ringing(rec, data), rec, sig)
     return parts
 
 
@@ -281,15 +348,16 @@ def residuals(data: dict, params: list[Parameter], values0: dict[str, float], re
         try:
             parts = residual_parts(d, rec, simulate(d, rec))
         except (ConfigError, FloatingPointError, ValueError):
-            parts = {"failed": np.full(_size(rec), 1e3)}
+            parts = {"failed": np.full(_size(rec, d), 1e3)}
         r = np.concatenate(list(parts.values()))
         out.append(np.where(np.isfinite(r), r, 1e3))
     return np.concatenate(out)
 
 
-def _size(rec: Recording) -> int:
+def _size(rec: Recording, data: dict) -> int:
     k, n = rec.p_wr.shape
-    return 2 * k * n + (k if rec.p_supply is not None else 0) + (k * n if rec.angles is not None else 0)
+    return (2 * k * n + (k if rec.p_supply is not None else 0) + (k * n if rec.angles is not None else 0)
+            + 2 * len(measured_ringing(rec, data)))
 
 
 def rms_by_signal(data: dict, params, values0, recordings, x) -> dict[str, float]:
@@ -298,7 +366,13 @@ def rms_by_signal(data: dict, params, values0, recordings, x) -> dict[str, float
         d = apply(data, params, values0, x, rec)
         for k, v in residual_parts(d, rec, simulate(d, rec)).items():
             acc.setdefault(k, []).append(v)
-    return {k: float(np.sqrt(np.mean(np.concatenate(v) ** 2))) for k, v in acc.items()}
+    return rms_of(acc)
+
+
+def rms_of(acc: dict[str, list[np.ndarray]]) -> dict[str, float]:
+    """RMS per signal of the residual parts; the ringing only where some stop was measured."""
+    out = {k: float(np.sqrt(np.mean(np.concatenate(v) ** 2))) for k, v in acc.items() if np.concatenate(v).size}
+    return out
 
 
 def _residuals_task(args) -> np.ndarray:
@@ -332,11 +406,90 @@ def first_guess(data: dict, params: list[Parameter], values0: dict[str, float], 
 Progress = Callable[[int, float, np.ndarray], None]     # (evaluations, cost, x)
 
 
+def row_layout(recordings: list[Recording], data: dict) -> tuple[np.ndarray, np.ndarray]:
+    """For each row of :func:`residuals`' vector: the series it belongs to (one per recording, signal
+    and section; -1 for a ringing row, which has its own weight) and the bootstrap block
+    (``BLOCK_S`` of one recording; a ringing row goes with its stop's)."""
+    series, blocks = [], []
+    n_series = n_blocks = 0
+    for rec in recordings:
+        k, n = rec.p_wr.shape
+        block = np.minimum((rec.t - rec.t[0]) // BLOCK_S, max(0.0, (rec.t[-1] - rec.t[0]) // BLOCK_S - 1)).astype(int)
+        shapes = [n, n] + ([1] if rec.p_supply is not None else []) + ([n] if rec.angles is not None else [])
+        for width in shapes:
+            # (k, width) raveled row-major: sample i's values side by side
+            series.append(n_series + np.tile(np.arange(width), k))
+            blocks.append(n_blocks + np.repeat(block, width))
+            n_series += width
+        stops = [st for st, _ in measured_ringing(rec, apply(data, [], {}, np.zeros(0), rec))]
+        series.append(np.full(2 * len(stops), -1))
+        blocks.append(n_blocks + np.repeat(np.array([block[st.start] for st in stops], int), 2))
+        n_blocks += int(block.max()) + 1
+    return np.concatenate(series), np.concatenate(blocks)
+
+
+def autocorrelation_time(r: np.ndarray) -> float:
+    """The integrated autocorrelation time of one residual series, in samples: 1 + 2 sum rho_k
+    over the lags until rho first drops below zero (Geyer's initial positive sequence, by FFT).
+    m samples of it carry about m / tau independent ones."""
+    r = np.asarray(r, float) - np.mean(r)
+    m = len(r)
+    if m < 4 or not np.any(r):
+        return 1.0
+    f = np.fft.rfft(r, 2 * m)
+    acf = np.fft.irfft(f * np.conj(f))[:m]
+    rho = acf / acf[0]
+    neg = np.nonzero(rho[1:] < 0.0)[0]
+    stop = int(neg[0]) + 1 if neg.size else m
+    return float(max(1.0, 1.0 + 2.0 * np.sum(rho[1:stop])))
+
+
+def error_model(r: np.ndarray, series: np.ndarray) -> tuple[float, float]:
+    """(s, tau) of a residual vector: its RMS (sensor-noise units; structure error included) and the
+    autocorrelation time of its series, weighted by each series' share of the squared residual."""
+    taus, weights = [], []
+    r = r[series >= 0]
+    series = series[series >= 0]
+    for k in np.unique(series):
+        rk = r[series == k]
+        taus.append(autocorrelation_time(rk))
+        weights.append(float(rk @ rk))
+    w = np.asarray(weights)
+    tau = float(np.average(taus, weights=w)) if w.sum() > 0 else 1.0
+    return float(np.sqrt(np.mean(r ** 2))), tau
+
+
+def bootstrap_sigmas(J: np.ndarray, f: np.ndarray, blocks: np.ndarray, Jp: np.ndarray, fp: np.ndarray,
+                     draws: int = BOOTSTRAP_DRAWS, seed: int = 0) -> np.ndarray:
+    """The 1-sigma (x units) of the solution over a block bootstrap: per draw the blocks of the data
+    rows (J, f: weighted, at the solution) taken with replacement, and one Gauss-Newton step from
+    the solution on the drawn data plus the prior rows (Jp, fp). A parameter that no draw's data
+    moves beyond its prior keeps the prior's spread; one no row depends on, infinity."""
+    ids = np.unique(blocks)
+    n = J.shape[1]
+    Hb = np.array([J[blocks == b].T @ J[blocks == b] for b in ids])
+    gb = np.array([J[blocks == b].T @ f[blocks == b] for b in ids])
+    Hp, gp = Jp.T @ Jp, Jp.T @ fp
+    rng = np.random.default_rng(seed)
+    steps = np.empty((draws, n))
+    for d in range(draws):
+        c = np.bincount(rng.integers(0, len(ids), len(ids)), minlength=len(ids)).astype(float)
+        H = np.tensordot(c, Hb, 1) + Hp
+        g = np.tensordot(c, gb, 1) + gp
+        steps[d] = -np.linalg.lstsq(H, g, rcond=1e-12)[0]
+    out = np.std(steps, axis=0)
+    unseen = ~np.any(J != 0.0, axis=0) & ~np.any(Jp != 0.0, axis=0)
+    out[unseen] = math.inf
+    return out
+
+
 def calibrate(data: dict, recordings: list[Recording], params: list[Parameter] | None = None,
-              executor: Executor | None = None, progress: Progress | None = None, max_nfev: int = 40) -> Fit:
+              executor: Executor | None = None, progress: Progress | None = None, max_nfev: int = 40,
+              prior: bool = True) -> Fit:
     """Fit ``params`` (default :func:`default_parameters`) of the description mapping ``data``
-    (``extends:`` resolved) to ``recordings``. Ctrl-C ends the search with the best x met so far
-    (``Fit.interrupted``)."""
+    (``extends:`` resolved) to ``recordings``, MAP with each parameter's prior (``prior=False``: the
+    recordings alone, weighted by their error model all the same). Ctrl-C ends the search with the
+    best x met so far (``Fit.interrupted``)."""
     if not recordings:
         raise CalibrationError("no recordings to calibrate from")
     params = params if params is not None else default_parameters(data, recordings)
@@ -356,11 +509,19 @@ def calibrate(data: dict, recordings: list[Recording], params: list[Parameter] |
     n = len(params)
     lo = np.array([-p.bound for p in params])
     hi = np.array([p.bound for p in params])
+    series, blocks = row_layout(recordings, data)
+    has_prior = np.array([prior and p.prior is not None for p in params])
+    Jp = np.diag([1.0 / p.prior if h else 0.0 for p, h in zip(params, has_prior)])[has_prior]
+    # each row's weight in the objective: a sample's 1 / sqrt(s^2 tau), a ringing row's 1 (its own tolerance)
+    weight = {"w": np.ones(len(series))}
     best = {"cost": math.inf, "x": np.zeros(n), "evals": 0}
+
+    def objective(x, r):
+        return np.concatenate([weight["w"] * r, Jp @ x])
 
     def track(x, r):
         best["evals"] += 1
-        c = 0.5 * float(r @ r)
+        c = 0.5 * float(np.sum(objective(x, r) ** 2))
         if c < best["cost"]:
             best["cost"], best["x"] = c, np.array(x)
         if progress:
@@ -368,17 +529,15 @@ def calibrate(data: dict, recordings: list[Recording], params: list[Parameter] |
 
     last: dict = {}
 
-    def fun(x):
+    def data_residuals(x):
+        if "x" in last and np.array_equal(last["x"], x):
+            return last["r"]
         r = residuals(data, params, values0, recordings, x)
         track(x, r)
         last["x"], last["r"] = np.array(x), r
         return r
 
-    def jac_at(x):
-        f0 = last["r"] if "x" in last and np.array_equal(last["x"], x) else fun(x)
-        return jac(x, f0)
-
-    def jac(x, f0):
+    def data_jacobian(x, f0):
         xs = []
         for i in range(n):
             xi = np.array(x)
@@ -393,53 +552,72 @@ def calibrate(data: dict, recordings: list[Recording], params: list[Parameter] |
             J[:, i] = (r - f0) / h
         return J
 
-    x0 = first_guess(data, params, values0, recordings)
+    def reweigh(x):
+        """The error model at x's residuals; the best met so far is then re-scored under it."""
+        s_, tau_ = error_model(data_residuals(x), series)
+        weight["w"] = np.where(series >= 0, 1.0 / max(s_ * math.sqrt(tau_), 1e-9), 1.0)
+        best["cost"] = 0.5 * float(np.sum(objective(x, last["r"]) ** 2))
+        best["x"] = np.array(x)
+        return s_, tau_
+
+    x = first_guess(data, params, values0, recordings)
     before = rms_by_signal(data, params, values0, recordings, np.zeros(n))
     interrupted = False
+    stages = [max(1, max_nfev // 2), max_nfev - max(1, max_nfev // 2)]
     try:
-        sol = least_squares(fun, x0, jac=jac_at, bounds=(lo, hi), method="trf",
-                            x_scale="jac", max_nfev=max_nfev, ftol=1e-6, xtol=1e-6)
-        x = sol.x if 0.5 * float(sol.fun @ sol.fun) <= best["cost"] else best["x"]
+        for budget in (b for b in stages if b > 0):
+            reweigh(x)
+            sol = least_squares(lambda z: objective(z, data_residuals(z)), x,
+                                jac=lambda z: np.vstack([weight["w"][:, None] * data_jacobian(z, data_residuals(z)), Jp]),
+                                bounds=(lo, hi), method="trf", x_scale="jac", max_nfev=budget, ftol=1e-6, xtol=1e-6)
+            x = sol.x if 0.5 * float(sol.fun @ sol.fun) <= best["cost"] else best["x"]
     except KeyboardInterrupt:
         interrupted, x = True, best["x"]
-    J = None
-    if not interrupted:
-        f = residuals(data, params, values0, recordings, x)
-        J = jac(x, f)
-    sigma, ident, why = {}, {}, {}
+    sigma, ident, why, s_post, s_boot = {}, {}, {}, {}, {}
     values = {p.name: value_of(p, values0[p.name], float(xi)) for p, xi in zip(params, x)}
-    if J is not None:
-        sx = parameter_sigmas(J, f)
-        for p, xi, si in zip(params, x, sx):
+    model = (math.nan, math.nan)
+    if not interrupted:
+        model = reweigh(x)
+        f = weight["w"] * last["r"]
+        J = weight["w"][:, None] * data_jacobian(x, last["r"])
+        post = parameter_sigmas(np.vstack([J, Jp]), np.concatenate([f, Jp @ x]), s2=1.0)
+        boot = bootstrap_sigmas(J, f, blocks, Jp, Jp @ x)
+        for p, xi, sp, sb in zip(params, x, post, boot):
             v = values[p.name]
-            sigma[p.name] = float(v * si) if p.kind == "scale" else float(p.step * si)
-            rel = si            # x units: relative for a scale, steps for an offset
+            unit = v if p.kind == "scale" else p.step
+            s_post[p.name], s_boot[p.name] = float(unit * sp), float(unit * sb)
+            rel = max(sp, sb)            # x units: relative for a scale, steps for an offset
+            sigma[p.name] = float(unit * rel)
             at_bound = abs(abs(xi) - p.bound) < 1e-6
             if math.isinf(rel):
                 why[p.name] = "the recordings do not change with it (or only together with another)"
             elif at_bound:
                 why[p.name] = f"left at its search bound ({'+' if xi > 0 else '-'}{p.bound:g} in x)"
             elif rel > IDENTIFIABLE_SIGMA:
-                why[p.name] = (f"1-sigma {100 * rel:.0f} % of its value" if p.kind == "scale"
-                               else f"1-sigma {sigma[p.name]:.3g} (more than {IDENTIFIABLE_SIGMA:g} of its step)")
+                how = "over the resampled motions" if sb >= sp else "given the residuals' spread and correlation"
+                why[p.name] = (f"1-sigma {100 * rel:.0f} % of its value {how}" if p.kind == "scale"
+                               else f"1-sigma {sigma[p.name]:.3g} (more than {IDENTIFIABLE_SIGMA:g} of its step) {how}")
             ident[p.name] = p.name not in why
     else:
         for p in params:
             sigma[p.name], ident[p.name] = math.nan, False
             why[p.name] = "interrupted before the Jacobian at the solution"
     after = rms_by_signal(data, params, values0, recordings, x)
-    return Fit(params, np.asarray(x), values0, values, sigma, ident, before, after, best["evals"], interrupted, why)
+    return Fit(params, np.asarray(x), values0, values, sigma, ident, before, after, best["evals"], interrupted, why,
+               s_post, s_boot, model, prior)
 
 
-def parameter_sigmas(J: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """1-sigma of each x from the Jacobian at the solution: cov = s^2 (J^T J)^-1, s^2 = |f|^2 / (m - n).
+def parameter_sigmas(J: np.ndarray, f: np.ndarray, s2: float | None = None) -> np.ndarray:
+    """1-sigma of each x from the Jacobian at the solution: cov = s^2 (J^T J)^-1, s^2 = |f|^2 / (m - n)
+    unless given (1 for a problem already weighted by its error model).
 
     By the singular values of J: a direction the residuals do not change along (a parameter the
     recordings never excite, or two that only act together) has no finite variance, and every
     parameter with a share in it gets an infinite sigma (``pinv`` would give it zero: "perfectly
     known")."""
     m, n = J.shape
-    s2 = float(f @ f) / max(m - n, 1)
+    if s2 is None:
+        s2 = float(f @ f) / max(m - n, 1)
     _, sv, vt = np.linalg.svd(J, full_matrices=False)
     weak = sv <= sv[0] * 1e-9 if sv.size and sv[0] > 0 else np.ones_like(sv, bool)
     v2 = vt.T ** 2                                    # (n params, k directions)
@@ -477,11 +655,21 @@ class Check:
     loads_after: dict[str, float]
     statics_after: dict[str, float] = field(default_factory=dict)
     rated_kg: float = math.inf
+    # per recording, per stop: the ringing measured, on the original description, on the written one
+    rings: dict[str, list[tuple[ringing.Mode, ringing.Mode | None, ringing.Mode | None]]] = field(default_factory=dict)
 
     @property
     def ratio(self) -> float:
-        """after / before over every signal: below 1 the written description predicts them better."""
+        """after / before over every sampled signal: below 1 the written description predicts them better."""
         return self.after["all"] / self.before["all"]
+
+    @property
+    def ringing_ratio(self) -> float:
+        """after / before of the ringing rows (frequency and decay after the stops; nan: no stop
+        rings measurably in the check recordings)."""
+        if "ringing" not in self.before:
+            return math.nan
+        return self.after["ringing"] / max(self.before["ringing"], 1e-12)
 
     def load_disagreement(self) -> str | None:
         """Why a known load disagrees with the written description's statics (beyond
@@ -492,6 +680,24 @@ class Check:
                 return (f"{name}: its known load {known:.0f} kg holds the boom where the calibrated description "
                         f"needs {fitted:.0f} kg (beyond {LOAD_TOLERANCE:.0%} of the rated {self.rated_kg:.0f} kg)")
         return None
+
+
+def tuning_uncertainty(fit: Fit, written: bool) -> dict[str, tuple[str, float]]:
+    """What robust tuning draws from (:mod:`hydrodamp_tuner.robust`): each machine parameter's kind
+    and 1-sigma (a scale: relative; an offset: in its YAML unit) about the description to tune on.
+    An identified one's fitted 1-sigma if the calibrated description is ``written``; one left at the
+    description's value (not identified, or nothing written) its data sheet's (the prior). A
+    parameter with neither (``--params`` without a prior) is left out."""
+    out = {}
+    for p in fit.parameters:
+        if p.recording is not None:
+            continue
+        if written and fit.identifiable.get(p.name) and math.isfinite(fit.sigma.get(p.name, math.nan)):
+            s = fit.sigma[p.name]
+            out[p.path] = (p.kind, abs(s / fit.values[p.name]) if p.kind == "scale" else abs(s))
+        elif p.prior is not None:
+            out[p.path] = (p.kind, p.prior if p.kind == "scale" else p.prior * p.step)
+    return out
 
 
 def written_x(fit: Fit) -> np.ndarray:
@@ -525,14 +731,20 @@ def check(data: dict, fit: Fit, checks: list[Recording]) -> Check:
     for d in (data, after_data):
         recs, loads = zip(*(_with_own_load(d, r) for r in checks))
         by_signal: dict[str, list[np.ndarray]] = {}
+        modes = {}
         for rec in recs:
             dd = apply(d, [], {}, np.zeros(0), rec)
-            for k, v in residual_parts(dd, rec, simulate(dd, rec)).items():
+            sig = simulate(dd, rec)
+            for k, v in residual_parts(dd, rec, sig).items():
                 by_signal.setdefault(k, []).append(v)
-        rms = {k: float(np.sqrt(np.mean(np.concatenate(v) ** 2))) for k, v in by_signal.items()}
-        every = np.concatenate([np.concatenate(v) for v in by_signal.values()])
+            at = [st for st, _ in measured_ringing(rec, dd)]
+            modes[rec.name] = ringing.stop_modes(rec.commands, sig.p_wr, sig.p_wl, rec.dt, at)
+        rms = rms_of(by_signal)
+        every = np.concatenate([np.concatenate(v) for k, v in by_signal.items() if k != "ringing"])
         rms["all"] = float(np.sqrt(np.mean(every ** 2)))
-        out.append((rms, {r.name: float(ld) for r, ld in zip(checks, loads)}))
+        out.append((rms, {r.name: float(ld) for r, ld in zip(checks, loads)}, modes))
     statics = {r.name: _with_own_load(after_data, replace(r, load_kg=None))[1] for r in checks if r.load_kg is not None}
-    return Check(out[0][0], out[1][0], out[0][1], out[1][1], statics, float(data["load"]["max_mass_kg"]))
+    measured = {r.name: [m for _, m in measured_ringing(r, apply(data, [], {}, np.zeros(0), r))] for r in checks}
+    rings = {name: list(zip(measured[name], out[0][2][name], out[1][2][name])) for name in measured}
+    return Check(out[0][0], out[1][0], out[0][1], out[1][1], statics, float(data["load"]["max_mass_kg"]), rings)
 

@@ -1,6 +1,7 @@
 """``tuner``: tune a gain schedule offline or live, or re-evaluate a gain file on a plan's episodes.
 
     tuner offline PLAN --out DIR [--write SCHEDULE] [--jobs N | --scheduler ADDRESS] [--points REGEX] [--max-iterations N]
+                       [--machine DESC [--uncertainty FILE [--draws N] [--quantile Q]]]
     tuner fleet PLAN --machines DESC [DESC ...] --out DIR [--jobs N | --scheduler ADDRESS]
     tuner evaluate PLAN SCHEDULE [--points REGEX]
     tuner stability SCHEDULE [--out DIR] [--lever X]
@@ -36,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from hydrodamp_common.cli import HelpFormatter, add_debug, refuse_existing, run
-from hydrodamp_common.config_files import resolve_config
+from hydrodamp_common.config_files import read_yaml_extends, resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.topics import SIM_JOINT_STATES
@@ -64,6 +65,7 @@ from .results import (
     write_history,
     write_schedule,
 )
+from .robust import draw_descriptions, load_uncertainty
 
 
 class ProgressBar:
@@ -148,11 +150,25 @@ def offline(args) -> int:
     eps = select_episodes(plan, args.points)
     machine = load_machine(resolve_config(plan.machine))
     out = Path(args.out)
+    if args.uncertainty:
+        if args.draws < 1:
+            raise ConfigError("--draws", args.draws, "must be at least 1")
+        if not 0.0 <= args.quantile <= 1.0:
+            raise ConfigError("--quantile", args.quantile, "must be in [0, 1]")
+        desc = resolve_config(plan.machine)
+        sigmas = load_uncertainty(args.uncertainty, read_yaml_extends(desc))
+        drawn = draw_descriptions(desc, sigmas, args.draws, out / "draws")
+        plan = replace(plan, variants=tuple(str(p) for p in drawn), robust_quantile=args.quantile)
+        print(f"robust: every point over {desc.name} and {len(drawn)} descriptions drawn from {args.uncertainty} "
+              f"({out / 'draws'})", file=sys.stderr)
     out.mkdir(parents=True, exist_ok=True)
     sched_path = refuse_existing(Path(args.write) if args.write else out / "schedule.yaml", args.force, "write")
     header = (f"# Gain schedule written by hydrodamp_tuner (offline, in-process) from {Path(plan.source).name}.\n"
               f"# Tuned: {', '.join(b.name + '*' for b in plan.gains)} of {plan.section} by extremum seeking from zero gains;\n"
               f"# the 'tuning' record lists every point's cost, open-loop cost, iterations and convergence.\n")
+    if plan.variants:
+        header += (f"# Robust: every point scored over {resolve_config(plan.machine).name} and {len(plan.variants)} descriptions "
+                   f"drawn from {args.uncertainty}, J/J_ol's quantile {plan.robust_quantile:g} the cost.\n")
     bar = ProgressBar(len(eps), plan.max_iterations)
     finished: list[PointResult] = []
     kept: list[PointResult] = []
@@ -422,6 +438,10 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("--bag", default="", help="replay the operator commands of this bag as every episode's input (default: the plan's profiles)")
     o.add_argument("--scheduler", default="", help="a Dask scheduler's address: run the points there (default: local processes)")
     o.add_argument("--machine", default="", help="tune on this description instead of the plan's (a calibrated one) (default: the plan's)")
+    o.add_argument("--uncertainty", default="", metavar="FILE",
+                   help="uncertainty.yaml of `hydrodamp calibrate`: tune every point over the description and --draws descriptions drawn from it (the worst J/J_ol, or --quantile, the cost) (default: the description alone)")
+    o.add_argument("--draws", type=int, default=4, help="descriptions drawn with --uncertainty")
+    o.add_argument("--quantile", type=float, default=1.0, help="the quantile of J/J_ol over the descriptions that is the cost (1: the worst)")
     o.add_argument("--keep", default="", help="a schedule of this plan: the points --points leaves out keep its results, a point tuned again keeps its gains there if the new search ends worse on the plan's cost (default: they are not tuned)")
     o.set_defaults(func=offline)
     f = command("fleet", "tune one plan for many machine descriptions at once (local processes or a Dask cluster)")

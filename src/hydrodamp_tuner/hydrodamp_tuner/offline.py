@@ -32,6 +32,7 @@ from .costs import Cost
 from .episode import Episode, signals
 from .extremum_seeking import ExtremumSeeker, GainBounds
 from .plan import TuningPlan
+from .robust import RobustScorer
 from .stability import check_point
 
 # progress(point name, iteration, max iterations, normalised cost of that iteration)
@@ -227,6 +228,9 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
     try:
         machine = load_machine(resolve_config(plan.machine))
         score = EpisodeScorer(plan, machine, episode, motion)
+        if plan.variants:
+            score = RobustScorer([score] + [EpisodeScorer(plan, load_machine(v), episode, motion) for v in plan.variants],
+                                 plan.robust_quantile)
     except (ValueError, KeyError) as e:
         return PointResult(episode, names, np.zeros(len(names)), math.nan, math.nan, 0, False, error=str(e))
     j_ol = score.open_loop_cost
@@ -262,7 +266,12 @@ def tune_point(plan: TuningPlan, episode: Episode, progress: Progress | None = N
             gains, j = inc, j_inc
     flat = flat_note(history)
     is_converged = is_converged and not flat
-    note = "; ".join(n for n in (won, flat, *getattr(getattr(score, "cost", None), "notes", ())) if n)
+    robust = ""
+    if isinstance(score, RobustScorer):
+        rel = score.relative(gains)
+        robust = (f"robust over the description and {len(rel) - 1} draws (quantile {score.quantile:g}): J/J_ol "
+                  f"{rel[0]:.3f} on the description, {max(rel[1:]):.3f} on the worst draw")
+    note = "; ".join(n for n in (won, flat, robust, *getattr(getattr(score, "cost", None), "notes", ())) if n)
     motion = getattr(score, "motion", None)
     stab = stability_record(plan, machine, episode, gains, motion)
     if stab["flagged"] and plan.on_flagged == "safe":

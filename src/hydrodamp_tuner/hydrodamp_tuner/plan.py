@@ -113,6 +113,10 @@ class TuningPlan:
     stop_grid: dict[str, int] = field(default_factory=dict)   # gain -> halvings: a stop point's grid of candidates
     source: str = ""
     extra: dict = field(default_factory=dict)
+    # robust tuning (hydrodamp_tuner.robust): descriptions drawn about ``machine``, every point scored
+    # on it and on each, the ``robust_quantile`` of J / J_ol over them the cost
+    variants: tuple[str, ...] = ()
+    robust_quantile: float = 1.0
 
 
 # Every episode that ends in a stop is scored on where the boom goes after it, unless its cost says

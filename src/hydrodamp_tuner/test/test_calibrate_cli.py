@@ -12,6 +12,7 @@ from hydrodamp_common.config_files import read_yaml_extends
 from hydrodamp_common.description import load_machine, machine_from_data
 from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_tuner import calibration as C
+from hydrodamp_tuner.robust import load_uncertainty
 
 CALIBRATE = [sys.executable, "-m", "hydrodamp_tuner.calibrate_cli"]
 TRUE_BULK = 0.7e9 * 0.8
@@ -49,9 +50,12 @@ def test_the_fitted_description_extends_the_original_with_the_fitted_keys(loweri
     assert fitted.fluid.bulk_modulus_p0 == pytest.approx(TRUE_BULK, rel=0.03)
     report = (out / "calibration.md").read_text()
     load_row = next(x for x in report.splitlines() if x.startswith("| load.mass_kg@lowering"))
-    assert abs(float(load_row.split("|")[3]) - 300.0) < 15.0, report
+    assert abs(float(load_row.split("|")[4]) - 300.0) < 15.0, report
     assert float(next(x for x in report.splitlines() if x.startswith("| p_raise")).split("|")[3]) < 1.5
     assert (out / "lowering.png").stat().st_size > 10_000
+    # what robust tuning draws from: the identified modulus by its fitted 1-sigma, not its 40 % prior
+    unc = load_uncertainty(out / "uncertainty.yaml", read_yaml_extends(out / "excavator_calibrated.yaml"))
+    assert set(unc) == {"fluid.bulk_modulus_p0_pa"} and 0.0 < unc["fluid.bulk_modulus_p0_pa"].sigma < C.IDENTIFIABLE_SIGMA
 
 
 def test_what_a_recording_cannot_show_is_named_and_not_written(tmp_path):
@@ -137,11 +141,15 @@ def test_a_fit_that_predicts_the_held_out_bag_worse_is_refused(lowering_bag, tmp
     report = (out / "calibration.md").read_text()
     assert "NOT written (exit 3)" in report, report
     row = next(x for x in report.splitlines() if x.startswith("| fluid.bulk_modulus_p0_pa"))
-    assert abs(float(row.split("|")[3]) - 0.56e9) < 0.02e9, row             # the fit bag's oil, identified
+    assert abs(float(row.split("|")[4]) - 0.56e9) < 0.02e9, row             # the fit bag's oil, identified
     fit_row = next(x for x in report.splitlines() if x.startswith("| p_raise"))
     assert float(fit_row.split("|")[3]) < float(fit_row.split("|")[2])     # its own bag: better
     assert not (out / "excavator_calibrated.yaml").exists()                # the earlier run's file gone too
     assert (out / "stiff_raising.png").exists()
+    # the engineer tunes on the original then: robust tuning draws its modulus from the data sheet's 40 %
+    unc = yaml.safe_load((out / "uncertainty.yaml").read_text())
+    assert unc["description"] == str((CONFIG / "excavator.yaml").resolve())
+    assert unc["parameters"]["fluid.bulk_modulus_p0_pa"] == {"kind": "scale", "sigma": 0.4}
 
 
 def test_a_check_bag_that_is_a_fit_bag_is_refused(lowering_bag, tmp_path):

@@ -51,3 +51,61 @@ def test_a_wheel_loader_or_no_recording_is_refused():
         C.default_parameters(loader, [])
     with pytest.raises(CalibrationError, match="no recordings"):
         C.calibrate(read_yaml_extends(config_dir() / "excavator.yaml"), [])
+
+
+def ar1(rng, phi: float, m: int) -> np.ndarray:
+    """An AR(1) series of unit variance: e_k = phi e_k-1 + sqrt(1 - phi^2) w_k."""
+    w = rng.normal(0.0, math.sqrt(1.0 - phi * phi), m)
+    e = np.empty(m)
+    e[0] = rng.normal()
+    for k in range(1, m):
+        e[k] = phi * e[k - 1] + w[k]
+    return e
+
+
+def test_the_autocorrelation_time_of_white_and_of_ar1_residuals():
+    rng = np.random.default_rng(3)
+    assert C.autocorrelation_time(rng.normal(size=20000)) == pytest.approx(1.0, abs=0.1)
+    # AR(1): tau = (1 + phi) / (1 - phi) = 19 for phi = 0.9
+    assert C.autocorrelation_time(ar1(rng, 0.9, 40000)) == pytest.approx(19.0, rel=0.15)
+    # the error model over two series: the one with most of the squared residual sets tau
+    r = np.concatenate([3.0 * ar1(rng, 0.9, 20000), rng.normal(size=20000)])
+    s, tau = C.error_model(r, np.repeat([0, 1], 20000))
+    assert s == pytest.approx(math.sqrt(5.0), rel=0.05) and tau == pytest.approx(0.9 * 19 + 0.1, rel=0.2)
+
+
+def test_the_block_bootstrap_sees_what_correlated_residuals_hide_from_the_jacobian():
+    """The mean of a strongly correlated series (phi = 0.99, tau 199): its real spread over
+    realisations is sqrt(tau) times what white residuals would give; the Jacobian's sigma shows the
+    white one, the bootstrap over blocks the real one (within its own sampling spread)."""
+    rng = np.random.default_rng(5)
+    m, phi = 20000, 0.99
+    J = np.ones((m, 1))
+    blocks = np.arange(m) // 500                       # 40 blocks, each a few tau long
+    none = np.zeros((0, 1))
+    means, boots, jacs = [], [], []
+    for _ in range(40):
+        e = ar1(rng, phi, m)
+        f = e - e.mean()                               # the residual at the fitted mean
+        means.append(e.mean())
+        boots.append(C.bootstrap_sigmas(J, f, blocks, none, np.zeros(0), draws=200)[0])
+        jacs.append(C.parameter_sigmas(J, f)[0])
+    real = np.std(means)
+    assert real == pytest.approx(math.sqrt((1 + phi) / (1 - phi) / m), rel=0.35)
+    assert np.mean(jacs) < 0.15 * real
+    assert 0.6 * real < np.mean(boots) < 1.4 * real
+
+
+def test_a_prior_bounds_the_bootstrap_spread_of_what_the_data_cannot_see():
+    """Two parameters, one seen by every row, one by no row: the second keeps its prior's spread
+    (no infinite sigma: the prior is information), the first the data's."""
+    rng = np.random.default_rng(7)
+    m = 4000
+    J = np.column_stack([np.ones(m), np.zeros(m)])
+    f = rng.normal(size=m)
+    prior = np.diag([0.0, 1.0 / 0.3])[1:]              # a prior on the second only, 1-sigma 0.3
+    s = C.bootstrap_sigmas(J, f, np.arange(m) // 100, prior, np.zeros(1), draws=300)
+    assert s[0] == pytest.approx(1.0 / math.sqrt(m), rel=0.3)
+    assert s[1] == pytest.approx(0.0, abs=1e-12)       # no data moves it: it stays where the prior holds it
+    post = C.parameter_sigmas(np.vstack([J, prior]), np.zeros(m + 1), s2=1.0)
+    assert post[1] == pytest.approx(0.3, rel=1e-9) and post[0] == pytest.approx(1.0 / math.sqrt(m), rel=1e-9)
