@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
 import subprocess
 import sys
 import tempfile
@@ -36,12 +35,11 @@ import yaml
 from calibration import PERTURBATION  # bench/ is the script's directory
 
 from hydrodamp_common.config_files import config_dir, read_yaml_extends
-from hydrodamp_controller.gain_schedule import load_schedule
 from hydrodamp_tuner import calibration as C
 from hydrodamp_tuner.offline import EpisodeScorer, run_episode, tune_point
 from hydrodamp_tuner.plan import load_plan, select_episodes
 from hydrodamp_tuner.results import schedule_from_results, write_schedule
-from node_procs import node, stop
+from node_procs import live_result, node, stop
 
 
 def score(plan, machine, ep, gains) -> float:
@@ -118,16 +116,9 @@ def main() -> None:
     print(r.stderr[-6000:], file=sys.stderr)
     if r.returncode != 0:
         raise SystemExit(f"tuner live failed ({r.returncode})")
-    live_j = [float(x) for x in re.findall(r" it \d+/\d+: .* J/J_ol ([\d.]+)", r.stderr)]
-    if not live_j or min(live_j) > 0.95:
-        raise SystemExit(f"no live episode was damped (J/J_ol {min(live_j, default=float('nan')):.3f} at best): the "
-                         "controller ran its fallback, this would not measure live tuning")
-    m = re.search(rf"{args.point}: (\d+) episodes", r.stderr)
-    live = load_schedule(out / "schedule.yaml", true_machine.section_names, allow_flagged=True)
-    rec = next(p for p in live.tuning["points"] if p["episode"] == args.point)
-    g_live = [rec["gains"][b.name] for b in plan.gains]
+    episodes, g_live = live_result(r.stderr, out, args.point, true_machine.section_names, plan)
     j_live = score(plan, true_machine, ep, g_live)
-    print(f"episodes: {m.group(1) if m else '?'}")
+    print(f"episodes: {episodes}")
     print(f"j_offline_wrong: {j_wrong:.4f}")
     print(f"j_live: {j_live:.4f}")
     print(f"j_optimum: {j_opt:.4f}")

@@ -44,3 +44,21 @@ def cpu_seconds(pid: int) -> float:
     with open(f"/proc/{pid}/stat") as f:
         parts = f.read().rsplit(")", 1)[1].split()
     return (int(parts[11]) + int(parts[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def live_result(stderr: str, out: Path, point: str, section_names, plan) -> tuple[str, list[float]]:
+    """What ``tuner live`` wrote for ``point`` into ``out``: (its episode count as printed, the
+    written gains in the plan's order). A run whose every episode cost the open loop's (J / J_ol
+    within 2 % of 1) is refused: the controller ran its fallback, and it would not measure live
+    tuning."""
+    import re
+
+    from hydrodamp_controller.gain_schedule import load_schedule
+    live_j = [float(x) for x in re.findall(r" it \d+/\d+: .* J/J_ol ([\d.]+)", stderr)]
+    if not live_j or max(abs(j - 1.0) for j in live_j) < 0.02:
+        raise SystemExit("no live episode cost other than the open loop: the controller ran its fallback, this "
+                         "would not measure live tuning")
+    m = re.search(rf"{point}: (\d+) episodes", stderr)
+    live = load_schedule(out / "schedule.yaml", section_names, allow_flagged=True)
+    rec = next(p for p in live.tuning["points"] if p["episode"] == point)
+    return (m.group(1) if m else "?"), [rec["gains"][b.name] for b in plan.gains]

@@ -80,3 +80,27 @@ def test_a_stop_on_the_second_plant_is_damped_live_and_the_boom_stays_put(proces
     assert damping()
     for p in procs:
         assert processes.stop(p) == 0, processes.log(p)
+
+
+def test_the_reset_service_puts_the_boom_back_at_rest_at_its_initial_angle(processes, ros_node):
+    """What the live tuner asks between episodes: raised 5 deg by the valve, then reset."""
+    from std_srvs.srv import Trigger
+    proc = processes.node("hydrodamp_second_plant.boom_node", "plant", {"load_kg": 150.0, "initial_deg": 30.0})
+    truth, cmd = Inbox(), ros_node.create_publisher(Float64MultiArray, "/hydrodamp/valve/command", 10)
+    ros_node.create_subscription(JointState, "/hydrodamp/sim/joint_states", truth, 5000)
+    assert spin_until(ros_node, lambda: len(truth) > 10, 60.0), processes.log(proc)
+    assert np.degrees(truth[-1].position[0]) == pytest.approx(30.0, abs=0.3)
+
+    def raise_valve():
+        cmd.publish(Float64MultiArray(data=[1.0]))
+        return np.degrees(truth[-1].position[0]) > 35.0
+    assert spin_until(ros_node, raise_valve, 10.0), np.degrees(truth[-1].position[0])
+    cli = ros_node.create_client(Trigger, "/hydrodamp/sim/reset")
+    assert cli.wait_for_service(timeout_sec=5.0)
+    fut = cli.call_async(Trigger.Request())
+    rclpy.spin_until_future_complete(ros_node, fut, timeout_sec=10.0)
+    assert fut.result().success, processes.log(proc)
+    spin_until(ros_node, lambda: False, 1.0)          # what was queued before the reset drains
+    late = np.degrees([m.position[0] for m in truth[-100:]])
+    assert np.all(np.abs(late - 30.0) < 0.3), late[[0, -1]]        # back, and at rest
+    assert processes.stop(proc) == 0

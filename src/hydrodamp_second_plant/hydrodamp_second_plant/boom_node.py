@@ -4,7 +4,8 @@ It publishes what the machine's transducers would, on the suite's topics (docs/t
 workport pressures of ``boom``, the supply pressure, the tip accelerometer's ``Imu`` (x along the
 link, y across it, z the rate), the boom inclinometer's angle (``theta``), and the noise-free truth on the simulator's joint-state topic
 (angle, then stroke); it takes ``Float64MultiArray`` valve currents and centres the spool when none
-came for ``command_timeout_s``. The boom steps in real time on its own thread with absolute
+came for ``command_timeout_s``; ``/hydrodamp/sim/reset`` (std_srvs/Trigger) puts the boom back at
+rest at ``initial_deg``, as the live tuner asks between episodes. The boom steps in real time on its own thread with absolute
 deadlines (a late sample is still taken), as the suite's plant node does.
 
     python -m hydrodamp_second_plant.boom_node --ros-args -p load_kg:=300.0 -p variant:=sinker
@@ -21,6 +22,7 @@ import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, Imu, JointState
 from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import Trigger
 
 from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS, declare_table, describe, spin_node
@@ -30,6 +32,7 @@ from hydrodamp_common.topics import (
     PRESSURE_LOWER,
     PRESSURE_RAISE,
     SIM_JOINT_STATES,
+    SIM_RESET,
     SUPPLY_PRESSURE,
     VALVE_COMMAND,
 )
@@ -78,6 +81,9 @@ class BoomNode(Node):
         self.pub_truth = self.create_publisher(JointState, SIM_JOINT_STATES.pattern, SENSOR_PUB_QOS)
         self.msg_truth = JointState(name=["boom"])
         self.create_subscription(Float64MultiArray, VALVE_COMMAND.pattern, self.on_command, SENSOR_QOS)
+        # the live tuner puts the boom back at its start between episodes, as on the suite's plant node
+        self.tick_lock = threading.Lock()
+        self.create_service(Trigger, SIM_RESET, self.on_reset)
         self.loop = threading.Thread(target=self.run_loop, daemon=True)
         self.get_logger().info(f"second plant ({variant}), {params.load_kg:g} kg, {1.0 / self.period:g} Hz")
 
@@ -87,6 +93,17 @@ class BoomNode(Node):
                 c = float(msg.data[0])
                 self.command = c if c == c else 0.0     # a NaN current: the driver's neutral
                 self.t_command = time.monotonic()
+
+    def on_reset(self, request, response):
+        """The boom at rest at its initial angle again, the valve centred (std_srvs/Trigger)."""
+        with self.tick_lock:
+            self.boom.reset()
+            with self.lock:
+                self.command, self.t_command = 0.0, -math.inf
+        response.success = True
+        response.message = "second plant reset to its initial angle at rest"
+        self.get_logger().info(response.message)
+        return response
 
     def start(self) -> None:
         self.loop.start()
@@ -118,6 +135,10 @@ class BoomNode(Node):
                 return
 
     def tick(self) -> None:
+        with self.tick_lock:
+            self._tick()
+
+    def _tick(self) -> None:
         with self.lock:
             fresh = time.monotonic() - self.t_command <= self.timeout
             current = self.command if fresh else 0.0

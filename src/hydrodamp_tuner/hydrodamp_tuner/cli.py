@@ -493,6 +493,10 @@ def build_parser() -> argparse.ArgumentParser:
                     help="start each point at this schedule's gains (the offline, calibrated one) (default: zero gains)")
     li.add_argument("--dither", type=float, default=None,
                     help="the plan's dither amplitude times this (default: 0.25 with --from, else 1)")
+    li.add_argument("--method", choices=("es", "gp"), default="es",
+                    help="es: the seed's extremum seeking (hundreds of episodes); gp: a Gaussian-process model of J searched in a trust region and a safe set (tens; hydrodamp_tuner.safe_bayes)")
+    li.add_argument("--prior-machine", default="",
+                    help="gp: the description whose in-process J is the model's prior mean (the one the --from schedule was tuned on) (default: none, the start's cost)")
     li.add_argument("--confirm", type=int, default=0,
                     help="re-run the start and the result this often each; write the result only if better beyond the spread")
     li.set_defaults(func=live)

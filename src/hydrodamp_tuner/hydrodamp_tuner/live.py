@@ -60,7 +60,7 @@ from .episode import Episode
 from .extremum_seeking import ExtremumSeeker
 from .live_node import LIMIT_FACTOR, LiveSettings, LiveTuner
 from .live_statistics import confirmed_better, mean_std
-from .offline import Iteration, PointResult, converged, flat_note
+from .offline import EpisodeScorer, Iteration, PointResult, converged, flat_note
 from .plan import TuningPlan, load_plan, select_episodes
 from .results import (
     plot_history,
@@ -69,6 +69,7 @@ from .results import (
     write_history,
     write_schedule,
 )
+from .safe_bayes import SafeBayes, model_prior
 
 
 def start_gains(plan: TuningPlan, schedule, ep: Episode) -> np.ndarray:
@@ -83,6 +84,17 @@ def start_gains(plan: TuningPlan, schedule, ep: Episode) -> np.ndarray:
     gains, _ = tables[table].lookup(point)
     full = dict(zip(("P", "I", "D"), gains))
     return np.array([min(max(full[b.name], b.lower), b.upper) for b in plan.gains])
+
+
+def model_score(plan: TuningPlan, description: str, ep: Episode, schedule=None):
+    """gains -> J / J_ol of the episode in-process on ``description`` (a stop behind the moving
+    tables ``schedule`` holds, as the controller node runs it)."""
+    machine = load_machine(resolve_config(description))
+    motion = None
+    if ep.at_rest and schedule is not None:
+        motion = {d: t for d, t in schedule.tables[plan.section].items() if d in DIRECTIONS}
+    scorer = EpisodeScorer(plan, machine, ep, motion)
+    return lambda g: scorer(np.asarray(g, float)) / scorer.open_loop_cost
 
 
 def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr, schedule=None) -> PointResult:
@@ -134,22 +146,47 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr, schedule=None)
     history: list[Iteration] = []
     safe = g0.copy()
     is_converged = False
-    for k in range(1, max_it + 1):
-        g = es.gains()
-        jn, aborted = run(g, k)
-        if not aborted:
-            safe = g.copy()
-        es.update(jn)
-        history.append(Iteration(k, g, jn, es.estimate()))
-        print(f"{ep.name} it {k}/{max_it}: " + ", ".join(f"{n}*={v:.4g}" for n, v in zip(names, g))
-              + f" J/J_ol {jn:.3f}", file=log, flush=True)
-        if k >= plan.min_iterations and converged(history, plan.window, plan.tolerance, [b.linear() for b in plan.gains]):
-            is_converged = True
-            break
-    # the seeker's estimate averages over its episodes; a single best episode is luck as often as not
-    result = es.estimate()
-    note = flat_note(history)
-    j_result = float(np.mean([it.cost for it in history[-min(5, len(history)):]]))
+    if cfg.method == "gp":
+        prior = None
+        if cfg.prior_machine:
+            print(f"{ep.name}: the prior mean from {cfg.prior_machine}, in-process", file=log, flush=True)
+            prior = model_prior(model_score(plan, cfg.prior_machine, ep, schedule), plan.gains, g0)
+        sb = SafeBayes([b.linear() for b in plan.gains], g0, prior)
+        for k in range(1, max_it + 1):
+            g = sb.propose()
+            if g is None:
+                print(f"{ep.name}: no candidate the model holds safe is left to try", file=log, flush=True)
+                is_converged = True
+                break
+            # at the plan's authority from the first episode: the model needs every run at the same
+            # loop, and its safe set, not a ramp, keeps the runs near what the start already costs
+            jn, aborted = run(g)
+            if not aborted:
+                safe = g.copy()
+            sb.observe(g, jn)
+            history.append(Iteration(k, g, jn, sb.best()))
+            print(f"{ep.name} it {k}/{max_it}: " + ", ".join(f"{n}*={v:.4g}" for n, v in zip(names, g))
+                  + f" J/J_ol {jn:.3f} (model's best {float(sb.predict(sb.best())[0][0]):.3f})", file=log, flush=True)
+        result = sb.best()
+        note = ""
+        j_result = float(sb.predict(result)[0][0])
+    else:
+        for k in range(1, max_it + 1):
+            g = es.gains()
+            jn, aborted = run(g, k)
+            if not aborted:
+                safe = g.copy()
+            es.update(jn)
+            history.append(Iteration(k, g, jn, es.estimate()))
+            print(f"{ep.name} it {k}/{max_it}: " + ", ".join(f"{n}*={v:.4g}" for n, v in zip(names, g))
+                  + f" J/J_ol {jn:.3f}", file=log, flush=True)
+            if k >= plan.min_iterations and converged(history, plan.window, plan.tolerance, [b.linear() for b in plan.gains]):
+                is_converged = True
+                break
+        # the seeker's estimate averages over its episodes; a single best episode is luck as often as not
+        result = es.estimate()
+        note = flat_note(history)
+        j_result = float(np.mean([it.cost for it in history[-min(5, len(history)):]]))
     if cfg.confirm:
         runs = {"start": [], "result": []}
         for _ in range(cfg.confirm):            # interleaved: a drift of the machine hits both alike
@@ -189,7 +226,8 @@ def main(args) -> int:
                             timeout=args.timeout_s, iterations=args.iterations, angle_topic=args.angle_topic,
                             hold_enable=args.hold_enable, sim_time=args.sim_time, authority_ramp=args.authority_ramp,
                             authority_start=args.authority_start, start_schedule=args.from_schedule,
-                            dither=dither, confirm=args.confirm)
+                            dither=dither, confirm=args.confirm, method=args.method,
+                            prior_machine=args.prior_machine)
     out = Path(args.out)
     refuse_existing(out / "schedule.yaml", args.force, "out")
     out.mkdir(parents=True, exist_ok=True)

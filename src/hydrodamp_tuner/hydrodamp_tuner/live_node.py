@@ -63,6 +63,8 @@ class LiveSettings:
     start_schedule: str = ""                   # --from: the offline schedule the points start at
     dither: float = 1.0                        # the plan's alpha times this (0.25 with --from)
     confirm: int = 0                           # re-runs of the start and the best gains
+    method: str = "es"                         # es: the seed's extremum seeking; gp: safe_bayes
+    prior_machine: str = ""                    # gp: the description whose in-process J is the prior mean
     log: object = field(default=sys.stderr)
 
 

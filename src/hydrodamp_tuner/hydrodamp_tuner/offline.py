@@ -107,13 +107,14 @@ def point_schedule(plan: TuningPlan, sections: list[str], section: str, gains, a
 
 
 def run_episode(plan: TuningPlan, machine: Machine, episode: Episode, gains,
-                motion: dict[str, GainTable] | None = None) -> LoopRun:
+                motion: dict[str, GainTable] | None = None, plant=None) -> LoopRun:
     """One episode with ``gains`` (plan order, see :func:`point_schedule`); None runs open loop (the
-    valve gets the lever, ``motion`` or not)."""
+    valve gets the lever, ``motion`` or not). ``plant``: the machine the loop runs on if not the
+    description's simulator (closed_loop.run_closed_loop; the controller still knows ``machine``)."""
     schedule = None if gains is None else point_schedule(plan, machine.section_names, episode.section, gains,
                                                          episode.at_rest, motion)
     return run_closed_loop(machine, episode.profile, schedule, episode.load, noise=plan.noise,
-                           supervisor=plan.supervisor, delay_samples=plan.delay_samples)
+                           supervisor=plan.supervisor, delay_samples=plan.delay_samples, plant=plant)
 
 
 class EpisodeScorer:
@@ -124,12 +125,12 @@ class EpisodeScorer:
     loop's ringing and final angle, as the controller that runs both tables will be."""
 
     def __init__(self, plan: TuningPlan, machine: Machine, episode: Episode,
-                 motion: dict[str, GainTable] | None = None):
-        self.plan, self.machine, self.episode = plan, machine, episode
+                 motion: dict[str, GainTable] | None = None, plant=None):
+        self.plan, self.machine, self.episode, self.plant = plan, machine, episode, plant
         self.motion = motion if episode.at_rest else None
         self.k = machine.section_names.index(episode.section)
         zero = np.zeros(len(plan.gains))
-        run = run_episode(plan, machine, episode, zero)
+        run = run_episode(plan, machine, episode, zero, plant=plant)
         t, sig = self._signals(run)
         self.cost = Cost(episode.cost, t, sig, episode.t_window)
         self.open_loop_cost = self.cost(t, sig)
@@ -145,7 +146,7 @@ class EpisodeScorer:
 
     def __call__(self, gains) -> float:
         """J (the cost's unit) of the episode with these gains."""
-        return self.score(run_episode(self.plan, self.machine, self.episode, gains, self.motion))
+        return self.score(run_episode(self.plan, self.machine, self.episode, gains, self.motion, self.plant))
 
     def score(self, run: LoopRun) -> float:
         t, sig = self._signals(run)
