@@ -18,10 +18,11 @@ from conftest import Inbox, spin_until
 rclpy = pytest.importorskip("rclpy")
 from sensor_msgs.msg import JointState, Joy
 from std_msgs.msg import Float64MultiArray
-from test_valve_test import EDGES, LOAD_EDGE, Q_FLOWING, Q_TRICKLE, off_band, run_with_truth
+from test_valve_test import LOAD_EDGE, run_with_truth
 
 from hydrodamp_common.description import load_machine
 from hydrodamp_controller.controller import metering_maps
+from hydrodamp_second_plant.edge_flows import DIRECTION_EDGES, Q_FLOWING, Q_TRICKLE, off_band
 from hydrodamp_second_plant.open_centre_boom import BoomParams
 from hydrodamp_tuner.valve_test import RampSettings, analyse_ramp
 
@@ -167,7 +168,7 @@ class CanEcu(threading.Thread):
                     d = int(np.sign(run[0][0]))
                     band = {}
                     for c, f in run:
-                        for e in EDGES[d]:
+                        for e in DIRECTION_EDGES[d]:
                             if e not in band and f[e] > Q_TRICKLE:
                                 band[e] = [abs(c), None]
                             if e in band and band[e][1] is None and f[e] > Q_FLOWING:
