@@ -10,12 +10,13 @@ drawn from that uncertainty (hydrodamp_tuner.robust, the worst J / J_ol the cost
 then damp the second plant's stops - a second at full lever raising or lowering, released - at
 loads and angles on and between the schedule's points (0 / 400 kg at 35 deg), scored as
 bench/rest_hold.py scores them: less ringing of the tip over 2.5 s than open loop, a stop whose
-boom drifts or ends off the open loop's counting 0.
+boom drifts or ends off the open loop's counting 0 (or what it rings more than the open loop, if
+it does: a schedule that makes the machine worse must show).
 
     python bench/robust_tuning.py [--draws N] [--max-iterations N] [--jobs N]
 
-Prints per schedule and stop ``<nominal|robust>_<stop>_reduction_pct``, per schedule ``..._min_pct``
-and ``..._mean_pct``, the tuning times, and last ``robust_gain_min_pct``: the robust schedule's
+Prints per schedule and stop ``<nominal|robust>_<stop>_reduction_pct``, per schedule ``..._min_pct``,
+``..._mean_pct`` and ``..._stops_worse_than_open_loop``, the tuning times, and last ``robust_gain_min_pct``: the robust schedule's
 smallest reduction minus the nominal's (goal >= 0: drawing from the uncertainty costs no stop).
 """
 from __future__ import annotations
@@ -87,9 +88,12 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name}_reduction_pct: {red:.1f}")
             print(f"[{tag} {n}/{len(all_stops)}] {name}: {red:.0f} % less ringing, drift {drift[1]:+.3f} deg, final "
                   f"{final:+.2f} deg off the open loop{' FAILS: ' + why if why else ''}", file=sys.stderr)
-            counted.setdefault(tag, []).append(0.0 if why else red)
+            # a stop that leaves the boom elsewhere counts no reduction, and one that rings more than
+            # the open loop counts as the harm it does (a schedule that makes the machine worse shows)
+            counted.setdefault(tag, []).append(min(red, 0.0) if why else red)
         print(f"{tag}_min_pct: {min(counted[tag]):.1f}")
         print(f"{tag}_mean_pct: {np.mean(counted[tag]):.1f}")
+        print(f"{tag}_stops_worse_than_open_loop: {sum(c < 0.0 for c in counted[tag])} of {len(all_stops)}")
     print(f"nominal_tuning_s: {t_nom:.0f}")
     print(f"robust_tuning_s: {t_rob:.0f}")
     print(f"robust_gain_min_pct: {min(counted['robust']) - min(counted['nominal']):.1f}")

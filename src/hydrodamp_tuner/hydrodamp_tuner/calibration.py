@@ -32,8 +32,10 @@ a parameter the recordings say little about stays near the data sheet's value in
 what the model lacks. r_ring holds what damping depends on: after each stop of a recording, the
 frequency and damping ratio of the load pressure's ringing in the replay against the recording's
 (:mod:`hydrodamp_tuner.ringing`), in units of ``RING_F_REL`` and ``RING_ZETA``: samples alone let
-a stiffer oil on a heavier link pass for the machine while their phases agree. s^2 and tau are taken at the first guess, then once more half-way through the
-solver's iterations (at that point's residuals). A recording's load has no prior (it is unknown).
+a stiffer oil on a heavier link pass for the machine while their phases agree. s^2 and tau are
+taken at the first guess, then again after each of ``REWEIGH_STAGES`` runs of the solver (at the
+residuals it ended on): iteratively reweighted, so the data weigh as much as the residuals they
+leave say they may. A recording's load has no prior (it is unknown).
 
 Each parameter's uncertainty is taken two ways, and the larger counts: the posterior 1-sigma
 (J^T J)^-1 of the weighted problem at the solution, and the spread of the solution over a block
@@ -72,11 +74,12 @@ from . import ringing
 IDENTIFIABLE_SIGMA = 0.05      # relative 1-sigma above which a parameter counts as not identified
 BLOCK_S = 2.0                  # the bootstrap's blocks: about one motion and its stop
 BOOTSTRAP_DRAWS = 400
+REWEIGH_STAGES = 4             # solver runs, each under the error model of where the last one ended
 REST_S = 0.2                   # the recording's start at rest, where the load's statics are read
 LOAD_GRID = 21                 # candidate loads of the statics' first guess
 DIFF_STEP = 0.01               # forward-difference step in x (1 % of a scaled parameter)
-RING_F_REL = 0.03             # a stop's ringing frequency to within 3 %: its spread over a recording's stops
-RING_ZETA = 0.01               # and its damping ratio to within 0.01
+RING_F_REL = 0.1              # a stop's ringing frequency to within 10 %: beyond its spread over a recording's stops
+RING_ZETA = 0.03               # and its damping ratio to within 0.03 (what noise leaves of a pencil's estimate)
 RING_MISSING = 10.0            # the rows of a stop the replay does not ring after (in those tolerances)
 RING_MIN_NOISE = 5.0           # a stop counts where its ringing is this many times the pressure noise
 MIN_SIGMA_PA = 5e3             # 0.05 bar: the residual weight of an ideal (noise-free) pressure sensor
@@ -563,7 +566,11 @@ def calibrate(data: dict, recordings: list[Recording], params: list[Parameter] |
     x = first_guess(data, params, values0, recordings)
     before = rms_by_signal(data, params, values0, recordings, np.zeros(n))
     interrupted = False
-    stages = [max(1, max_nfev // 2), max_nfev - max(1, max_nfev // 2)]
+    # iteratively reweighted: the error model follows the residuals down as the fit improves (with
+    # the first guess's s and tau alone the data weighed as a handful of samples and the prior held
+    # a perturbed excavator's parameters 3-21 % off the truth its own bags gave)
+    k = max(1, min(REWEIGH_STAGES, max_nfev))
+    stages = [max_nfev // k + (1 if i < max_nfev % k else 0) for i in range(k)]
     try:
         for budget in (b for b in stages if b > 0):
             reweigh(x)
