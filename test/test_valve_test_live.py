@@ -22,7 +22,7 @@ from test_valve_test import LOAD_EDGE, run_with_truth
 
 from hydrodamp_common.description import load_machine
 from hydrodamp_controller.controller import metering_maps
-from hydrodamp_second_plant.edge_flows import DIRECTION_EDGES, Q_FLOWING, Q_TRICKLE, off_band
+from hydrodamp_second_plant.edge_flows import off_band, onset_bands
 from hydrodamp_second_plant.open_centre_boom import BoomParams
 from hydrodamp_tuner.valve_test import RampSettings, analyse_ramp
 
@@ -166,14 +166,7 @@ class CanEcu(threading.Thread):
             if run and (i == 0.0 or np.sign(i) != np.sign(run[0][0])):
                 if len(run) > 500:
                     d = int(np.sign(run[0][0]))
-                    band = {}
-                    for c, f in run:
-                        for e in DIRECTION_EDGES[d]:
-                            if e not in band and f[e] > Q_TRICKLE:
-                                band[e] = [abs(c), None]
-                            if e in band and band[e][1] is None and f[e] > Q_FLOWING:
-                                band[e][1] = abs(c)
-                    out.append((d, {e: (lo, hi if hi is not None else lo) for e, (lo, hi) in band.items()}))
+                    out.append((d, onset_bands(run, d)))
                 run = []
             if i != 0.0:
                 run.append((i, flows))

@@ -40,16 +40,21 @@ class EdgeLog:
         """For each edge of the direction that passed oil between t0 and t1: the band of |current|
         over which its flow rose from ``Q_TRICKLE`` to ``Q_FLOWING`` (its lower end twice if it never
         reached flowing)."""
-        band: dict[str, list] = {}
-        for t, i, flows in self.rows:
-            if not t0 < t <= t1:
-                continue
-            for e in DIRECTION_EDGES[direction]:
-                if e not in band and flows[e] > Q_TRICKLE:
-                    band[e] = [abs(i), None]
-                if e in band and band[e][1] is None and flows[e] > Q_FLOWING:
-                    band[e][1] = abs(i)
-        return {e: (lo, hi if hi is not None else lo) for e, (lo, hi) in band.items()}
+        return onset_bands([(i, flows) for t, i, flows in self.rows if t0 < t <= t1], direction)
+
+
+def onset_bands(samples, direction: int) -> dict[str, tuple[float, float]]:
+    """For each edge of the direction that passed oil over ``samples`` ((current, edge flows) in
+    time order): the band of |current| over which its flow rose from ``Q_TRICKLE`` to
+    ``Q_FLOWING`` (its lower end twice if it never reached flowing)."""
+    band: dict[str, list] = {}
+    for i, flows in samples:
+        for e in DIRECTION_EDGES[direction]:
+            if e not in band and flows[e] > Q_TRICKLE:
+                band[e] = [abs(i), None]
+            if e in band and band[e][1] is None and flows[e] > Q_FLOWING:
+                band[e][1] = abs(i)
+    return {e: (lo, hi if hi is not None else lo) for e, (lo, hi) in band.items()}
 
 
 def off_band(current: float, band: tuple[float, float]) -> float:
