@@ -40,6 +40,7 @@ BENCHMARKS = [
     ("robust_tuning", [], {}),
     ("live_fine_tuning", [], {}),
     ("live_bayes_tuning", [], {}),
+    ("commissioning", [], {}),
     ("es_convergence", [], {"iterations_to_5pct": "about 1000 iterations to converge (Fig. 30)"}),
     ("schedule_quality", [], {}),
     ("stop_damping", [], {"stop_reduction_pct_crane_rest_after_raise": "about 30 % on the sudden stop after a raise (7.4, test condition 2)"}),

@@ -201,16 +201,27 @@ def stops(loads, angles):
 
 
 def stop_in_process(machine, schedule, plant, section: str, direction: float, load: float, angle: float,
-                    lever: float, sup: SupervisorConfig, rest_watch: RestWatchConfig | None = None):
+                    lever: float, sup: SupervisorConfig, rest_watch: RestWatchConfig | None = None,
+                    open_loops: dict | None = None):
     """One stop open loop and with ``schedule`` in-process: (reduction %, [drift open loop, damped],
-    final angle off the open loop's, [final from the release open loop, damped], why it fails or "")."""
+    final angle off the open loop's, [final from the release open loop, damped], why it fails or "").
+    ``open_loops``: the open-loop runs kept by stop, for a caller that scores many schedules on one
+    plant (``plant`` given: its open loop passes the lever to the valve whatever the description)."""
     k = machine.section_names.index(section)
     init = {section: math.radians(angle)}     # the other sections at their descriptions' angles
     prof = OperatorProfile("stop", T_RELEASE + AFTER_S, {section: np.array([[0.0, 0.0], [T_MOVE, direction * lever],
                                                                            [T_RELEASE, 0.0]])}, load, init)
-    runs = [run_closed_loop(machine, prof, s, load, supervisor=sup, delay_samples=1, plant=plant,
-                            rest_watch=rest_watch if s is not None else None)
-            for s in (None, schedule)]
+
+    def run(s):
+        return run_closed_loop(machine, prof, s, load, supervisor=sup, delay_samples=1, plant=plant,
+                               rest_watch=rest_watch if s is not None else None)
+    key = (section, direction, load, angle, lever)
+    if open_loops is None or plant is None:
+        runs = [run(None), run(schedule)]
+    else:
+        if key not in open_loops:
+            open_loops[key] = run(None)
+        runs = [open_loops[key], run(schedule)]
     vib = [integral_abs(r.time, r.accelerometers[:, 0, 1], T_RELEASE, T_RELEASE + WINDOW_S, highpass_hz=0.5)
            for r in runs]
     ang = [np.degrees(r.angles[:, k]) for r in runs]

@@ -47,24 +47,41 @@ def mean_band(bands: list[tuple[float, float]]) -> tuple[float, float]:
     return float(np.mean([b[0] for b in bands])), float(np.mean([b[1] for b in bands]))
 
 
-def run_case(params: BoomParams, load: float, settings: RampSettings, seed: int) -> dict:
+def bands(proc, log: EdgeLog) -> dict[str, tuple[tuple[float, float], tuple[float, float]]]:
+    """Per direction the truth over the ramps of ``proc``: the mean bands of the first edge to pass
+    oil and of the edge that carries the load."""
+    out = {}
+    for d, name in DIRECTIONS.items():
+        truths = [log.onset_bands(r.t[0], r.t[-1] + 0.002, d) for r in proc.records if r.direction == d]
+        out[name] = (mean_band([min(tr.values()) for tr in truths]), mean_band([tr[LOAD_EDGE[d]] for tr in truths]))
+    return out
+
+
+def ramp_truth(params: BoomParams, load: float, settings: RampSettings, seed: int = 10):
+    """The valve test's ramps in-process on the plant: (the process, :func:`bands` of its truth)."""
     boom = OpenCentreBoom(replace(params, load_kg=load), seed=seed)
     log = EdgeLog(boom)
     proc = run_in_process(boom, settings, probe=log)
     if proc.aborted:
         raise SystemExit(f"valve test aborted: {proc.aborted}")
-    results = [analyse_ramp(r, *QUANTA) for r in proc.records]
-    summary = summarise(results)
+    return proc, bands(proc, log)
+
+
+def errors(summary: dict, truth: dict) -> dict:
+    """Per direction each written threshold's distance from its truth band (inf: none written),
+    the motion onset's spread over the repeats and the truth's motion onset."""
     out = {}
-    for d, name in DIRECTIONS.items():
-        truths = [log.onset_bands(r.t[0], r.t[-1] + 0.002, d) for r in proc.records if r.direction == d]
-        first = mean_band([min(tr.values()) for tr in truths])
-        motion = mean_band([tr[LOAD_EDGE[d]] for tr in truths])
+    for name, (first, motion) in truth.items():
         s = summary[name]
         err = {k: (off_band(s[k].mean, band) if s[k].mean is not None else math.inf)
                for k, band in (("first_flow", first), ("motion", motion))}
         out[name] = {**err, "motion_spread": s["motion"].spread, "truth_motion": float(np.mean(motion))}
     return out
+
+
+def run_case(params: BoomParams, load: float, settings: RampSettings, seed: int) -> dict:
+    proc, truth = ramp_truth(params, load, settings, seed)
+    return errors(summarise([analyse_ramp(r, *QUANTA) for r in proc.records]), truth)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -141,3 +141,28 @@ excavator_calibration:
     boom: [[0.0, 0.0], [0.5, 0.6], [1.5, 0.0], [2.7, -0.6], [3.7, 0.0], [4.9, 1.0], [5.7, 0.0],
            [6.9, -1.0], [7.7, 0.0], [8.9, 0.75], [9.7, 0.0], [10.9, -0.75], [11.7, 0.0]]
   stops_s: [1.5, 3.7, 5.7, 7.7, 9.7, 11.7]
+
+open_centre_boom_calibration:
+  description: >-
+    An open-loop recording session of the second plant's boom (config/open_centre_boom.yaml) for
+    hydrodamp calibrate: lever steps up and down at 45 % (just past the overlaps, in the notches),
+    100 % and 65 % from theta = 35 deg, each under a second, each followed by a stop of 1.4 s - the
+    metered range, the saturated valve and the stops' ringing, the boom ending near where it started.
+  duration_s: 14.0
+  initial_deg: {boom: 35}
+  commands:
+    boom: [[0.0, 0.0], [0.5, 0.45], [1.5, 0.0], [2.9, -0.45], [3.9, 0.0], [5.3, 1.0], [6.0, 0.0],
+           [7.4, -1.0], [8.1, 0.0], [9.5, 0.65], [10.3, 0.0], [11.7, -0.65], [12.5, 0.0]]
+  stops_s: [1.5, 3.9, 6.0, 8.1, 10.3, 12.5]
+
+open_centre_boom_stop_after_lower:
+  description: >-
+    The second plant's stop (tuning_open_centre_boom's stop_after_lower_35): the boom lowered at full
+    lever for a second from theta = 35 deg with 400 kg at the tip, then released: it rings on its oil
+    springs and its bending at 3-4 Hz.
+  duration_s: 5.0
+  load_kg: 400
+  initial_deg: {boom: 35}
+  commands:
+    boom: [[0.0, 0.0], [0.5, -1.0], [1.5, 0.0]]
+  stops_s: [1.5]

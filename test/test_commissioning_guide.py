@@ -1,4 +1,4 @@
-"""docs/commissioning.md, run as written on the simulator: every ``sh`` block's commands in order.
+"""docs/commissioning.md, run as written on the second plant: every ``sh`` block's commands in order.
 
 A line ending in `` &`` starts a process that runs until the guide's ``kill -INT %1`` stops it (which
 must end it cleanly, exit 0); every other line must exit 0. The guide's long runs are shortened by
@@ -36,13 +36,28 @@ def guide_commands() -> list[str]:
     return [line.strip() for b in blocks for line in b.splitlines() if line.strip() and not line.strip().startswith("#")]
 
 
-def test_the_guide_has_every_step():
-    cmds = " ".join(guide_commands())
-    for step in ("simulated_bag", "suite_crane_can", "hydrodamp inspect", "hydrodamp valve-test",
-                 "recorder.output:=bags/session_a", "--valve-test",
-                 "hydrodamp calibrate", "tuner offline", "--uncertainty", "tuner stability", "authority 0.2", "tuner live",
-                 "--compare", "my_schedule_previous.yaml"):
-        assert step in cmds, step
+def test_the_guide_has_every_step_in_order_on_the_second_plant():
+    """The path in its order - data sheet, valve test, open-loop bags with one held back, calibrate
+    with the check, robust offline tuning, stability check, deploy with the authority ramped, live
+    fine-tuning, before/after, roll back - and every machine it starts the second plant (the CAN step
+    replays the crane's bus: the second plant has none)."""
+    cmds = guide_commands()
+    joined = " ".join(cmds)
+    order = ("cp config/open_centre_boom_first_guess.yaml", "hydrodamp valve-test", "recorder.output:=bags/session_a",
+             "recorder.output:=bags/session_c", "hydrodamp calibrate", "tuner offline", "tuner stability",
+             "authority 0.2", "tuner live", "--compare", "my_schedule_previous.yaml")
+    at = [joined.find(step) for step in order]
+    assert all(i >= 0 for i in at), [s for s, i in zip(order, at) if i < 0]
+    assert at == sorted(at), "the guide's steps are out of order"
+    for step in ("simulated_bag", "suite_crane_can", "hydrodamp inspect", "--valve-test", "--check bags/session_c",
+                 "--uncertainty", "--method gp"):
+        assert step in joined, step
+    calibrate = next(c for c in cmds if c.startswith("hydrodamp calibrate"))
+    assert "session_c" not in calibrate.split("--check")[0], "the check bag is in the fit"
+    for c in cmds:
+        if c.startswith("hydrodamp launch"):
+            suite = c.split("--suite ")[1].split()[0]
+            assert suite in ("suite_open_centre_boom", "suite_crane_can"), c
 
 
 def test_every_command_of_the_guide_runs(tmp_path):
@@ -89,10 +104,11 @@ def test_every_command_of_the_guide_runs(tmp_path):
         for _, p, _ in background:
             stop_tree(p, 10.0)
     # what the steps leave behind
-    for f in ("out/valve_test/valve_test.yaml", "my_excavator_tested.yaml", "bags/session_a/metadata.yaml",
-              "bags/session_b/metadata.yaml", "out/calibration/calibration.md",
-              "out/calibration/my_excavator_tested_calibrated.yaml", "out/calibration/uncertainty.yaml",
+    for f in ("out/valve_test/valve_test.yaml", "my_boom_tested.yaml", "bags/session_a/metadata.yaml",
+              "bags/session_c/metadata.yaml", "out/calibration/calibration.md",
+              "out/calibration/my_boom_tested_calibrated.yaml", "out/calibration/uncertainty.yaml",
               "out/tuning/draws/draw_1.yaml", "my_schedule.yaml", "out/live/schedule.yaml",
               "bags/before/metadata.yaml", "bags/after/metadata.yaml"):
         assert (tmp_path / f).exists(), f
+    assert "Held-out check on session_c" in (tmp_path / "out/calibration/calibration.md").read_text()
     assert list((tmp_path / "out" / "before_after").glob("*.png"))

@@ -63,3 +63,32 @@ def test_twenty_episodes_from_no_control_find_gains_that_damp_the_plant_and_are_
                  for g in itertools.product(*(np.linspace(b.lower, b.upper, 5) for b in plan.gains)))
     assert j_grid < 0.97                                   # there is something to find (no control costs 1)
     assert 1.0 - j_written >= 0.5 * (1.0 - j_grid), (r.gains, j_written, j_grid, r.note)
+
+
+def test_start_gains_that_ring_more_than_none_start_the_search_from_zero(tmp_path):
+    """The commissioning path's case: the valve-tested first guess (its overlaps the plant's, all
+    else 20-50 % off) tuned the stop after lowering empty to P* = +0.03, which on the plant rings
+    eight times the open loop; that description, as the prior mean, rings every other gain worse
+    still. From those gains with that prior, the search starts from zero gains and writes gains
+    that damp the plant below zero gains' cost - never the start's."""
+    from hydrodamp_tuner.offline import PointResult
+    from hydrodamp_tuner.results import schedule_from_results
+    tested = tmp_path / "boom_tested.yaml"
+    tested.write_text(f"extends: {CONFIG / 'open_centre_boom_first_guess.yaml'}\nname: boom_tested\n"
+                      "sections:\n- name: boom\n  valve:\n    supply_to_workport: {start: 0.3046}\n"
+                      "    workport_to_tank: {start: 0.322}\n")
+    plan = replace(load_plan("tuning_open_centre_boom"), machine=str(tested))
+    ep = select_episodes(plan, "^stop_after_lower_35_0kg$")[0]
+    machine = load_machine(tested)
+    bad = np.array([0.03, -0.0004])
+    sched = schedule_from_results(plan, machine.section_names, machine.name,
+                                  [PointResult(ep, ["P", "D"], bad, 0.31, 1.0, 40, False)])
+    node = InProcessMachine(plan, machine, LiveSettings(iterations=20, confirm=2, method="gp",
+                                                        prior_machine=str(tested)))
+    truth = EpisodeScorer(plan, machine, ep, plant=loop_plant())
+    j_start = truth(bad) / truth.open_loop_cost
+    assert j_start > 3.0                                   # the case: the start rings far more than none
+    r = tune_point_live(node, ep, schedule=sched)
+    assert node.episodes == 1 + 20 + 2 * 2
+    j_written = truth(r.gains) / truth.open_loop_cost
+    assert j_written < 0.8, (r.gains, j_written, r.note)

@@ -6,6 +6,7 @@ one line, exit 2.
 """
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 
@@ -96,3 +97,23 @@ def test_tuner_offline_refuses_the_typo_in_one_line_with_exit_2(tmp_path):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "cots" in lines[0] and "did you mean 'cost'?" in lines[0], r.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_a_shipped_description_copied_out_still_extends_what_it_extended(tmp_path):
+    """``cp config/open_centre_boom_first_guess.yaml my_boom.yaml`` (the guide's first step): its bare
+    ``extends: open_centre_boom.yaml`` is found in config/; a file beside the copy of that name wins,
+    and a name in neither place is refused with the file's name."""
+    from hydrodamp_common.config_files import read_yaml_extends
+    from hydrodamp_common.description import load_machine
+    from hydrodamp_common.errors import ConfigError
+    mine = tmp_path / "my_boom.yaml"
+    shutil.copy(REPO / "config" / "open_centre_boom_first_guess.yaml", mine)
+    assert load_machine(mine).name == "open_centre_boom_first_guess"
+    assert float(read_yaml_extends(mine)["fluid"]["bulk_modulus_p0_pa"]) == 1.2e9
+    beside = yaml.safe_load((REPO / "config" / "open_centre_boom.yaml").read_text())
+    beside["fluid"]["density_kg_m3"] = 900
+    (tmp_path / "open_centre_boom.yaml").write_text(yaml.safe_dump(beside))
+    assert read_yaml_extends(mine)["fluid"]["density_kg_m3"] == 900
+    mine.write_text(mine.read_text().replace("extends: open_centre_boom.yaml", "extends: no_such_boom.yaml"))
+    with pytest.raises(ConfigError, match="no_such_boom"):
+        read_yaml_extends(mine)

@@ -81,6 +81,10 @@ def read_yaml(path: str | Path) -> dict:
 def read_yaml_extends(path: str | Path, seen: tuple = ()) -> dict:
     """:func:`read_yaml`, then the file named by its ``extends:`` key (relative to it) merged under it.
 
+    A bare file name that is not beside the file is looked up in ``config/``: a shipped
+    description copied out to start one's own (``cp config/open_centre_boom_first_guess.yaml
+    my_boom.yaml``) still extends the shipped one it extended.
+
     Raises:
         ConfigError: as :func:`read_yaml`, and for a circular ``extends``."""
     path = Path(path)
@@ -89,7 +93,14 @@ def read_yaml_extends(path: str | Path, seen: tuple = ()) -> dict:
     data = read_yaml(path)
     parent = data.pop("extends", None)
     if parent is not None:
-        base = read_yaml_extends((path.parent / str(parent)).resolve(), seen + (path,))
+        target = (path.parent / str(parent)).resolve()
+        if not target.exists() and Path(str(parent)).name == str(parent):
+            try:
+                shipped = config_dir() / str(parent)
+            except FileNotFoundError:
+                shipped = target
+            target = shipped if shipped.is_file() else target
+        base = read_yaml_extends(target, seen + (path,))
         data = deep_merge(base, data)
     return data
 

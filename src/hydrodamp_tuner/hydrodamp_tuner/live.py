@@ -64,6 +64,7 @@ from .offline import EpisodeScorer, Iteration, PointResult, converged, flat_note
 from .plan import TuningPlan, load_plan, select_episodes
 from .results import (
     plot_history,
+    results_from_schedule,
     schedule_from_results,
     table,
     write_history,
@@ -95,6 +96,9 @@ def model_score(plan: TuningPlan, description: str, ep: Episode, schedule=None):
         motion = {d: t for d, t in schedule.tables[plan.section].items() if d in DIRECTIONS}
     scorer = EpisodeScorer(plan, machine, ep, motion)
     return lambda g: scorer(np.asarray(g, float)) / scorer.open_loop_cost
+
+
+WORSE_THAN_ZERO = 0.1   # --method gp: start gains costing more than zero gains' J/J_ol by this start from zero
 
 
 def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr, schedule=None) -> PointResult:
@@ -147,12 +151,31 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr, schedule=None)
     safe = g0.copy()
     is_converged = False
     if cfg.method == "gp":
+        first = None
+        if np.any(g0 != 0.0):
+            # the --from gains may ring more here than none at all (a description of another
+            # structure than the machine tuned them): then the search, its safe set and the
+            # confirmation start from zero gains, the reference the open-loop episode measured
+            first = (g0.copy(), *run(g0))
+            history.append(Iteration(1, first[0], first[1], first[0]))
+            print(f"{ep.name} it 1/{max_it}: " + ", ".join(f"{n}*={v:.4g}" for n, v in zip(names, g0))
+                  + f" J/J_ol {first[1]:.3f} (the start's gains)", file=log, flush=True)
+            if first[2] or first[1] > 1.0 + WORSE_THAN_ZERO:
+                print(f"{ep.name}: the start's gains cost J/J_ol {first[1]:.3f} here"
+                      f"{' (vibration limit)' if first[2] else ''}, worse than zero gains: the search starts from "
+                      f"zero gains", file=log, flush=True)
+                g0 = zero.copy()
+                safe = g0.copy()
         prior = None
         if cfg.prior_machine:
             print(f"{ep.name}: the prior mean from {cfg.prior_machine}, in-process", file=log, flush=True)
             prior = model_prior(model_score(plan, cfg.prior_machine, ep, schedule), plan.gains, g0)
         sb = SafeBayes([b.linear() for b in plan.gains], g0, prior)
-        for k in range(1, max_it + 1):
+        if first is not None and np.array_equal(first[0], g0):
+            sb.observe(first[0], first[1])       # the first of the start's repeats
+        # (gains set aside as worse than none are not modelled: one episode at many times the open
+        # loop's cost would set the model's amplitude, and no gains would look safe)
+        for k in range(len(history) + 1, max_it + 1):
             g = sb.propose()
             if g is None:
                 print(f"{ep.name}: no candidate the model holds safe is left to try", file=log, flush=True)
@@ -166,7 +189,9 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr, schedule=None)
             sb.observe(g, jn)
             history.append(Iteration(k, g, jn, sb.best()))
             print(f"{ep.name} it {k}/{max_it}: " + ", ".join(f"{n}*={v:.4g}" for n, v in zip(names, g))
-                  + f" J/J_ol {jn:.3f} (model's best {float(sb.predict(sb.best())[0][0]):.3f})", file=log, flush=True)
+                  + f" J/J_ol {jn:.3f} (model's best {float(sb.predict(sb.best())[0][0]):.3f}"
+                  + ("" if prior is None else f"; prior mean {'the description' if sb.use_prior else 'set aside'}")
+                  + ")", file=log, flush=True)
         result = sb.best()
         note = ""
         j_result = float(sb.predict(result)[0][0])
@@ -217,10 +242,15 @@ def main(args) -> int:
     if args.hold_enable and args.reset != "sim":
         raise ConfigError("--hold-enable", True, "only on the simulator (--reset sim): on a machine the operator holds the enable")
     schedule = None
+    kept: list[PointResult] = []
     if args.from_schedule:
         from hydrodamp_controller.gain_schedule import load_schedule
         machine = load_machine(resolve_config(plan.machine))
         schedule = load_schedule(resolve_config(args.from_schedule), machine.section_names, allow_flagged=True)
+        # the points not tuned now keep the --from schedule's gains: a schedule written with them at
+        # zero would undo every stop the offline tuning damped
+        selected = {e.name for e in eps}
+        kept = [r for r in results_from_schedule(plan, schedule) if r.episode.name not in selected]
     dither = args.dither if args.dither is not None else (0.25 if schedule is not None else 1.0)
     settings = LiveSettings(controller=args.controller, reset=args.reset, vibration_limit=args.vibration_limit,
                             timeout=args.timeout_s, iterations=args.iterations, angle_topic=args.angle_topic,
@@ -248,7 +278,7 @@ def main(args) -> int:
             results.append(r)
             write_history(out / f"{ep.name}.csv", r)
             plot_history(out / f"{ep.name}.png", r)
-            sched = schedule_from_results(plan, node.names, node.machine.name, results)
+            sched = schedule_from_results(plan, node.names, node.machine.name, kept + results)
             write_schedule(out / "schedule.yaml", sched, f"# Gain schedule written by hydrodamp_tuner (live) from {plan.source}.\n")
     except KeyboardInterrupt:
         rc = 1

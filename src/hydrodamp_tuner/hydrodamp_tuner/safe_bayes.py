@@ -7,9 +7,16 @@ Gaussian process models it over the gains (normalised to [-1, 1] over their boun
 
     J(g) / J_ol  ~  m(g) + f(g),      f ~ GP(0, c^2 RBF(l)),      y = J / J_ol + e,  e ~ N(0, s_n^2)
 
-- m is the prior mean: the offline model's J / J_ol at the gains (the description the schedule was
-  tuned on, scored in-process on a grid and interpolated), so the episodes only have to correct
-  what the model got wrong; without one, the start's cost (a constant).
+- m is the prior mean: the offline model's J / J_ol at the gains relative to its J at the start,
+  anchored at the start's measured cost, m(g) = J_start + J_model(g) - J_model(g_0) (the
+  description the schedule was tuned on, scored in-process on a grid and interpolated), so the
+  episodes only have to correct what the model got wrong in shape, not its level; without one, the
+  start's cost (a constant). The model is a hypothesis the episodes test: a GP is fitted with each
+  mean, and the model's is used only while its log marginal likelihood is no lower than the
+  constant's. A description of another structure than the machine may put its optimum at the start
+  (the offline tuner put the start there) where the machine's is elsewhere: with its mean nothing
+  but the start is safe, and no episode could ever show it wrong - so where the model would only
+  re-run the start, the constant's safe set proposes (the episodes alone, as without a model).
 - s_n is measured: the spread of the start's repeats (``START_REPEATS``, floored at
   ``NOISE_FLOOR``) is its lower bound, and the marginal likelihood may raise it where the episodes
   scatter more; c and l are fitted the same way within bounds (scikit-learn's
@@ -71,18 +78,25 @@ class SafeBayes:
         self.y: list[float] = []
         self.radius = self.cfg.radius
         self.gp = None
+        self.use_prior = self.prior is not None      # the model's mean in use (else the constant's)
+        self._gps: dict[bool, object] = {}
+        self._lml: dict[bool, float] = {}
 
     # -- units ---------------------------------------------------------------------------------
     def normalise(self, g) -> np.ndarray:
         return 2.0 * (np.asarray(g, float) - self.lo) / (self.hi - self.lo) - 1.0
 
     def gains_of(self, u) -> np.ndarray:
-        return self.lo + (np.asarray(u, float) + 1.0) * 0.5 * (self.hi - self.lo)
+        # clipped: u = 1 comes back a rounding past the bound, and the controller refuses that
+        return np.clip(self.lo + (np.asarray(u, float) + 1.0) * 0.5 * (self.hi - self.lo), self.lo, self.hi)
 
-    def _m(self, U: np.ndarray) -> np.ndarray:
-        if self.prior is None:
+    def _m(self, U: np.ndarray, with_prior: bool | None = None) -> np.ndarray:
+        with_prior = self.use_prior if with_prior is None else with_prior
+        if self.prior is None or not with_prior:
             return np.full(len(U), self.start_cost)
-        return np.asarray(self.prior(self.gains_of(U)), float)
+        g = self.gains_of(U)
+        at_start = float(np.asarray(self.prior(np.atleast_2d(self.start)), float)[0])
+        return np.asarray(self.prior(g), float) - at_start + self.start_cost
 
     # -- what the episodes said ------------------------------------------------------------------
     @property
@@ -123,10 +137,22 @@ class SafeBayes:
         self._fit()
 
     def _fit(self) -> None:
+        """The GP of the episodes about the constant mean, and about the model's if there is one;
+        the model's is used while its log marginal likelihood is no lower than the constant's. Before
+        the start has run there is no level to model about (an episode elsewhere waits for it)."""
+        if not self.start_runs:
+            self.gp = None
+            return
+        for with_prior in ((False, True) if self.prior is not None else (False,)):
+            self._gps[with_prior], self._lml[with_prior] = self._fit_one(with_prior)
+        self.use_prior = self.prior is not None and self._lml[True] >= self._lml[False] - 1e-9
+        self.gp = self._gps[self.use_prior]
+
+    def _fit_one(self, with_prior: bool):
         from sklearn.gaussian_process import GaussianProcessRegressor
         from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
         X, y = np.array(self.X), np.array(self.y)
-        resid = y - self._m(X)
+        resid = y - self._m(X, with_prior)
         d = X.shape[1]
         # the model's error is a priori some tenths of J_ol (a wrong description's optimum scored 0.2-0.5
         # from the machine's); fitted, it may not shrink below MODEL_ERROR_MIN on a handful of points
@@ -141,7 +167,7 @@ class SafeBayes:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")        # a length scale at its bound is an answer, not an error
             gp.fit(X, resid)
-        self.gp = gp
+        return gp, float(gp.log_marginal_likelihood_value_)
 
     @property
     def fitted_noise(self) -> float:
@@ -175,6 +201,15 @@ class SafeBayes:
         already run (the search has nothing to learn it could risk)."""
         if len(self.start_runs) < START_REPEATS:
             return np.array(self.start, float)
+        g = self._propose()
+        if self.use_prior and (g is None or np.allclose(self.normalise(g), self.normalise(self.start))):
+            # the model holds nothing but the start safe: an episode there teaches nothing, and the
+            # model could never be shown wrong - the episodes alone propose
+            self.use_prior, self.gp = False, self._gps[False]
+            g = self._propose()
+        return g
+
+    def _propose(self) -> np.ndarray | None:
         c = self.normalise(self.best())
         axes = [np.clip(np.linspace(ci - self.radius, ci + self.radius, GRID), -1.0, 1.0) for ci in c]
         U = np.stack([a.ravel() for a in np.meshgrid(*axes, indexing="ij")], axis=1)

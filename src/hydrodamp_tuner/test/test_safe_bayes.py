@@ -90,3 +90,25 @@ def test_the_model_prior_interpolates_its_grid_and_holds_its_edge_outside():
     far = np.array([[-0.3, -0.004]])           # beyond the grid's half-width: its nearest corner
     corner = np.array([[-0.03 - 0.5 * 0.2, 0.0005 - 0.5 * 0.004]])
     assert plane(far) == pytest.approx(plane(corner))
+
+
+def test_a_model_whose_optimum_is_the_start_does_not_hold_the_search_there():
+    """A description of another structure put its optimum at the start (the offline tuner did) where
+    the machine's is elsewhere: with its mean nothing but the start is safe. The search goes by the
+    episodes, and as they contradict the model it is set aside: most of the improvement is found as
+    without a model, where with the model's mean alone it would re-run the start forever."""
+    wrong = model_prior(lambda g: bowl(g, opt=START), BOUNDS, START)
+    sb, ran = search(START, START_REPEATS + 24, 1, wrong)
+    assert len(ran) == START_REPEATS + 24
+    assert sum(np.allclose(g, START) for g in ran) <= START_REPEATS + 2
+    assert share(sb) >= 0.7
+    assert not sb.use_prior
+
+
+def test_the_edges_of_the_range_come_back_inside_the_bounds():
+    """u = +-1 is the bound itself, not a rounding past it (the controller refuses 0.1 + 3e-17
+    outside [-0.3, 0.1])."""
+    sb = SafeBayes(BOUNDS, START)
+    g = sb.gains_of(np.array([[1.0, 1.0], [-1.0, -1.0]]))
+    assert np.all(g[0] <= [b.upper for b in BOUNDS]) and np.all(g[1] >= [b.lower for b in BOUNDS])
+    assert g[0] == pytest.approx([0.1, 0.004]) and g[1] == pytest.approx([-0.3, -0.004])

@@ -103,6 +103,13 @@ def test_live_fine_tuning_from_the_offline_schedule_confirms_and_sets_the_gains(
     rec = next(p for p in sched["tuning"]["points"] if p["episode"] == PLAN_POINT)
     assert rec["tuned"] and rec["cost"] < 0.8 * rec["open_loop_cost"]
     assert rec["gains"]["P"] != 0.0
+    # every point not tuned now keeps the --from schedule's gains (written at zero they would undo
+    # what the offline tuning damped)
+    start = yaml.safe_load((CONFIG / "gain_schedule_crane.yaml").read_text())["tuning"]["points"]
+    written = {p["episode"]: p for p in sched["tuning"]["points"]}
+    others = [p for p in start if p["episode"] in written and p["episode"] != PLAN_POINT and p.get("tuned")
+              and any(p["gains"].values())]
+    assert others and all(written[p["episode"]]["gains"] == pytest.approx(p["gains"]) for p in others), others
 
     # the controller node holds the gains the tuner wrote ...
     cli = ros_node.create_client(GetParameters, "/hydrodamp_controller/get_parameters")
