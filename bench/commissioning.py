@@ -15,8 +15,9 @@ it:
    ``--draws`` descriptions drawn from its uncertainty;
 5. ``tuner stability`` on the schedule;
 6. deployed with the authority ramped up (0.1, 0.2, then the plan's 0.3);
-7. ``tuner live --method gp`` over ROS on the plant's node in real time, on the schedule's stop
-   that rings most on the plant (at most ``--episodes`` episodes).
+7. ``tuner live --method gp`` over ROS on the plant's node in real time, on the ``--live-points``
+   stops that ring most on the plant by the plan's cost, each from the schedule the one before
+   wrote (at most ``--episodes`` episodes each).
 
 After every step that changes what runs on the machine, each stop - a second at full lever raising or
 lowering, released, at 0 / 200 / 400 kg and 30 / 35 / 40 deg: the schedule's points and loads and
@@ -35,16 +36,16 @@ same ramps in-process, hydrodamp_second_plant.edge_flows; normalised current, go
 calibration.md; goal < 1; 1 if the calibration identified nothing), ``params_identified`` and
 ``param_error_max_pct`` (the identified parameters that exist in both plants, against the plant's
 own values; 0 over none), ``schedule_gain_vs_uncalibrated_pct`` (the path's smallest counted
-reduction minus the uncalibrated schedule's; goal >= 0), ``live_share_of_grid_best`` ((J_start -
-J_live) / (J_start - J_grid) on the live point, J in-process on the plant, the grid ``--grid`` x
-``--grid`` over the plan's gain bounds; goal >= 0.5), ``path_s``, and last
+reduction minus the uncalibrated schedule's; goal >= 0), ``live_share_of_grid_best`` (sum of J_start -
+J_live over the live points against the sum of J_start - J_grid, J in-process on the plant, the grid
+``--grid`` x ``--grid`` over the plan's gain bounds; goal >= 0.5), ``path_s``, and last
 ``commissioning_path_min_pct``: the smallest counted reduction after a stop at the end of the path
 (goal >= 60).
 
-    python bench/commissioning.py [--seconds N] [--draws 2] [--max-iterations 40] [--episodes 30]
+    python bench/commissioning.py [--seconds N] [--draws 2] [--max-iterations 40] [--live-points 2] [--episodes 30]
 
 ``--seconds N`` under 600: a short run (one valve-test repeat, three solver and tuner iterations,
-one draw, 12 live episodes, a 3 x 3 grid, the stops at 35 deg).
+one draw, one live point of 12 episodes, a 3 x 3 grid, the stops at 35 deg).
 """
 from __future__ import annotations
 
@@ -220,34 +221,25 @@ def tune(out: Path, desc: Path, extra: list[str], iterations: int) -> Path:
     return out / "schedule.yaml"
 
 
-def worst_stop_point(plan, machine, schedule):
-    """The schedule's stop point that rings most on the plant (J / J_ol in-process): the one to
-    fine-tune live, with its scorer."""
-    worst = None
+def stops_by_cost(plan, machine, schedule) -> list:
+    """The schedule's stop points, most ringing on the plant first (J / J_ol in-process, the plan's
+    cost): (episode, its scorer, J / J_ol)."""
+    out = []
+    motion = {d: t for d, t in schedule.tables[plan.section].items() if d in DIRECTIONS}
     for ep in plan.episodes:
-        if not ep.at_rest:
-            continue
-        motion = {d: t for d, t in schedule.tables[plan.section].items() if d in DIRECTIONS}
-        scorer = EpisodeScorer(plan, machine, ep, motion, plant=loop_plant())
-        j = scorer(np.asarray(start_gains(plan, schedule, ep), float)) / scorer.open_loop_cost
-        print(f"  {ep.name}: J/J_ol {j:.3f} on the plant", file=sys.stderr)
-        if worst is None or j > worst[2]:
-            worst = (ep, scorer, j)
-    return worst
+        if ep.at_rest:
+            scorer = EpisodeScorer(plan, machine, ep, motion, plant=loop_plant())
+            j = scorer(np.asarray(start_gains(plan, schedule, ep), float)) / scorer.open_loop_cost
+            print(f"  {ep.name}: J/J_ol {j:.3f} on the plant", file=sys.stderr)
+            out.append((ep, scorer, j))
+    return sorted(out, key=lambda x: -x[2])
 
 
-def live_tune(tmp: Path, desc: Path, sched_path: Path, episodes: int, confirm: int, grid: int):
-    """Step 7: (the live schedule, its share of the grid's best on the point)."""
-    plan = replace(load_plan(config_dir() / f"{PLAN}.yaml"), machine=str(desc))
-    machine = load_machine(desc)
-    sched = load_schedule(sched_path, machine.section_names, allow_flagged=True)
-    ep, scorer, j_start = worst_stop_point(plan, machine, sched)
-    print(f"live point: {ep.name} (J/J_ol {j_start:.3f}); grid {grid} x {grid} in-process", file=sys.stderr, flush=True)
-
-    def J(g) -> float:
-        return scorer(np.asarray(g, float)) / scorer.open_loop_cost
-    j_grid = min(J(g) for g in itertools.product(*[np.linspace(b.lower, b.upper, grid) for b in plan.gains]))
-    out = tmp / "live"
+def live_point(tmp: Path, desc: Path, sched_path: Path, ep, episodes: int, confirm: int, k: int) -> tuple[Path, str, list]:
+    """``tuner live --method gp`` on one point over ROS, from ``sched_path``: (the schedule it wrote,
+    its episode count, the written gains)."""
+    plan = load_plan(config_dir() / f"{PLAN}.yaml")
+    out = tmp / f"live_{k}"
     boom = node("hydrodamp_second_plant.boom_node", f"load_kg:={ep.load}", f"initial_deg:={ep.angle_deg}")
     est = node("hydrodamp_estimator.estimator_node", f"machine:={desc}")
     ctl = node("hydrodamp_controller.controller_node", f"machine:={desc}", f"schedule:={sched_path}",
@@ -261,16 +253,36 @@ def live_tune(tmp: Path, desc: Path, sched_path: Path, episodes: int, confirm: i
     finally:
         stop(boom, est, ctl)
     print("\n".join(line for line in r.stderr.splitlines() if line.startswith(ep.name)), file=sys.stderr)
-    n, g_live = live_result(r.stderr, out, ep.name, machine.section_names, plan)
-    j_live = J(g_live)
-    print(f"live_episodes: {n}")
-    print(f"live_j_start: {j_start:.4f}")
-    print(f"live_j_written: {j_live:.4f}")
-    print(f"live_j_zero_gains: {J(np.zeros(len(plan.gains))):.4f}")
-    print(f"live_j_grid_best: {j_grid:.4f}")
-    room = j_start - j_grid
-    share = (j_start - j_live) / room if room > 1e-6 else float(j_live <= j_start + 1e-9)
-    return out / "schedule.yaml", share
+    n, g_live = live_result(r.stderr, out, ep.name, load_machine(desc).section_names, plan)
+    return out / "schedule.yaml", n, g_live
+
+
+def live_tune(tmp: Path, desc: Path, sched_path: Path, points: int, episodes: int, confirm: int, grid: int):
+    """Step 7: the ``points`` stops that ring most on the plant, each tuned live from the schedule the
+    one before wrote: (the last schedule, the share of the grid's best over them: the improvement
+    live over the improvement the grids found, summed)."""
+    plan = replace(load_plan(config_dir() / f"{PLAN}.yaml"), machine=str(desc))
+    machine = load_machine(desc)
+    ranked = stops_by_cost(plan, machine, load_schedule(sched_path, machine.section_names, allow_flagged=True))
+    found = room = 0.0
+    for k, (ep, scorer, j_start) in enumerate(ranked[:points], 1):
+        print(f"live point {k}/{points}: {ep.name} (J/J_ol {j_start:.3f}); grid {grid} x {grid} in-process",
+              file=sys.stderr, flush=True)
+
+        def J(g) -> float:
+            return scorer(np.asarray(g, float)) / scorer.open_loop_cost
+        j_grid = min(J(g) for g in itertools.product(*[np.linspace(b.lower, b.upper, grid) for b in plan.gains]))
+        sched_path, n, g_live = live_point(tmp, desc, sched_path, ep, episodes, confirm, k)
+        j_live = J(g_live)
+        print(f"live_{ep.name}_episodes: {n}")
+        print(f"live_{ep.name}_j_start: {j_start:.4f}")
+        print(f"live_{ep.name}_j_written: {j_live:.4f}")
+        print(f"live_{ep.name}_j_zero_gains: {J(np.zeros(len(plan.gains))):.4f}")
+        print(f"live_{ep.name}_j_grid_best: {j_grid:.4f}")
+        found += j_start - j_live
+        room += max(j_start - j_grid, 0.0)
+    share = found / room if room > 1e-6 else float(found >= -1e-9)
+    return sched_path, share
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -279,14 +291,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--draws", type=int, default=2, help="descriptions drawn for the robust tuning")
     ap.add_argument("--max-iterations", type=int, default=40, help="iterations per search of the offline tuner")
     ap.add_argument("--evaluations", type=int, default=20, help="the calibration's solver iterations")
-    ap.add_argument("--episodes", type=int, default=30, help="live episodes in all")
+    ap.add_argument("--live-points", type=int, default=2, help="stop points tuned live, the most ringing first")
+    ap.add_argument("--episodes", type=int, default=30, help="live episodes per point in all")
     ap.add_argument("--confirm", type=int, default=2, help="the live result's confirmation re-runs")
     ap.add_argument("--grid", type=int, default=9, help="grid points per gain of the live point's baseline")
     a = ap.parse_args(argv)
     short = 0.0 < a.seconds < 600.0
     settings = RampSettings(repeats=3, start_current=0.12, ramp_rate=0.03, settle_s=2.0)
     if short:
-        a.draws, a.max_iterations, a.evaluations, a.episodes, a.confirm, a.grid = 1, 3, 3, 12, 1, 3
+        a.draws, a.max_iterations, a.evaluations, a.live_points, a.episodes, a.confirm, a.grid = 1, 3, 3, 1, 12, 1, 3
         settings = replace(settings, repeats=1)
     vt_args = ["--repeats", str(settings.repeats), "--start-current", f"{settings.start_current:g}",
                "--ramp-rate", f"{settings.ramp_rate:g}", "--settle-s", f"{settings.settle_s:g}"]
@@ -331,7 +344,7 @@ def main(argv: list[str] | None = None) -> int:
     path.score("robust_tuned", m_desc, sched)
 
     step("7 live fine-tuning")
-    live_sched, share = live_tune(tmp, desc, robust, a.episodes, a.confirm, a.grid)
+    live_sched, share = live_tune(tmp, desc, robust, a.live_points, a.episodes, a.confirm, a.grid)
     final = path.score("live_tuned", m_desc, load_schedule(live_sched, m_desc.section_names))
 
     print(f"threshold_error_max: {threshold_error:.4f}")
