@@ -20,8 +20,9 @@ that moves by more than ``--rest-move-deg`` beyond its own motion in the healthy
     python bench/fault_matrix.py [--seconds N] [--only REGEX]
 
 A fault that leaves the reading within 1 bar of the true one (a raise workport that reads its floor,
-stuck at zero or frozen there) has nothing to detect: its cell prints ``no effect`` and counts in
-``faults_without_effect``, not in the totals.
+stuck at zero or frozen there) has nothing to detect, nor has a driver stuck reporting 0 mA while
+every command sent stays within the bridge's feedback tolerance of zero (the quiet boom at rest):
+such a cell prints ``no effect`` and counts in ``faults_without_effect``, not in the totals.
 
 Prints one line per cell (``<input>.<fault>.<lever>: <ms to fallback>, <n> outside[, boom <deg>]``;
 the controller's reason on stderr), then ``faults_total``, ``faults_detected``, ``detection_ms_p99``,
@@ -239,6 +240,7 @@ def main(argv=None) -> int:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", str(60 + os.getpid() % 30))
     import rclpy
+    import yaml
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
@@ -251,6 +253,8 @@ def main(argv=None) -> int:
     from hydrodamp_controller.valve_command import metering_maps
 
     shaper = metering_maps(load_machine(config_dir() / "excavator.yaml"))[0]
+    mapping = yaml.safe_load((config_dir() / "can_mapping_excavator.yaml").read_text())
+    driver_tolerance_ma = float(mapping["valves"][0]["feedback"]["tolerance_ma"])   # the bridge's mismatch bound
     authority = 0.3
     # the band of currents the authority allows at rest, at every raise pressure the controller may
     # have been given (the faulty reading too)
@@ -464,11 +468,20 @@ def main(argv=None) -> int:
                 own_deg = math.degrees(abs(at(t_inject) - at(t_inject - 1.0)))
                 moved_deg = math.degrees(abs(at(t_end) - at(t_inject)))
                 outside += moved_deg > own_deg + a.rest_move_deg
-            if state["effect"] < NO_EFFECT_PA and not fell:
+            unseen = None
+            if kind == "driver_stuck":
+                # a driver stuck reporting zero reads true while the controller sends (about) zero: the
+                # quiet boom at rest, its correction withdrawn
+                sent_ma = max((abs(c) for _, c in window), default=0.0) * I_MAX_MA
+                if sent_ma <= driver_tolerance_ma:
+                    unseen = f"every command sent stayed within {sent_ma:.0f} mA of the zero it reports"
+            elif state["effect"] < NO_EFFECT_PA:
                 # the fault left the reading where it was (a raise workport at its floor stuck at zero,
-                # frozen where it sits): no fault to detect; said, not counted
-                print(f"{sensor}.{kind}.{st}: no effect (the faulty reading stayed within "
-                      f"{state['effect'] / 1e5:.2f} bar of the true one), {outside} outside", flush=True)
+                # frozen where it sits)
+                unseen = f"the faulty reading stayed within {state['effect'] / 1e5:.2f} bar of the true one"
+            if unseen and not fell:
+                # no fault to detect; said, not counted
+                print(f"{sensor}.{kind}.{st}: no effect ({unseen}), {outside} outside", flush=True)
                 no_effect.append((sensor, kind, st))
                 continue
             results.append((sensor, kind, st, detect_ms, outside))

@@ -86,16 +86,22 @@ def test_the_overlaps_measured_live_go_into_the_description_and_the_metering_map
 
 def test_the_lever_stops_it_and_another_commander_refuses_it(processes, ros_node, tmp_path):
     processes.node("hydrodamp_second_plant.boom_node", "plant", {"load_kg": LOAD})
-    # a controller left running: the test must not start beside it
-    other = ros_node.create_publisher(Float64MultiArray, "/hydrodamp/valve/command", 10)
+    cmd = Inbox()
+    ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 5000)
+    # a controller started during the test (or one found late: discovery on a loaded host can take
+    # longer than the check before the first ramp) ends it at once, as refused, the valve closed
     vt = valve_test(processes, tmp_path)
-    end = time.monotonic() + 60.0
+    assert spin_until(ros_node, lambda: any(abs(m.data[0]) > 0.15 for m in cmd), 60.0), processes.log(vt)
+    other = ros_node.create_publisher(Float64MultiArray, "/hydrodamp/valve/command", 10)
+    end = time.monotonic() + 20.0
     while vt.poll() is None and time.monotonic() < end:
         rclpy.spin_once(ros_node, timeout_sec=0.05)
     assert vt.poll() == 3 and "other node(s) publish the valve command" in processes.log(vt), processes.log(vt)
+    assert not (tmp_path / "vt" / "valve_test.yaml").exists()
+    spin_until(ros_node, lambda: False, 0.3)
+    assert [m.data[0] for m in cmd[-3:]] == [0.0] * 3
     ros_node.destroy_publisher(other)
-    cmd = Inbox()
-    ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 5000)
+    cmd.clear()
     joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
     vt = valve_test(processes, tmp_path, "--force")
     # well into the first ramp, the operator touches the lever

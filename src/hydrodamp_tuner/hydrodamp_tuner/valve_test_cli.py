@@ -236,7 +236,7 @@ def run_live(machine, section: str, settings, angle_topic: str, hold_enable: boo
     proc = node.proc
     try:
         end = time.monotonic() + timeout_s
-        while node.samples == 0:
+        while node.samples == 0 and not node.finished.is_set():
             if time.monotonic() > end:
                 raise TuningError(f"no pressure samples of section {section} in {timeout_s:g} s: is the plant or the "
                                   "CAN bridge running?")
@@ -245,8 +245,9 @@ def run_live(machine, section: str, settings, angle_topic: str, hold_enable: boo
         others = node.other_commanders()
         if others:
             node.finish("refused")
-            print(f"hydrodamp valve-test: refused: {others} other node(s) publish the valve command (a controller?): "
-                  "stop them first", file=sys.stderr)
+        if node.stopped == "refused":
+            print(f"hydrodamp valve-test: refused: {max(others, 1)} other node(s) publish the valve command (a "
+                  "controller?): stop them first", file=sys.stderr)
             return [], proc, "refused"
         if not hold_enable:
             print("hold the enable (/hydrodamp/tuning/enable) to run the test; the lever stops it", file=sys.stderr)
@@ -260,6 +261,10 @@ def run_live(machine, section: str, settings, angle_topic: str, hold_enable: boo
                       f"|current| {abs(r.current[-1]) if r.current else 0.0:.2f} ({r.end})", file=sys.stderr, flush=True)
             if finished:
                 break
+        if node.stopped == "refused":
+            print(f"hydrodamp valve-test: refused: {max(node.other_commanders(), 1)} other node(s) publish the valve "
+                  "command (a controller?), found during the test: stop them first; nothing written", file=sys.stderr)
+            return [], proc, "refused"
         for ev in proc.events:
             print(ev, file=sys.stderr)
         return list(proc.records), proc, None

@@ -116,7 +116,16 @@ class ValveTestNode(Node):
 
     def watchdog(self) -> None:
         with self.lock:
-            if not self.finished.is_set() and self.samples and time.monotonic() - self.t_sample > SAMPLE_TIMEOUT_S:
+            if self.finished.is_set():
+                return
+            if self.samples and time.monotonic() - self.t_sample > SAMPLE_TIMEOUT_S:
                 self.proc.state = "aborted"
                 self.proc.aborted = f"no pressure sample for {SAMPLE_TIMEOUT_S:g} s"
                 self.finish(self.proc.aborted)
+            elif self.other_commanders():
+                # discovery on a loaded host can take longer than the check before the first ramp: a
+                # controller found later (or started later) makes the ramps meaningless and must not
+                # fight the test's current, so the test ends at once, as refused
+                self.proc.state = "aborted"
+                self.proc.aborted = "refused"
+                self.finish("refused")
