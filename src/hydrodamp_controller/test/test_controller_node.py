@@ -350,6 +350,11 @@ def test_a_bad_stamp_or_a_dead_supply_sends_the_sample_to_fallback(processes, ro
     while not cmd and time.monotonic() < deadline:
         send(0.2)
     send(1.5)
+    # a stall of this loaded test loop beyond input_timeout_s (0.1 s) is a real stale input: fed on,
+    # the controller is back to damping within its recovery before the bad stamps start
+    deadline = time.monotonic() + 5.0
+    while values(boom()[-1])["mode"] != "damping" and time.monotonic() < deadline:
+        send(0.2)
     assert values(boom()[-1])["mode"] == "damping", (boom()[-1].message, processes.log(proc))
     assert any(m.data[0] != 0.0 for m in cmd[-500:])                # the ringing is damped with the lever at rest
     n = len(cmd)

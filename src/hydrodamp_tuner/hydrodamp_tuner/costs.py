@@ -6,7 +6,7 @@
 | ``integral_abs`` | int_{t1}^{t2} abs(y(k, t)) dt (y an acceleration: J_cab, J_bkt) | Eq. 9.3 |
 | ``fft_band`` | int_{f1}^{f2} mod_FFT(y) df, the one-sided amplitude spectrum over a band | Eq. 9.4 |
 | ``travel_loss`` | max(0, abs(dpsi(k) - dpsi(1)) / abs(dpsi(1)) - tol), dpsi = psi(t2) - psi(t1): the share of the motion lost or gained beyond a tolerance | (speed kept) |
-| ``final_offset`` | max(0, abs(y(k, t2) - y(1, t2)) - tol), tol in the target's unit: where the boom ends against where the open loop ends, beyond a tolerance (a damped stop must not leave the boom elsewhere) | (position kept) |
+| ``final_offset`` | max(0, abs(y(k, t2) - y(1, t2)) - tol), tol in the target's unit: where the boom ends against where the open loop ends, beyond a tolerance (a damped stop must not leave the boom elsewhere). ``from_t1``: max(0, abs(dy(k) - dy(1)) - tol), dy = y(t2) - y(t1), 0 if dy(k) lies between 0 and dy(1): where the boom ends from where it was at t1 (a stop: the release), as ``performance.stop_fails`` judges it | (position kept) |
 | ``creep`` | max(0, abs(dy(k) - dy(1)) - tol), dy = y(t2) - y(t1) (each the mean of 10 samples): how far the boom moves over a window after a stop beyond the open loop's own drift, tol in the target's unit | (position kept) |
 | ``weighted`` | sum_i w_i J_i / J_i(1), each term normalised by its own iteration-1 value (a term that is 0 at iteration 1, like ``travel_loss``, is taken as it is) | 10.4 trade-off |
 
@@ -17,7 +17,7 @@ the normalisers) so that every later iteration is scored against the same refere
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy import signal
@@ -114,6 +114,7 @@ class CostSpec:
                                      # final_offset: this much (target unit) off the open loop's end is free;
                                      # creep: this much drift (target unit) beyond the open loop's is free
     terms: list[tuple[float, "CostSpec"]] = field(default_factory=list)   # weighted: (w_i, spec_i)
+    from_t1: bool = False            # final_offset: the end from y(t1), not the absolute end (see judged_from_t1)
 
     def __post_init__(self) -> None:
         if self.kind not in COST_KINDS:
@@ -124,6 +125,17 @@ class CostSpec:
 
     def targets(self) -> set[str]:
         return set().union(*(t.targets() for _, t in self.terms)) if self.kind == "weighted" else {self.target}
+
+
+def judged_from_t1(spec: CostSpec) -> CostSpec:
+    """``spec`` with every final_offset term judged from y(t1) (a stop's release) instead of the
+    absolute end. For live episodes: on a machine the travel before a release differs from run to
+    run at the same gains by more than the tolerance (the lever's timing, the valve, the machine's
+    own scatter: at full lever a tenth of a second is over a degree), and the absolute end charged
+    that to the stop. In-process the runs are repeatable and the plan's own judgement holds."""
+    if spec.kind == "weighted":
+        return replace(spec, terms=[(w, judged_from_t1(s)) for w, s in spec.terms])
+    return replace(spec, from_t1=True) if spec.kind == "final_offset" else spec
 
 
 def target_signal(signals: dict[str, np.ndarray], target: str) -> np.ndarray:
@@ -148,14 +160,15 @@ class Cost:
         self.reference: Reference | None = None
         self.terms: list[tuple[float, Cost, float]] = []
         self.travel1 = 0.0
-        self.final1 = 0.0
+        self.final1 = 0.0                  # final_offset: the open loop's y(t2) - y(t1)
         self.drift1 = 0.0
         if spec.kind == "travel_loss":
             self.travel1 = travel(t, target_signal(signals1, spec.target), self.t1, self.t2)
             if self.travel1 == 0.0:
                 raise ValueError(f"travel_loss: {spec.target} does not move in [{self.t1}, {self.t2}] s at iteration 1")
         elif spec.kind == "final_offset":
-            self.final1 = end_value(t, target_signal(signals1, spec.target), self.t2)
+            y1 = target_signal(signals1, spec.target)
+            self.final1 = drift(t, y1, self.t1, self.t2) if spec.from_t1 else end_value(t, y1, self.t2)
         elif spec.kind == "creep":
             self.drift1 = drift(t, target_signal(signals1, spec.target), self.t1, self.t2)
         elif spec.kind == "j_psi":
@@ -182,7 +195,12 @@ class Cost:
         if s.kind == "travel_loss":
             return max(0.0, abs(travel(t, y, self.t1, self.t2) - self.travel1) / abs(self.travel1) - s.tolerance)
         if s.kind == "final_offset":
-            return max(0.0, abs(end_value(t, y, self.t2) - self.final1) - s.tolerance)
+            if not s.from_t1:
+                return max(0.0, abs(end_value(t, y, self.t2) - self.final1) - s.tolerance)
+            d, o = drift(t, y, self.t1, self.t2), self.final1
+            if abs(d) <= abs(o) and d * o >= 0.0:
+                return 0.0                 # stopped closer to where it was at t1, on the same side
+            return max(0.0, abs(d - o) - s.tolerance)
         if s.kind == "creep":
             return max(0.0, abs(drift(t, y, self.t1, self.t2) - self.drift1) - s.tolerance)
         if s.kind == "integral_abs":

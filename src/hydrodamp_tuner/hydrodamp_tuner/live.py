@@ -55,7 +55,7 @@ from hydrodamp_common.errors import ConfigError, TuningError
 from hydrodamp_common.ros_runtime import loopback_default
 from hydrodamp_controller.gain_schedule import DIRECTIONS, REST_TABLES
 
-from .costs import Cost
+from .costs import Cost, judged_from_t1
 from .episode import Episode
 from .extremum_seeking import ExtremumSeeker
 from .live_node import LIMIT_FACTOR, LiveSettings, LiveTuner
@@ -114,7 +114,7 @@ def tune_point_live(node: LiveTuner, ep: Episode, log=sys.stderr, schedule=None)
     t, sig, aborted = node.run_episode(ep)
     if aborted:
         raise TuningError(f"{ep.name}: the open-loop episode already exceeds the vibration limit")
-    cost = Cost(ep.cost, t, sig, ep.t_window)
+    cost = Cost(judged_from_t1(ep.cost), t, sig, ep.t_window)
     j_ol = cost(t, sig)
     if not j_ol > 0.0:
         raise TuningError(f"{ep.name}: the open-loop cost is {j_ol}: nothing to damp")

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from hydrodamp_tuner.costs import Cost, CostSpec, fft_band, integral_abs
+from hydrodamp_tuner.costs import Cost, CostSpec, fft_band, integral_abs, judged_from_t1
 
 T = np.arange(0.0, 10.0, 0.002)
 
@@ -100,3 +100,23 @@ def test_creep_is_the_drift_over_a_window_beyond_the_open_loops_own():
     up = settle1 + 0.2 * np.clip(T - 4.0, 0.0, 2.0) / 2.0             # creeps 0.2 deg up after t1, then holds
     assert cost(T, {"angle": up}) == pytest.approx(0.15, abs=1e-3)
     assert cost(T, {"angle": settle1 - 0.06 * np.clip(T - 4.0, 0.0, None) / 6.0}) == pytest.approx(0.01, abs=1e-3)
+
+
+def test_final_offset_judged_from_the_release_is_where_the_stop_left_the_boom():
+    """Judged from y(t1) (a stop's release), against the open loop's end from its own release: a
+    run released elsewhere (its travel before differs, as on a machine from run to run) that stops
+    as the open loop does costs nothing; overshooting further costs what lies beyond the tolerance;
+    stopping closer to the release, on the same side, costs nothing; sinking back past it costs."""
+    t = np.linspace(0.0, 4.0, 2001)
+
+    def stop(release, overshoot):
+        return np.where(t < 1.0, 35.0 - 14.0 * t + (release - 21.0), release + overshoot * (1 - np.exp(-(t - 1.0) / 0.2)))
+    spec = judged_from_t1(CostSpec("weighted", terms=[(5.0, CostSpec("final_offset", "angle", t1=1.0, tolerance=0.2))]))
+    cost = Cost(spec.terms[0][1], t, {"angle": stop(21.0, -0.3)})
+    assert cost(t, {"angle": stop(21.0, -0.3)}) == 0.0
+    assert cost(t, {"angle": stop(22.0, -0.3)}) == pytest.approx(0.0, abs=1e-9)      # released 1 deg higher
+    assert cost(t, {"angle": stop(22.0, -0.8)}) == pytest.approx(0.3, abs=1e-3)      # 0.5 further than the open loop
+    assert cost(t, {"angle": stop(21.0, -0.05)}) == 0.0                              # closer to the release
+    assert cost(t, {"angle": stop(21.0, +0.4)}) == pytest.approx(0.5, abs=1e-3)      # back past it: 0.7 - 0.2
+    absolute = Cost(CostSpec("final_offset", "angle", t1=1.0, tolerance=0.2), t, {"angle": stop(21.0, -0.3)})
+    assert absolute(t, {"angle": stop(22.0, -0.3)}) == pytest.approx(0.8, abs=1e-3)  # the plan's own: the end
