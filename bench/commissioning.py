@@ -72,6 +72,7 @@ from valve_test import errors, ramp_truth
 from hydrodamp_bringup.simulated_bag import record
 from hydrodamp_common.config_files import config_dir, read_yaml, resolve_config
 from hydrodamp_common.description import load_machine
+from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.operator_profile import load_profiles
 from hydrodamp_controller.gain_schedule import DIRECTIONS, load_schedule
 from hydrodamp_controller.supervisor import SupervisorConfig
@@ -185,7 +186,7 @@ def bags(tmp: Path, tested: Path) -> tuple[list[Path], Path]:
 
 def calibrate(tmp: Path, tested: Path, result: Path, fit: list[Path], check: Path, evaluations: int):
     """Step 3: (the description to tune on, uncertainty.yaml, the check's residual ratio, the identified
-    parameters' largest error against the plant, their number, whether it was written)."""
+    parameters' largest error against the plant, their number)."""
     out = tmp / "calibration"
     r = run([sys.executable, "-m", "hydrodamp_tuner.calibrate_cli", *map(str, fit), "--machine", str(tested),
              "--loads-kg", ",".join(f"{x:g}" for x in FIT_LOADS), "--check", str(check),
@@ -203,7 +204,7 @@ def calibrate(tmp: Path, tested: Path, result: Path, fit: list[Path], check: Pat
     for key, value in truth.items():
         try:
             v = float(get_value(fitted, key))
-        except Exception:
+        except ConfigError:
             continue                      # not identified: not in the calibrated file
         if written:
             errs.append(100.0 * abs(v - value) / abs(value))
