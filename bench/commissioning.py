@@ -16,8 +16,8 @@ it:
 5. ``tuner stability`` on the schedule;
 6. deployed with the authority ramped up (0.1, 0.2, then the plan's 0.3);
 7. ``tuner live --method gp`` over ROS on the plant's node in real time, on the ``--live-points``
-   stops that ring most on the plant by the plan's cost, each from the schedule the one before
-   wrote (at most ``--episodes`` episodes each).
+   stops that ring most on the plant by the plan's cost (the default: all four of the plan's), each
+   from the schedule the one before wrote (at most ``--episodes`` episodes each).
 
 After every step that changes what runs on the machine, each stop - a second at full lever raising or
 lowering, released, at 0 / 200 / 400 kg and 30 / 35 / 40 deg: the schedule's points and loads and
@@ -37,12 +37,13 @@ calibration.md; goal < 1; 1 if the calibration identified nothing), ``params_ide
 ``param_error_max_pct`` (the identified parameters that exist in both plants, against the plant's
 own values; 0 over none), ``schedule_gain_vs_uncalibrated_pct`` (the path's smallest counted
 reduction minus the uncalibrated schedule's; goal >= 0), ``live_share_of_grid_best`` (sum of J_start -
-J_live over the live points against the sum of J_start - J_grid, J in-process on the plant, the grid
+J_live over the live points against the sum of J_start - J_grid, J in-process on the plant with a
+stop's final offset judged from the release as ``tuner live`` judges it, the grid
 ``--grid`` x ``--grid`` over the plan's gain bounds; goal >= 0.5), ``path_s``, and last
 ``commissioning_path_min_pct``: the smallest counted reduction after a stop at the end of the path
 (goal >= 60).
 
-    python bench/commissioning.py [--seconds N] [--draws 2] [--max-iterations 40] [--live-points 2] [--episodes 30]
+    python bench/commissioning.py [--seconds N] [--draws 2] [--max-iterations 40] [--live-points 4] [--episodes 30]
 
 ``--seconds N`` under 600: a short run (one valve-test repeat, three solver and tuner iterations,
 one draw, one live point of 12 episodes, a 3 x 3 grid, the stops at 35 deg).
@@ -78,6 +79,7 @@ from hydrodamp_controller.gain_schedule import DIRECTIONS, load_schedule
 from hydrodamp_controller.supervisor import SupervisorConfig
 from hydrodamp_second_plant.open_centre_boom import BoomParams, OpenCentreBoom, loop_plant
 from hydrodamp_tuner.calibration import get_value
+from hydrodamp_tuner.costs import judged_from_t1
 from hydrodamp_tuner.live import start_gains
 from hydrodamp_tuner.offline import EpisodeScorer
 from hydrodamp_tuner.plan import load_plan
@@ -263,6 +265,9 @@ def live_tune(tmp: Path, desc: Path, sched_path: Path, points: int, episodes: in
     one before wrote: (the last schedule, the share of the grid's best over them: the improvement
     live over the improvement the grids found, summed)."""
     plan = replace(load_plan(config_dir() / f"{PLAN}.yaml"), machine=str(desc))
+    # scored as the live episodes are (a stop's end from its release), or the share would compare
+    # the live search's own cost with another one
+    plan = replace(plan, episodes=[replace(e, cost=judged_from_t1(e.cost)) for e in plan.episodes])
     machine = load_machine(desc)
     ranked = stops_by_cost(plan, machine, load_schedule(sched_path, machine.section_names, allow_flagged=True))
     found = room = 0.0
@@ -292,7 +297,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--draws", type=int, default=2, help="descriptions drawn for the robust tuning")
     ap.add_argument("--max-iterations", type=int, default=40, help="iterations per search of the offline tuner")
     ap.add_argument("--evaluations", type=int, default=20, help="the calibration's solver iterations")
-    ap.add_argument("--live-points", type=int, default=2, help="stop points tuned live, the most ringing first")
+    ap.add_argument("--live-points", type=int, default=4, help="stop points tuned live, the most ringing first")
     ap.add_argument("--episodes", type=int, default=30, help="live episodes per point in all")
     ap.add_argument("--confirm", type=int, default=2, help="the live result's confirmation re-runs")
     ap.add_argument("--grid", type=int, default=9, help="grid points per gain of the live point's baseline")
