@@ -19,13 +19,15 @@ run with a schedule of moving tables only (the plan format without rest tables):
 boom sink after every stop before the controller watched it at rest. ``--no-watch`` runs with the
 watch at its loosest bounds, to show what it holds.
 
-``--live``: the excavator and the second plant (and the sinker) as nodes in the live graph instead,
-in real time over ROS (DDS on loopback, its own domain) - the plant's node (the second plant's own,
-or the suite's on the excavator), the estimator and the controller on the description, each in its
-own process, the bench as the operator (Joy) and the recorder of the plant's truth and its tip
+``--live``: every machine as nodes in the live graph instead, in real time over ROS (DDS on
+loopback, its own domain) - the plant's node (the second plant's own, or the suite's on the
+excavator and the crane), the estimator and the controller on the description, each in its own
+process, the bench as the operator (Joy) and the recorder of the plant's truth and its tip
 accelerometer - per load one graph per mode (open loop, damping) with a stop after raising from
-35 deg and one after lowering back; the watch there runs on the machine's angle sensor (both have
-one) as the controller node reads it, not on the truth.
+35 deg (the crane's outer boom from 100 deg, its main boom at the description's angle) and one
+after lowering back; the watch there runs as the controller node has it, on the machine's angle
+sensor where it has one (the excavator, the second plant) and on the estimator's position on the
+crane, not on the truth.
 
     python bench/rest_hold.py [--machines excavator second_plant ...] [--seconds N] [--no-watch] [--live]
 
@@ -58,7 +60,8 @@ from hydrodamp_tuner.closed_loop import run_closed_loop
 from hydrodamp_tuner.costs import integral_abs
 
 T_MOVE, T_RELEASE, AFTER_S, WINDOW_S = 0.3, 1.3, 5.0, 2.5
-LIVE = ("excavator", "second_plant", "second_plant_sinker")      # --live: the machines with one boom section
+# --live: the machines run as nodes, and the stops' start angle (deg) of the section the lever moves
+LIVE = {"excavator": 35.0, "second_plant": 35.0, "second_plant_sinker": 35.0, "crane": 100.0}
 LOOSEST = RestWatchConfig(**{k: hi for k, (lo, hi) in LIMITS.items() if k != "withdraw_s"}, one_way=False)
 
 
@@ -85,19 +88,25 @@ def score(t, angle_deg, accel, t_release):
     return vib, drift_after_stop(t, angle_deg, t_release, t_release + AFTER_S), float(angle_deg[end].mean() - angle_deg[i])
 
 
-def live_graph(name: str, load: float, description: str):
+def live_graph(name: str, load: float, description: str, machine) -> tuple[str, list[str], str, str]:
     """The plant's node and its parameters, the description the estimator and controller run on, the
-    accelerometer scored: the second plant's node, or the suite's plant node on the excavator."""
+    accelerometer scored: the second plant's node, or the suite's plant node on the excavator and the
+    crane (the crane's other boom at its description's angle)."""
+    start = LIVE[name]
     if name.startswith("second_plant"):
         variant = "sinker" if name.endswith("sinker") else "nominal"
-        return ("hydrodamp_second_plant.boom_node", [f"variant:={variant}", f"load_kg:={load:g}", "initial_deg:=35.0"],
+        return ("hydrodamp_second_plant.boom_node", [f"variant:={variant}", f"load_kg:={load:g}", f"initial_deg:={start}"],
                 "open_centre_boom", "tip")
-    return ("hydrodamp_plant.plant_node", [f"machine:={description}", f"load_kg:={load:g}", "initial_deg:=[35.0]"],
-            description, "bucket")
+    section = machines()[name][3]
+    angles = [start if s.name == section else math.degrees(s.joint.initial) for s in machine.sections]
+    return ("hydrodamp_plant.plant_node", [f"machine:={description}", f"load_kg:={load:g}",
+                                           f"initial_deg:=[{', '.join(f'{a:.1f}' for a in angles)}]"],
+            description, machine.sensors.accelerometers[0].name)
 
 
-def live(name: str, loads, sched_path: str, description: str) -> list[tuple[str, list]]:
-    """One graph per load and mode in real time; per stop (tag, [(vib, drift, from_release) open loop, damped])."""
+def live(name: str, loads, sched_path: str, description: str, machine, section: str) -> list[tuple[str, list]]:
+    """One graph per load and mode in real time; per stop (tag, [(vib, drift, from_release) open loop, damped]).
+    The lever moves ``section`` (its axis of the Joy), the others stay at rest."""
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ.setdefault("ROS_DOMAIN_ID", str(70 + os.getpid() % 20))
     import rclpy
@@ -108,6 +117,10 @@ def live(name: str, loads, sched_path: str, description: str) -> list[tuple[str,
     from hydrodamp_common.ros_runtime import SENSOR_PUB_QOS, SENSOR_QOS
     from hydrodamp_common.topics import IMU, OPERATOR_JOY, SIM_JOINT_STATES, VALVE_COMMAND
     from node_procs import node, stop
+    k, n = machine.section_names.index(section), len(machine.section_names)
+
+    def axes(lever: float) -> list[float]:
+        return [lever if i == k else 0.0 for i in range(n)]
     levers = [(T_MOVE, 1.0), (T_RELEASE, 0.0), (T_RELEASE + AFTER_S + T_MOVE, -1.0), (2 * T_RELEASE + AFTER_S, 0.0)]
     releases = [T_RELEASE, 2 * T_RELEASE + AFTER_S - T_MOVE + T_MOVE]
     duration = releases[1] + AFTER_S
@@ -119,8 +132,8 @@ def live(name: str, loads, sched_path: str, description: str) -> list[tuple[str,
     spin.start()
     rec: dict[str, list] = {"angle": [], "accel": [], "cmd": []}
     bench.create_subscription(JointState, SIM_JOINT_STATES.pattern,
-                              lambda m: rec["angle"].append((time.monotonic(), m.position[0])), SENSOR_QOS)
-    accelerometer = live_graph(name, 0.0, description)[3]
+                              lambda m: rec["angle"].append((time.monotonic(), m.position[k])), SENSOR_QOS)
+    accelerometer = live_graph(name, 0.0, description, machine)[3]
     bench.create_subscription(Imu, IMU.name(accelerometer=accelerometer),
                               lambda m: rec["accel"].append((time.monotonic(), m.linear_acceleration.y)), SENSOR_QOS)
     bench.create_subscription(Float64MultiArray, VALVE_COMMAND.pattern,
@@ -131,7 +144,7 @@ def live(name: str, loads, sched_path: str, description: str) -> list[tuple[str,
         for load in loads:
             per_mode = []
             for mode in ("open_loop", "damping"):
-                plant, params, desc, _ = live_graph(name, load, description)
+                plant, params, desc, _ = live_graph(name, load, description, machine)
                 procs = [node(plant, *params),
                          node("hydrodamp_estimator.estimator_node", f"machine:={desc}"),
                          node("hydrodamp_controller.controller_node", f"machine:={desc}",
@@ -143,7 +156,7 @@ def live(name: str, loads, sched_path: str, description: str) -> list[tuple[str,
                     while len(rec["cmd"]) < 500 and time.monotonic() < t_wait:      # the graph is up: a second of commands
                         if any(p.poll() is not None for p in procs):
                             raise RuntimeError(f"a node of the {mode} graph ended (exit {[p.poll() for p in procs]})")
-                        msg = Joy(axes=[0.0])
+                        msg = Joy(axes=axes(0.0))
                         msg.header.stamp = bench.get_clock().now().to_msg()
                         joy.publish(msg)
                         time.sleep(0.01)
@@ -157,7 +170,7 @@ def live(name: str, loads, sched_path: str, description: str) -> list[tuple[str,
                         for ts, c in levers:
                             if t >= ts:
                                 lever = c
-                        msg = Joy(axes=[lever])
+                        msg = Joy(axes=axes(lever))
                         msg.header.stamp = bench.get_clock().now().to_msg()
                         joy.publish(msg)
                         time.sleep(0.01)
@@ -238,7 +251,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--machines", nargs="+", default=["excavator", "second_plant", "second_plant_sinker", "crane"])
     ap.add_argument("--seconds", type=float, default=None, help="stop starting new stops after this long")
     ap.add_argument("--no-watch", action="store_true", help="the watch at rest at its loosest bounds")
-    ap.add_argument("--live", action="store_true", help="the second plant live over ROS in real time")
+    ap.add_argument("--live", action="store_true", help="the machines live over ROS in real time, as nodes")
     args = ap.parse_args(argv)
     table = machines()
     if args.live:
@@ -289,13 +302,15 @@ def main_live(args, table) -> int:
     drift_max, reds = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
         for name in [m for m in args.machines if m in LIVE]:
-            desc, sched, _, _, loads, _, _ = table[name]
+            desc, sched, _, section, loads, _, _ = table[name]
+            machine = load_machine(resolve_config(desc)) if isinstance(desc, str) else desc
             if isinstance(sched, str):
                 path = sched
             else:                         # a schedule built here: the controller node reads a file
                 path = str(Path(tmp) / f"{name}.yaml")
                 Path(path).write_text(sched.to_yaml())
-            for tag, (ol, dm) in live(name, loads, path, desc if isinstance(desc, str) else "open_centre_boom"):
+            for tag, (ol, dm) in live(name, loads, path, desc if isinstance(desc, str) else "open_centre_boom", machine,
+                                      section):
                 red, drift, _ = report(name, tag, ol, dm)
                 reds.setdefault(name, []).append(red)
                 drift_max[name] = max(drift_max.get(name, 0.0), drift)
