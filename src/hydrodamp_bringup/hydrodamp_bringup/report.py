@@ -80,6 +80,19 @@ class BagSignals:
     topics: set = field(default_factory=set)
 
 
+def run_signals(run, section_names: list[str], profile, section: str, name: str) -> BagSignals:
+    """An in-process run (``hydrodamp_tuner.closed_loop.LoopRun``) as a bag of it would read: the
+    profile's lever, the section's workport pressures, the first accelerometer's second reading, the
+    joint angle (its truth) and the supply's energy - so that a run is scored by the same figures as
+    a recording."""
+    k = section_names.index(section)
+    t = run.time
+    lever = np.array([profile.command(x, section_names)[k] for x in t])
+    return BagSignals(name, section, Series(t, lever), Series(t, run.p_wr[:, k] / 1e5), Series(t, run.p_wl[:, k] / 1e5),
+                      Series(t, run.accelerometers[:, 0, 1]), Series(t, np.degrees(run.angles[:, k])), "simulator truth",
+                      Series(t, run.supply_energy))
+
+
 def read_bag(bag: str | Path, machine, section: str | None = None) -> BagSignals:
     """One section's signals from a bag directory (rosbag2 + MCAP, as the recorder writes it).
 
