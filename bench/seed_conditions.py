@@ -8,18 +8,24 @@ episodes) and the stops between the schedule's points (``bench/rest_hold.py``'s 
 / 750 kg, 100 / 115 deg, raising and lowering). In-process, with the crane plan's sensor noise, latency
 and supervisor, open loop and with ``config/gain_schedule_crane.yaml``. Each run is cut into its
 motion and its stop and scored by ``hydrodamp report``'s own figures (:func:`report.segment_figures`,
-the ones ``make demo`` tabulates from its bags): J_psi (Eq. 6.41), overshoot beyond the final angle and
-settling time into 0.2 deg over the 2.5 s after the release, the tip vibration (Eq. 9.3) - and the final
-angle against the open loop's. A reduction is ``100 (1 - damped / open loop)``; a stop whose boom
-does not stay put (``performance.stop_fails``) counts 0.
+the ones ``make demo`` tabulates from its bags): J_psi (Eq. 6.41), the angle's overshoot beyond the
+final angle and settling time into 0.2 deg over the 2.5 s after the release, the tip vibration
+(Eq. 9.3) - and the final angle against the open loop's. The seed's "about 30 % reduction of the
+settling time and overshoot" is read off Fig. 55, which plots the outer boom end's tangential and
+centripetal accelerations and the raise workport's pressure, not the angle: those three signals'
+overshoot (the largest deviation from the final value over the segment) and settling time (until
+they stay within 10 % of the open loop's overshoot) are printed too, as ``fig55``. A reduction is
+``100 (1 - damped / open loop)``; a stop whose boom does not stay put (``performance.stop_fails``)
+counts 0.
 
     python bench/seed_conditions.py [--png out/seed_conditions.png]
 
-Prints per condition ``<condition>_{J,tip,overshoot,settling}_reduction_pct`` and
-``<condition>_final_diff_deg``; per stop of the stop set and between the points its tip reduction;
-``stop_set_min_pct``, ``between_points_min_pct``; last ``seed_conditions_min_pct``: the smallest of
-condition 2's overshoot and settling reductions, the stop set's and the between-points stops' tip
-reductions and conditions 1 and 3's J reductions (the seed: about 30 % each, issue goal >= 30).
+Prints per condition ``<condition>_{J,tip,overshoot,settling}_reduction_pct`` (the angle's),
+``<condition>_final_diff_deg`` and ``<condition>_fig55_<a_T|a_c|p_WR>_{overshoot,settling}_reduction_pct``;
+per stop of the stop set and between the points its tip reduction; ``stop_set_min_pct``,
+``between_points_min_pct``; last ``seed_conditions_min_pct``: the smallest of condition 2's Fig. 55
+overshoot and settling reductions, the stop set's and the between-points stops' tip reductions and
+conditions 1 and 3's J reductions (the seed: about 30 % each, issue goal >= 30).
 """
 from __future__ import annotations
 
@@ -56,6 +62,11 @@ CONDITIONS = (Condition("condition_1_raise_step", "seed_7_3_raise_step", "crane"
               Condition("condition_2_stop_after_raise", "seed_7_4_stop_after_raise", "crane", "stop"),
               Condition("condition_3_raise_telescope_extended", "seed_7_4_raise_telescope_extended",
                         "crane_telescope_extended", "motion"))
+# what Fig. 55 compares: the outer boom end's tangential and centripetal accelerations (the tip
+# accelerometer across and along the boom) and the raise workport's pressure (bar)
+FIG55_SIGNALS = {"a_T": lambda r, k: r.accelerometers[:, 0, 1], "a_c": lambda r, k: r.accelerometers[:, 0, 0],
+                 "p_WR": lambda r, k: r.p_wr[:, k] / 1e5}
+BAND_SHARE = 0.1        # settled: within 10 % of the open loop's overshoot
 FIGURES = (("J", "J_psi"), ("tip", "accel_vibration_m_s"), ("overshoot", "overshoot_deg"), ("settling", "settling_s"))
 
 
@@ -69,6 +80,32 @@ def scored(machine, profile, section: str, load: float, schedule, plan, kind: st
         seg = next(g for g in segments(sig) if g.kind == kind)
         out.append(segment_figures(sig, seg) | {"run": run, "segment": seg})
     return out[0], out[1]
+
+
+def transient(t: np.ndarray, v: np.ndarray, t0: float, t1: float, band: float | None = None) -> tuple[float, float, float]:
+    """Overshoot and settling time of a vibration signal over [t0, t1], as Fig. 55 reads them: the
+    largest deviation from the signal's final value (its mean over the last 0.3 s), and the time
+    from t0 until it stays within ``band`` of it (``BAND_SHARE`` of the overshoot if None). (overshoot,
+    settling s, band)."""
+    w = (t >= t0) & (t <= t1)
+    tt, vv = t[w], v[w]
+    dev = np.abs(vv - np.mean(vv[tt >= tt[-1] - 0.3]))
+    overshoot = float(dev.max())
+    band = BAND_SHARE * overshoot if band is None else band
+    out = np.nonzero(dev > band)[0]
+    return overshoot, (float(tt[out[-1]] - t0) if len(out) else 0.0), band
+
+
+def fig55(ol: dict, dm: dict, k: int) -> dict[str, tuple[float, float]]:
+    """Per Fig. 55 signal (overshoot, settling) reductions of the damped run, the settling band taken
+    from the open loop's overshoot for both."""
+    seg = ol["segment"]
+    out = {}
+    for name, get in FIG55_SIGNALS.items():
+        o_ol, s_ol, band = transient(ol["run"].time, get(ol["run"], k), seg.t0, seg.t1)
+        o_dm, s_dm, _ = transient(dm["run"].time, get(dm["run"], k), seg.t0, seg.t1, band)
+        out[name] = (reduction(o_ol, o_dm), reduction(s_ol, s_dm))
+    return out
 
 
 def reduction(ol: float, dm: float) -> float:
@@ -126,9 +163,19 @@ def main(argv: list[str] | None = None) -> int:
             if not math.isnan(ol[f]):           # overshoot and settling: a stop's figures only
                 print(f"{c.name}_{key}_reduction_pct: {reds[key]:.1f}")
         print(f"{c.name}_final_diff_deg: {dm['final_deg'] - ol['final_deg']:+.2f}")
+        k = machine.section_names.index(plan.section)
+        seed = fig55(ol, dm, k)
+        for sig, (o, st) in seed.items():
+            print(f"{c.name}_fig55_{sig}_overshoot_reduction_pct: {o:.1f}")
+            print(f"{c.name}_fig55_{sig}_settling_reduction_pct: {st:.1f}")
         print(f"[{c.name}] open loop: " + ", ".join(f"{f} {ol[f]:.3g}" for _, f in FIGURES)
               + "; damped: " + ", ".join(f"{f} {dm[f]:.3g}" for _, f in FIGURES), file=sys.stderr)
-        limits += [reds["overshoot"], reds["settling"]] if c.segment == "stop" else [reds["J"]]
+        if c.segment == "stop":         # the seed's figure: overshoot and settling of Fig. 55's signals
+            worst = min(min(v) for v in seed.values())
+            print(f"{c.name}_fig55_min_pct: {worst:.1f}")
+            limits.append(worst)
+        else:
+            limits.append(reds["J"])
         plots.append((c.name, ol, dm, machine.section_names.index(plan.section)))
     machine = load_machine(resolve_config(plan.machine))
     schedule = load_schedule(resolve_config(SCHEDULE), machine.section_names)

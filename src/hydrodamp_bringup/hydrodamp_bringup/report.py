@@ -6,8 +6,8 @@ A bag is read back with rosbags; what is measured needs no simulator truth:
   (the lever off zero) and **stops** (from its return to zero, ``--stop-window-s`` long);
 - per segment, the vibration from what the bag has: the accelerometer (Eq. 9.3, the reading
   high-passed at 0.5 Hz, m/s), the workport pressures (the same on p_WR - p_WL, bar s), and the angle
-  (Eq. 6.41 against a polynomial fit of the segment: J_psi, deg s; overshoot beyond the final angle
-  and settling time into 0.2 deg for a stop). The angle comes from the machine's angle sensors
+  (Eq. 6.41 against a polynomial fit of the segment: J_psi, deg s; for a stop the overshoot beyond
+  the final angle in the direction of the motion it ends, and the settling time into 0.2 deg). The angle comes from the machine's angle sensors
   (``/hydrodamp/joint_states``) or, in a simulator's bag without them, from its truth
   (``/hydrodamp/sim/joint_states``); the energy drawn from the supply only from the simulator.
 - two bags (before / after) are set side by side: every figure of each, and the reduction.
@@ -219,7 +219,10 @@ def segment_figures(sig: BagSignals, seg: Segment) -> dict:
             final = float(np.mean(a.v[a.t >= a.t[-1] - 0.3]))
             f["final_deg"] = final
             if seg.kind == "stop":
-                f["overshoot_deg"] = float(np.max(np.abs(a.v - final)))
+                # beyond the final angle in the motion's direction: the travel the boom coasts on
+                # towards it after the release is not overshoot
+                beyond = (a.v - final) if seg.direction == "raise" else (final - a.v)
+                f["overshoot_deg"] = float(max(np.max(beyond), 0.0))
                 out = np.nonzero(np.abs(a.v - final) > SETTLE_BAND_DEG)[0]
                 f["settling_s"] = float(a.t[out[-1]] - seg.t0) if len(out) else 0.0
                 f["drift_deg"] = drift_after_stop(a.t, a.v, seg.t0, seg.t1)

@@ -7,7 +7,16 @@ import pytest
 from rosbags.typesys import Stores, get_typestore
 
 from hydrodamp_bags.writer import BagWriter
-from hydrodamp_bringup.report import compare, main, read_bag, segment_figures, segments, table
+from hydrodamp_bringup.report import (
+    BagSignals,
+    Series,
+    compare,
+    main,
+    read_bag,
+    segment_figures,
+    segments,
+    table,
+)
 from hydrodamp_common.config_files import config_dir
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
@@ -89,6 +98,22 @@ def test_the_lever_cuts_a_motion_and_the_stop_after_it(tmp_path):
     assert [s.kind for s in segs] == ["motion", "stop"] and segs[0].direction == "raise"
     assert segs[0].t0 == pytest.approx(1001.0, abs=0.011) and segs[0].t1 == pytest.approx(1003.0, abs=0.011)
     assert segs[1].t1 - segs[1].t0 == pytest.approx(2.5, abs=1e-9)
+
+
+@pytest.mark.parametrize("direction", [1.0, -1.0])
+def test_a_stop_that_coasts_onto_its_final_angle_does_not_overshoot(direction):
+    """After the release the boom coasts 0.3 deg on to its final angle: that travel is not
+    overshoot; a swing 0.1 deg beyond the final angle, in the motion's direction, is."""
+    t = np.arange(0.0, 4.0, 0.002)
+    lever = Series(t, np.where(t < 1.0, direction, 0.0))
+    after = np.clip(t - 1.0, 0.0, None)
+    coast = direction * np.where(t < 1.0, 10.0 * t, 10.0 + 0.3 * (1.0 - np.exp(-after / 0.02)))
+    swing = coast + direction * 0.1 * np.exp(-after / 3.0) * np.sin(2 * np.pi * 3.0 * after)
+    for angle, want in ((coast, 0.0), (swing, 0.1)):
+        sig = BagSignals("b", "outer_boom", lever, None, None, None, Series(t, angle), "simulator truth")
+        stop = segments(sig)[1]
+        assert stop.kind == "stop" and stop.direction == ("raise" if direction > 0 else "lower")
+        assert segment_figures(sig, stop)["overshoot_deg"] == pytest.approx(want, abs=0.02)
 
 
 def test_figures_of_a_known_episode(tmp_path):

@@ -72,8 +72,8 @@ def test_condition_2_the_stop_after_a_raise_settles_at_least_30_pct_sooner(stop_
     assert reduction(stop_after_raise, "zero", "settling_s") < SEED
 
 
-@pytest.mark.xfail(strict=True, reason="condition 2's overshoot: -4.7 % measured (bench/seed_conditions.py), "
-                                       "the seed about 30 %")
+@pytest.mark.xfail(strict=True, reason="condition 2's overshoot beyond the final angle: 29.4 % measured "
+                                       "(bench/seed_conditions.py), the seed about 30 %")
 def test_condition_2_the_stop_after_a_raise_overshoots_at_least_30_pct_less(stop_after_raise):
     assert reduction(stop_after_raise, "zero", "overshoot_deg") < SEED
     assert reduction(stop_after_raise, "shipped", "overshoot_deg") >= SEED
