@@ -4,8 +4,11 @@
 (``wheel_loader_drive`` of config/cycles.yaml), all in-process (plant and controller cores):
 
 1. no ride control: the valve closed, the ride-control circuit's enabling valve off;
-2. passive ride control, its two undetermined parameters (tau_PRC, Delta p_PRC,4) optimised on a
-   grid for the least cab + bucket vibration (seed 9.2.1; the machine description carries the result);
+2. passive ride control, optimised for the least cab + bucket vibration on two grids, each grown
+   past any edge its best lies on until the best is interior, the edge at its physical limit or the
+   grid flat (``prc_<seed|acting>_grid_best_position`` says which): its two undetermined parameters
+   (tau_PRC, Delta p_PRC,4; seed 9.2.1), then at their best what acts on a road where the
+   stabilizing valve stays in 9A - the metered path raise chamber <-> accumulator and the precharge;
 3. active ride control, pressure feedback from p_WR alone plus the boom angle compensator (Fig. 80),
    tuned by the extremum seeker (config/tuning_wheel_loader.yaml, half-load point) in operator-comfort
    mode (J_cab) and in load-transport mode (J_bkt);
@@ -32,6 +35,7 @@ import argparse
 import itertools
 import time
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -46,8 +50,36 @@ from hydrodamp_tuner.offline import point_schedule, tune_point
 from hydrodamp_tuner.plan import load_plan
 
 T1 = 1.5                                    # s: the road has ramped in
-TAUS = (0.02, 0.05, 0.1, 0.2, 0.5, 1.0)     # s, tau_PRC grid
-DP4S = (90.0, 110.0, 130.0, 160.0, 200.0)   # bar, Delta p_PRC,4 grid
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One passive ride control parameter of a grid: the RideControl field, its values (in ``unit``)
+    and the limits the grid may grow to past an edge its best lies on, by ``factor`` per step."""
+    field: str
+    label: str
+    unit: str
+    si: float               # SI per unit
+    values: tuple
+    limits: tuple[float, float]
+    factor: float
+
+    def past(self, v: float, lower: bool) -> float:
+        lo, hi = self.limits
+        return max(v / self.factor, lo) if lower else min(v * self.factor, hi)
+
+
+# seed 9.2.1: the two parameters the seed could not get (tau_PRC no faster than the enabling valve's
+# 2 ms step; Delta p_PRC,4 from an orifice that no longer throttles to one that barely passes)
+SEED_AXES = (Axis("time_constant", "tau_PRC", "s", 1.0, (0.02, 0.05, 0.1, 0.2, 0.5, 1.0), (0.002, 5.0), 2.5),
+             Axis("dp4", "dp4", "bar", 1e5, (90.0, 110.0, 130.0, 160.0, 200.0), (10.0, 400.0), 1.4))
+# what sets the passive ride on a road where the stabilizing valve stays in 9A (those two then never
+# act): the metered path raise chamber <-> accumulator (up to the directional valve's own full
+# opening, about 200 mm^2 for its 200 l/min) and the precharge (up to the 60 bar carry pressure,
+# above which the accumulator takes no oil)
+ACTING_AXES = (Axis("area_raise_accumulator", "A_9A", "mm2", 1e-6, (10.0, 20.0, 30.0, 60.0, 120.0), (2.0, 200.0), 2.0),
+               Axis("precharge", "p_0", "bar", 1e5, (20.0, 30.0, 40.0, 50.0), (5.0, 60.0), 1.25))
+FLAT = 0.001            # a grid whose scores lie within 0.1 % has no optimum to bracket
 FREQ_SCALES = (0.5, 0.75, 1.0, 1.5, 2.0)    # valve natural frequency / nominal (10.3.2)
 DAMP_SCALES = (0.5, 1.0, 1.5)
 
@@ -62,11 +94,12 @@ def figures(run) -> dict[str, float]:
             "beta_range_deg": float(np.degrees(np.ptp(run.angles[sel, 0])))}
 
 
-def drive(machine_name: str, schedule=None, prc: tuple[float, float] | None = None, valve=(1.0, 1.0),
+def drive(machine_name: str, schedule=None, prc: dict | None = None, valve=(1.0, 1.0),
           plan_name: str = "tuning_wheel_loader", keep_run: bool = False):
+    """``prc``: passive ride control on, with these RideControl fields (SI) changed."""
     m = load_machine(resolve_config(machine_name)).with_valve(*valve)
     if prc is not None:
-        m = m.with_ride_control(True, time_constant=prc[0], dp4=prc[1] * 1e5)
+        m = m.with_ride_control(True, **prc)
     profile = load_profiles(config_dir() / "cycles.yaml")["wheel_loader_drive"]
     plan = load_plan(plan_name)
     run = run_closed_loop(m, profile, schedule, load=profile.load, supervisor=plan.supervisor,
@@ -77,6 +110,60 @@ def drive(machine_name: str, schedule=None, prc: tuple[float, float] | None = No
 
 def reduction(base: dict, f: dict, key: str) -> float:
     return 100.0 * (1.0 - f[key] / base[key])
+
+
+def prc_score(base: dict, f: dict) -> float:
+    """Seed 9.2.1: the passive ride control is best on cab and bucket together."""
+    return f["j_cab"] / base["j_cab"] + f["j_bkt"] / base["j_bkt"]
+
+
+def prc_grid(ex, args, base: dict, axes: tuple[Axis, Axis], fixed: dict) -> tuple[list, list, dict, tuple, str]:
+    """The passive ride control over a two-parameter grid (the other fields ``fixed``), grown past any
+    edge its best lies on (a baseline best at the grid's edge is no fair baseline), one value per axis
+    and round, until the best is interior, the edge at its limit, or the grid flat. (values of each
+    axis, figures by setting, best setting, where the best lies)."""
+    values = [list(a.values) for a in axes]
+    res: dict[tuple, dict] = {}
+    for _ in range(8):
+        grow = [k for k in itertools.product(*values) if k not in res]
+        futures = {k: ex.submit(drive, args.machine, None, fixed | {a.field: v * a.si for a, v in zip(axes, k)},
+                                (1.0, 1.0), args.plan) for k in grow}
+        res.update({k: f.result() for k, f in futures.items()})
+        scores = {k: prc_score(base, f) for k, f in res.items()}
+        best = min(scores, key=scores.get)
+        if max(scores.values()) - scores[best] < FLAT * scores[best]:
+            return values[0], values[1], res, best, "flat"
+        grown = False
+        for i, a in enumerate(axes):
+            for lower, edge in ((True, values[i][0]), (False, values[i][-1])):
+                nxt = a.past(edge, lower)
+                if best[i] == edge and nxt != edge:
+                    values[i].insert(0 if lower else len(values[i]), nxt)
+                    grown = True
+        if not grown:
+            break
+    edges = []
+    for i, a in enumerate(axes):
+        for lower, edge in ((True, values[i][0]), (False, values[i][-1])):
+            if best[i] == edge:
+                limit = " (its limit)" if a.past(edge, lower) == edge else ""
+                edges.append(f"{a.label} at the grid's {'lower' if lower else 'upper'} edge {edge:g} {a.unit}{limit}")
+    return values[0], values[1], res, best, "; ".join(edges) or "interior"
+
+
+def print_grid(axes: tuple[Axis, Axis], values: tuple[list, list], res: dict, base: dict) -> None:
+    a, b = axes
+    print(f"| {a.label} {a.unit} | " + " | ".join(f"{b.label} {v:g} {b.unit}" for v in values[1])
+          + " |  (J_cab / J_cab w/o RC, J_bkt / J_bkt w/o RC)")
+    print("|---" * (1 + len(values[1])) + "|")
+    for u in values[0]:
+        print(f"| {u:g} | " + " | ".join(f"{res[(u, v)]['j_cab'] / base['j_cab']:.3f}, {res[(u, v)]['j_bkt'] / base['j_bkt']:.3f}"
+                                         for v in values[1]) + " |")
+
+
+def spread_pct(base: dict, res: dict) -> float:
+    scores = [prc_score(base, f) for f in res.values()]
+    return 100.0 * (max(scores) - min(scores)) / min(scores)
 
 
 def main(argv=None) -> int:
@@ -96,14 +183,14 @@ def main(argv=None) -> int:
     variants = {k: (p, next(e for e in p.episodes if e.load == 2250.0)) for k, p in plans.items()}
     with ProcessPoolExecutor(args.jobs) as ex:
         base_f = ex.submit(drive, args.machine, None, None, (1.0, 1.0), args.plan, True)
-        prc_f = {(tau, dp4): ex.submit(drive, args.machine, None, (tau, dp4), (1.0, 1.0), args.plan)
-                 for tau, dp4 in itertools.product(TAUS, DP4S)}
         tune_f = {k: ex.submit(tune_point, p, e) for k, (p, e) in variants.items()}
         base, base_run = base_f.result()
-        prc = {k: f.result() for k, f in prc_f.items()}
-        print(f"progress: no ride control and the {len(prc)} passive settings done ({time.time() - t_start:.0f} s)", flush=True)
-        # seed 9.2.1: the best passive ride control on cab and bucket together
-        best = min(prc, key=lambda k: prc[k]["j_cab"] / base["j_cab"] + prc[k]["j_bkt"] / base["j_bkt"])
+        seed_values = prc_grid(ex, args, base, SEED_AXES, {})
+        fixed = {a.field: v * a.si for a, v in zip(SEED_AXES, seed_values[3])}
+        acting = prc_grid(ex, args, base, ACTING_AXES, fixed)
+        best = fixed | {a.field: v * a.si for a, v in zip(ACTING_AXES, acting[3])}
+        print(f"progress: no ride control and the {len(seed_values[2]) + len(acting[2])} passive settings done "
+              f"({time.time() - t_start:.0f} s)", flush=True)
         tuned = {k: f.result() for k, f in tune_f.items()}
         print(f"progress: tuned ({time.time() - t_start:.0f} s)", flush=True)
         sched = {k: point_schedule(variants[k][0], [r.episode.section], r.episode.section, r.gains) for k, r in tuned.items()}
@@ -114,12 +201,11 @@ def main(argv=None) -> int:
         runs = {k: f.result() for k, f in runs_f.items()}
         sweep = {k: f.result() for k, f in sweep_f.items()}
 
-    print("| tau_PRC s | " + " | ".join(f"dp4 {d:g} bar" for d in DP4S) + " |  (J_cab / J_cab w/o RC, J_bkt / J_bkt w/o RC)")
-    print("|---" * (1 + len(DP4S)) + "|")
-    for tau in TAUS:
-        print(f"| {tau:g} | " + " | ".join(f"{prc[(tau, d)]['j_cab'] / base['j_cab']:.3f}, {prc[(tau, d)]['j_bkt'] / base['j_bkt']:.3f}"
-                                           for d in DP4S) + " |")
-    print(f"passive ride control optimum: tau_PRC {best[0]:g} s, dp4 {best[1]:g} bar")
+    for axes, (v0, v1, res, opt, where) in ((SEED_AXES, seed_values), (ACTING_AXES, acting)):
+        print_grid(axes, (v0, v1), res, base)
+        print(f"passive ride control over {axes[0].label} x {axes[1].label}: best {axes[0].label} {opt[0]:g} "
+              f"{axes[0].unit}, {axes[1].label} {opt[1]:g} {axes[1].unit} ({where}; scores within "
+              f"{spread_pct(base, res):.1f} %)")
     rows = [("no ride control", base), ("passive ride control (optimised)", runs["prc"][0])]
     labels = {"pressure_fb_comfort": "pressure feedback, comfort (J_cab)", "pressure_fb_transport": "pressure feedback, transport (J_bkt)",
               "accel_fb_comfort": "cab acceleration feedback, comfort (J_cab)"}
@@ -148,8 +234,12 @@ def main(argv=None) -> int:
     print(f"plots: {out / 'ride_comparison.png'}, {out / 'valve_sweep.png'}")
 
     p, a, tr, pr = runs["pressure_fb_comfort"][0], runs["accel_fb_comfort"][0], runs["pressure_fb_transport"][0], runs["prc"][0]
-    print(f"prc_tau_s: {best[0]:g}")
-    print(f"prc_dp4_bar: {best[1]:g}")
+    for axes, (_, _, res, opt, where) in ((SEED_AXES, seed_values), (ACTING_AXES, acting)):
+        for ax, v in zip(axes, opt):
+            print(f"prc_{ax.label.lower()}_{ax.unit}: {v:g}")
+        tag = "seed" if axes is SEED_AXES else "acting"
+        print(f"prc_{tag}_grid_best_position: {where}")
+        print(f"prc_{tag}_grid_spread_pct: {spread_pct(base, res):.1f}")
     print(f"cab_reduction_prc_pct: {reduction(base, pr, 'j_cab'):.1f}")
     print(f"bucket_reduction_prc_pct: {reduction(base, pr, 'j_bkt'):.1f}")
     print(f"cab_fft_reduction_prc_pct: {reduction(base, pr, 'j_cab_fft'):.1f}")
