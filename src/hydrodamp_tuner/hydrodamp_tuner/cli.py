@@ -3,7 +3,7 @@
     tuner offline PLAN --out DIR [--write SCHEDULE] [--jobs N | --scheduler ADDRESS] [--points REGEX] [--max-iterations N]
                        [--machine DESC [--uncertainty FILE [--draws N] [--quantile Q]]]
     tuner fleet PLAN --machines DESC [DESC ...] --out DIR [--jobs N | --scheduler ADDRESS]
-    tuner evaluate PLAN SCHEDULE [--points REGEX]
+    tuner evaluate PLAN SCHEDULE [--points REGEX] [--between] [--random N]
     tuner stability SCHEDULE [--out DIR] [--lever X]
     tuner live PLAN --out DIR [--points REGEX] [--iterations N] [--vibration-limit X] ...
 
@@ -43,6 +43,7 @@ from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.topics import SIM_JOINT_STATES
 from hydrodamp_controller.gain_schedule import load_schedule
 
+from .between_points import BetweenCheck, check_between
 from .episode import profile_from_bag, signals, with_start
 from .offline import (
     FINE_SUFFIX,
@@ -369,7 +370,25 @@ def evaluate(args) -> int:
     worst = min(0.0 if r.position.fails else r.reduction_pct for r in results)
     print(f"failing_stops: {len(failing)}")
     print(f"worst_point_reduction_pct: {worst:.1f}")
+    if args.between or args.random:
+        print_between(check_between(plan, sched, args.random, args.seed))
     return 0
+
+
+def print_between(check: BetweenCheck) -> None:
+    """The schedule between its points: a row per condition, the worst, how many fail."""
+    rows = ["| condition | J open loop | J with schedule | reduction % | final angle diff deg | verdict |",
+            "|---|---|---|---|---|---|"]
+    for ev in check.evaluations:
+        why = ev.position.fails or ("worse than the open loop" if ev.cost > ev.open_loop_cost else "ok")
+        rows.append(f"| {ev.episode.name} | {ev.open_loop_cost:.4g} | {ev.cost:.4g} | {ev.reduction_pct:.1f} | "
+                    f"{ev.final_angle_diff_deg:+.2f} | {why} |")
+    print("\n" + "\n".join(rows))
+    worst = check.worst
+    if worst is not None:
+        print(f"between_worst: {worst.episode.name}")
+        print(f"between_worst_reduction_pct: {check.counted(worst):.1f}")
+    print(f"between_failing: {len(check.failing)} of {len(check.evaluations)}")
 
 
 def stability(args) -> int:
@@ -458,6 +477,11 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("plan", help="tuning plan: a name in config/ or a path")
     e.add_argument("schedule", help="gain schedule: a name in config/ or a path")
     e.add_argument("--points", default=None, help="regular expression of the point names (default: all)")
+    e.add_argument("--between", action="store_true",
+                   help="also score the schedule between its points: the midpoints of the plan's loads and angles")
+    e.add_argument("--random", type=int, default=0, metavar="N",
+                   help="and at N random loads and angles within the plan's range, per table and lever")
+    e.add_argument("--seed", type=int, default=0, help="of the random conditions")
     e.set_defaults(func=evaluate)
     st = command("stability", "poles open against closed loop at every point of a tuned schedule")
     st.add_argument("schedule", help="gain schedule: a name in config/ or a path")
