@@ -1,6 +1,7 @@
 """``tuner``: tune a gain schedule offline or live, or re-evaluate a gain file on a plan's episodes.
 
     tuner offline PLAN --out DIR [--write SCHEDULE] [--jobs N | --scheduler ADDRESS] [--points REGEX] [--max-iterations N]
+                       [--check-between N]
                        [--machine DESC [--uncertainty FILE [--draws N] [--quantile Q]]]
     tuner fleet PLAN --machines DESC [DESC ...] --out DIR [--jobs N | --scheduler ADDRESS]
     tuner evaluate PLAN SCHEDULE [--points REGEX] [--between] [--random N]
@@ -265,7 +266,25 @@ def offline(args) -> int:
     print(table(finished))
     print(f"\n{len(finished)}/{len(eps)} points in {time.monotonic() - t0:.0f} s; schedule: {sched_path}", file=sys.stderr)
     ok = not interrupted and len(finished) == len(eps) and not any(r.error for r in finished)
+    if ok and args.check_between is not None:
+        return 0 if check_written(plan, sched_path, machine.section_names, args.check_between) else 1
     return 0 if ok else 1
+
+
+def check_written(plan: TuningPlan, path: Path, sections: list[str], n_random: int) -> bool:
+    """The written schedule between its points (``between_points``); one that fails there is moved
+    aside to ``<name>.refused.yaml`` (nothing lost, nothing a controller would load by its name)."""
+    check = check_between(plan, load_schedule(path, sections, allow_flagged=True), n_random)
+    print_between(check)
+    if not check.failing:
+        return True
+    refused = path.with_name(f"{path.stem}.refused{path.suffix}")
+    path.replace(refused)
+    worst = check.worst
+    print(f"refused: the schedule is worse than the open loop or moves the boom at {len(check.failing)} of "
+          f"{len(check.evaluations)} conditions between its points (worst {worst.episode.name}, "
+          f"{check.counted(worst):.1f} %); kept as {refused}", file=sys.stderr)
+    return False
 
 
 class dask_executor:
@@ -461,6 +480,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="uncertainty.yaml of `hydrodamp calibrate`: tune every point over the description and --draws descriptions drawn from it (the worst J/J_ol, or --quantile, the cost) (default: the description alone)")
     o.add_argument("--draws", type=int, default=4, help="descriptions drawn with --uncertainty")
     o.add_argument("--quantile", type=float, default=1.0, help="the quantile of J/J_ol over the descriptions that is the cost (1: the worst)")
+    o.add_argument("--check-between", type=int, default=None, metavar="N",
+                   help="once written, score the schedule between its points (and at N random conditions); one worse "
+                        "than the open loop there, or whose boom does not stay put, is moved to <name>.refused.yaml "
+                        "and the tuner exits 1 (default: no check)")
     o.add_argument("--keep", default="", help="a schedule of this plan: the points --points leaves out keep its results, a point tuned again keeps its gains there if the new search ends worse on the plan's cost (default: they are not tuned)")
     o.set_defaults(func=offline)
     f = command("fleet", "tune one plan for many machine descriptions at once (local processes or a Dask cluster)")

@@ -50,3 +50,19 @@ def test_the_shipped_stops_hold_between_the_points_and_a_bad_schedule_is_caught(
     bad = check_between(stops, turned)
     assert bad.failing and bad.counted(bad.worst) < 0.0
     assert np.isfinite([ev.cost for ev in bad.evaluations]).all()
+
+
+def test_a_written_schedule_that_fails_between_its_points_is_moved_aside(tmp_path, capsys):
+    """``tuner offline --check-between``: the shipped rest tables stay where they were written; the
+    turned ones are moved to <name>.refused.yaml, nothing lost, and the reason is said."""
+    from hydrodamp_tuner.cli import check_written
+    stops = replace(PLAN, episodes=tuple(e for e in PLAN.episodes if e.at_rest and e.angle_deg == 25.0))
+    good = tmp_path / "good.yaml"
+    good.write_text((config_dir() / "gain_schedule_excavator.yaml").read_text())
+    assert check_written(stops, good, ["boom"], 0) and good.exists()
+    bad = tmp_path / "bad.yaml"
+    turned = constant_schedule(["boom"], {"boom": {t: (0.1, 0.0, 0.0015) for t in ("rest_after_raise", "rest_after_lower")}})
+    bad.write_text(turned.to_yaml())
+    assert not check_written(stops, bad, ["boom"], 0)
+    assert not bad.exists() and (tmp_path / "bad.refused.yaml").read_text() == turned.to_yaml()
+    assert "refused: the schedule is worse than the open loop" in capsys.readouterr().err
