@@ -264,3 +264,35 @@ def test_a_failing_writer_is_an_error_at_once_and_ends_the_recorder(processes, r
         from conftest import stop_tree
         stop_tree(rec)
         processes.stop(plant)
+
+
+def test_a_topic_of_a_type_outside_the_allowed_packages_is_named_and_not_recorded(processes, ros_node, tmp_path):
+    """A peer publishing a type of a package the recorder does not allow (lifecycle_msgs here, which a
+    DDS peer could name as anything): the recorder records the topics beside it, not that one, and
+    names it on /diagnostics."""
+    from lifecycle_msgs.msg import State
+    from std_msgs.msg import Float64MultiArray
+    odd = ros_node.create_publisher(State, "/hydrodamp/odd_type", 10)
+    even = ros_node.create_publisher(Float64MultiArray, "/hydrodamp/even_type", 10)
+    diag = Inbox()
+    ros_node.create_subscription(DiagnosticArray, "/diagnostics", diag, 100)
+    bag = tmp_path / "bag"
+    rec = processes.node("hydrodamp_bags.recorder_node", "recorder", {"output": str(bag), "discovery_period_s": 0.1})
+
+    def not_recorded() -> str:
+        vals = [{kv.key: kv.value for kv in st.values} for d in diag for st in d.status if st.name == "hydrodamp_recorder"]
+        return vals[-1].get("not_recorded", "") if vals else ""
+
+    def publish_until(cond, timeout):
+        t_end = time.monotonic() + timeout
+        while time.monotonic() < t_end and not cond():
+            odd.publish(State(id=3, label="active"))
+            even.publish(Float64MultiArray(data=[1.0]))
+            spin_until(ros_node, lambda: False, 0.05)
+        return cond()
+    assert publish_until(lambda: "/hydrodamp/odd_type (lifecycle_msgs/msg/State)" in not_recorded() and recording(diag) > 5,
+                         30.0), (not_recorded(), processes.log(rec))
+    assert processes.stop(rec) == 0, processes.log(rec)
+    with AnyReader([bag]) as r:
+        topics = {c.topic for c in r.connections}
+    assert "/hydrodamp/even_type" in topics and "/hydrodamp/odd_type" not in topics, topics
