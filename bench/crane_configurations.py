@@ -15,8 +15,9 @@ Prints per configuration (at the cycle's load) the energy drawn from the supply,
 power, the vibration (Eq. 9.3, tip accelerometer) of the lowering step and of the stops; the saving
 at every load, and its bound (configuration 4 with a lowering that draws only the pump's standby:
 the counterbalance setting and the controller act on the lowering, the loaded raise costs the same);
-the PNG of supply power over the cycle (like Fig. 56); last line ``energy_saving_4_vs_1_pct`` at the
-cycle's load.
+per load the saving on the lowering alone and the lowering's share of configuration 1's energy (how
+the cycle's saving follows the load); the PNG of supply power over the cycle (like Fig. 56); last
+line ``energy_saving_4_vs_1_pct`` at the cycle's load.
 """
 from __future__ import annotations
 
@@ -110,6 +111,13 @@ def main(argv=None) -> int:
     for load in loads:
         if load != main_load:
             print(f"energy_saving_4_vs_1_pct_{load:.0f}kg: {saving(res[(load, 1)].energy, res[(load, 4)].energy):.1f}")
+    # why the cycle's saving follows the load as it does: the saving on the lowering alone (where the
+    # setting and the controller act) and the lowering's share of what configuration 1 draws
+    for load in loads:
+        f1, f4 = res[(load, 1)], res[(load, 4)]
+        low = [sum(f.phase_energy[i] for i in lower) for f in (f1, f4)]
+        print(f"lowering_energy_saving_4_vs_1_pct_{load:.0f}kg: {saving(*low):.1f}")
+        print(f"lowering_share_of_cycle_energy_config1_pct_{load:.0f}kg: {100.0 * low[0] / f1.energy:.1f}")
     # what the setting and the controller could save at most: they act on the lowering, so let
     # configuration 4's lowering draw nothing but the constant-flow pump's standby (the power of the
     # first hold, before any motion) and keep its other phases as measured
