@@ -7,9 +7,10 @@ A bag is read back with rosbags; what is measured needs no simulator truth:
 - per segment, the vibration from what the bag has: the accelerometer (Eq. 9.3, the reading
   high-passed at 0.5 Hz, m/s), the workport pressures (the same on p_WR - p_WL, bar s), and the angle
   (Eq. 6.41 against a polynomial fit of the segment: J_psi, deg s; for a stop the overshoot beyond
-  the final angle in the direction of the motion it ends, and the settling time into 0.2 deg). The angle comes from the machine's angle sensors
-  (``/hydrodamp/joint_states``) or, in a simulator's bag without them, from its truth
-  (``/hydrodamp/sim/joint_states``); the energy drawn from the supply only from the simulator.
+  the final angle in the direction of the motion it ends, and the settling time into 0.2 deg). The
+  angle comes from the machine's angle sensors (``/hydrodamp/joint_states``) or, in a simulator's
+  bag without them, from its truth (``/hydrodamp/sim/joint_states``); the energy drawn from the
+  supply only from the simulator.
 - two bags (before / after) are set side by side: every figure of each, and the reduction.
 
     hydrodamp report BAG [BAG ...] [--machine crane] [--section outer_boom] [--out DIR]

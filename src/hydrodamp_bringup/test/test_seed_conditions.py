@@ -17,7 +17,7 @@ PROFILES = load_profiles(config_dir() / "cycles.yaml")
 SEED = 30.0             # % better than the open loop: the seed's figure for conditions 1-3
 
 
-def figures(machine_name: str, profile: str, kind: str) -> dict[str, list[dict]]:
+def figures(machine_name: str, profile: str, kind: str) -> dict[str, dict]:
     """Figures of the profile's first segment of ``kind``: open loop, shipped schedule, zero gains."""
     machine = load_machine(resolve_config(machine_name))
     names = machine.section_names
