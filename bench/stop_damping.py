@@ -11,10 +11,12 @@ none); and how its tip rings in those 10 s against the open loop's (a stop dampe
 must not ring on longer after them). The run is checked to have damped (its supervisor in ``damping`` over the window), so a
 fallback cannot pass for a figure.
 
-For the crane's stop after a raise, ``--bound`` (on by default) also searches a P*-D* grid of rest
-gains on the same episodes, behind the shipped moving tables, with pressure feedback (what the
-workport sensors allow at best; also at any final angle, and after an undamped motion) and with the
-tip accelerometer's feedback (crane_bound), and gives the information bound of the workport readings over that window
+For the crane's stops, ``--bound`` (on by default) also searches a P*-D* grid of rest gains on the
+same episodes, behind the shipped moving tables, with pressure feedback: what the workport sensors
+allow at best with the boom ending within 0.1, 0.3 and 1 deg of the open loop's final angle and at
+any final angle (the trade the plan's final-angle tolerance chooses). After a raise also after an
+undamped motion and with the tip accelerometer's feedback (crane_bound), and the information bound
+of the workport readings over that window
 (hydrodamp_bringup.estimator_accuracy.linear_bound: how well the best causal linear filter of the
 readings follows the tip's motion, against its floor on unrelated targets): the counterbalance
 valves shut the chambers in after the stop, and these figures say how much of the ringing the
@@ -51,6 +53,9 @@ from hydrodamp_tuner.plan import load_plan
 MACHINES = {"crane": ("tuning_crane", "gain_schedule_crane"),
             "excavator": ("tuning_excavator", "gain_schedule_excavator")}
 WINDOW_S = 2.5
+# the final-angle tolerances of the trade the crane's grid prints (the plan's final_offset
+# tolerance is the user's choice; the shipped crane plan's is 0.27 deg, its target 0.3)
+FINAL_TOLERANCES_DEG = (0.1, 0.3, 1.0, math.inf)
 CREEP_S = 10.0
 DT = 0.002
 
@@ -102,16 +107,16 @@ def stop_figures(machine, plan, episode, schedule) -> tuple[StopFigures, object,
 
 
 def grid_bound(machine, plan, episode, feedback: str, p_bounds: tuple[float, float], d_bounds: tuple[float, float],
-               motion: dict | None = None, n_p: int = 6, n_d: int = 3) -> tuple[float, float, float, float]:
-    """(best reduction %, P*, D*, best reduction % at any final angle) of a P*-D* grid of rest gains
-    on one stop episode, with ``feedback``; ``motion``: the moving tables that act during the motion
-    before the stop (None: that motion undamped). The first figure counts only a candidate that
-    leaves the boom within 0.3 deg of the open loop's end."""
+               motion: dict | None = None, n_p: int = 6, n_d: int = 3) -> dict[float, tuple[float, float, float]]:
+    """Per final-angle tolerance (``FINAL_TOLERANCES_DEG``, deg from the open loop's end), the best
+    (reduction %, P*, D*) of a P*-D* grid of rest gains on one stop episode that leaves the boom
+    within it, with ``feedback``; ``motion``: the moving tables that act during the motion before
+    the stop (None: that motion undamped). Zero gains are the open loop: 0 % at every tolerance."""
     t_rel = episode.t_release
     k = machine.section_names.index(episode.section)
     ol = run_closed_loop(machine, episode.profile, None, episode.load, noise=plan.noise, delay_samples=plan.delay_samples)
     j0, end0 = tip_vibration(ol, t_rel), angle_at(ol, k, ol.time[-1])
-    best, unconstrained = (0.0, 0.0, 0.0), 0.0
+    best = {tol: (0.0, 0.0, 0.0) for tol in FINAL_TOLERANCES_DEG}
     bounds = [GainBounds("P", *p_bounds), GainBounds("D", *d_bounds)]
     for p, d in halving_grid(bounds, {"P": n_p, "D": n_d}):
         sched = constant_schedule(machine.section_names, {episode.section: {"rest_after_raise": (p, 0.0, d),
@@ -122,10 +127,15 @@ def grid_bound(machine, plan, episode, feedback: str, p_bounds: tuple[float, flo
         run = run_closed_loop(machine, episode.profile, sched, episode.load, noise=plan.noise, supervisor=plan.supervisor,
                               delay_samples=plan.delay_samples)
         red = 100.0 * (1.0 - tip_vibration(run, t_rel) / j0)
-        unconstrained = max(unconstrained, red)
-        if abs(angle_at(run, k, run.time[-1]) - end0) <= 0.3 and red > best[0]:
-            best = (red, float(p), float(d))
-    return (*best, unconstrained)
+        off = abs(angle_at(run, k, run.time[-1]) - end0)
+        for tol in FINAL_TOLERANCES_DEG:
+            if off <= tol and red > best[tol][0]:
+                best[tol] = (red, float(p), float(d))
+    return best
+
+
+def tolerance_tag(tol: float) -> str:
+    return "any_final" if math.isinf(tol) else f"within_{tol:g}deg"
 
 
 def plot(path: str, runs: list[tuple[str, object, object, float, int]]) -> None:
@@ -186,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
         worst_machine[name] = min(min(r) for r in by_load.values())
         print(f"stop_reduction_pct_{name}: {worst_machine[name]:.1f}")
         if name == "crane" and not args.no_bound:
-            crane_bound(machine, plan, [e for e in stops if e.direction == "rest_after_raise"], schedule)
+            crane_bound(machine, plan, stops, schedule)
     if args.png:
         from pathlib import Path
         Path(args.png).parent.mkdir(parents=True, exist_ok=True)
@@ -197,34 +207,41 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def crane_bound(machine, plan, episodes, schedule) -> None:
-    """What the crane's stop after a raise allows from the workport sensors, and from the accelerometer.
+    """What the crane's stops allow from the workport sensors, and from the accelerometer.
 
     Grids of rest gains behind the schedule's moving tables (the motion before the stop damped, as
-    the controller runs it): ``grid_best_pressure_fb_pct`` within the 0.3 deg final-angle tolerance,
-    ``..._any_final_pct`` at any final angle (how much of the ringing the tolerance costs: the
-    motion's lost travel uses up part of it), ``..._undamped_motion_pct`` with the motion before the
-    stop undamped (what the moving tables cost the stop), ``grid_best_accel_fb_pct`` the same grid on
+    the controller runs it), on every stop of the stop set: the trade of ringing against where the
+    boom ends, ``grid_best_pressure_fb_<tolerance>_pct`` at final angles within 0.1, 0.3 and 1 deg
+    of the open loop's and at any final angle (the motion's lost travel uses up part of a
+    tolerance), and its worst stop per tolerance, ``crane_stop_set_grid_best_<tolerance>_pct``. On
+    the stops after a raise also: ``..._undamped_motion_pct`` with the motion before the stop
+    undamped (what the moving tables cost the stop), ``grid_best_accel_fb_pct`` the same grid on
     the tip accelerometer's feedback; ``workport_bound_corr`` how well the workport readings can
     follow the tip's ringing at all, and ``..._without_counterbalance`` the same on the boom with its
     counterbalance valve taken off."""
     bp, bd = (next(b for b in plan.gains if b.name == n) for n in ("P", "D"))
     motion = {d: schedule.tables[plan.section][d] for d in ("raise", "lower")}
+    worst = {tol: math.inf for tol in FINAL_TOLERANCES_DEG}
     for ep in episodes:
-        red_p, _, _, red_any = grid_bound(machine, plan, ep, "pressure", (bp.lower, bp.upper), (bd.lower, bd.upper), motion)
-        red_u = grid_bound(machine, plan, ep, "pressure", (bp.lower, bp.upper), (bd.lower, bd.upper))[0]
-        red_a = grid_bound(machine, plan, ep, "acceleration", (-0.2, 0.2), (-0.004, 0.004), motion)[0]
-        print(f"crane_{ep.name}_grid_best_pressure_fb_pct: {red_p:.1f}")
-        print(f"crane_{ep.name}_grid_best_pressure_fb_any_final_pct: {red_any:.1f}")
-        print(f"crane_{ep.name}_grid_best_pressure_fb_undamped_motion_pct: {red_u:.1f}")
-        print(f"crane_{ep.name}_grid_best_accel_fb_pct: {red_a:.1f}")
-        corr, floor = workport_bound(machine, plan, ep)
-        print(f"crane_{ep.name}_workport_bound_corr: {corr:.2f}")
-        print(f"crane_{ep.name}_workport_bound_floor: {floor:.2f}")
-        # the same boom with no counterbalance valve on the section: what the valves hide
-        bare = dataclasses.replace(machine, sections=[dataclasses.replace(s, counterbalance=None) if s.name == ep.section
-                                                      else s for s in machine.sections])
-        print(f"crane_{ep.name}_workport_bound_corr_without_counterbalance: {workport_bound(bare, plan, ep)[0]:.2f}")
+        trade = grid_bound(machine, plan, ep, "pressure", (bp.lower, bp.upper), (bd.lower, bd.upper), motion)
+        for tol, (red, _, _) in trade.items():
+            print(f"crane_{ep.name}_grid_best_pressure_fb_{tolerance_tag(tol)}_pct: {red:.1f}")
+            worst[tol] = min(worst[tol], red)
+        if ep.direction == "rest_after_raise":
+            red_u = grid_bound(machine, plan, ep, "pressure", (bp.lower, bp.upper), (bd.lower, bd.upper))[0.3][0]
+            red_a = grid_bound(machine, plan, ep, "acceleration", (-0.2, 0.2), (-0.004, 0.004), motion)[0.3][0]
+            print(f"crane_{ep.name}_grid_best_pressure_fb_undamped_motion_pct: {red_u:.1f}")
+            print(f"crane_{ep.name}_grid_best_accel_fb_pct: {red_a:.1f}")
+            corr, floor = workport_bound(machine, plan, ep)
+            print(f"crane_{ep.name}_workport_bound_corr: {corr:.2f}")
+            print(f"crane_{ep.name}_workport_bound_floor: {floor:.2f}")
+            # the same boom with no counterbalance valve on the section: what the valves hide
+            bare = dataclasses.replace(machine, sections=[dataclasses.replace(s, counterbalance=None) if s.name == ep.section
+                                                          else s for s in machine.sections])
+            print(f"crane_{ep.name}_workport_bound_corr_without_counterbalance: {workport_bound(bare, plan, ep)[0]:.2f}")
         sys.stdout.flush()
+    for tol in FINAL_TOLERANCES_DEG:
+        print(f"crane_stop_set_grid_best_{tolerance_tag(tol)}_pct: {worst[tol]:.1f}")
 
 
 def workport_bound(machine, plan, ep) -> tuple[float, float]:

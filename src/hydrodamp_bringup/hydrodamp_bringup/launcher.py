@@ -78,7 +78,7 @@ def launch(a) -> int:
         next(s for s in specs if s.name == node).params[param] = value
     suite = Suite(specs, a.grace)
     for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: suite.stopping.set())
+        signal.signal(sig, suite.stopping)
     suite.start()
     return suite.watch()
 

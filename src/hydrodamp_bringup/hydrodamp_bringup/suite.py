@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
+from hydrodamp_common.cli import StopRequest
 from hydrodamp_common.config_files import read_yaml, resolve_config
 from hydrodamp_common.errors import ConfigError
 from hydrodamp_common.strict_keys import VALUE, Each, Keys, ListOf, check_keys
@@ -108,7 +109,7 @@ class Suite:
     def __init__(self, specs: list[NodeSpec], grace: float = 5.0, out=sys.stdout):
         self.specs, self.grace, self.out = [s for s in specs if s.enabled], grace, out
         self.procs: dict[str, subprocess.Popen] = {}
-        self.stopping = threading.Event()
+        self.stopping = StopRequest()      # the launcher's SIGINT/SIGTERM handler
         self.failed: tuple[str, int] | None = None
         self._lock = threading.Lock()
 
@@ -133,13 +134,13 @@ class Suite:
 
     def watch(self) -> int:
         """Until Ctrl-C / SIGTERM or a node ends; then stop all. Returns the exit code."""
-        while not self.stopping.is_set():
+        while not self.stopping.requested:
             for name, p in self.procs.items():
                 rc = p.poll()
                 if rc is not None:
                     self.failed = (name, rc)
                     self._say(f"[hydrodamp] {name} ended with exit code {rc}: stopping the suite")
-                    self.stopping.set()
+                    self.stopping.requested = True
                     break
             time.sleep(0.1)
         self.stop_all()

@@ -36,6 +36,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
+from .cli import StopRequest
 from .dds import loopback_default
 from .errors import ConfigError
 
@@ -340,7 +341,7 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
         return 2
     loopback_default()
     rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
-    stop = threading.Event()
+    stop = StopRequest()
     node = None
     ex = None
     try:
@@ -348,12 +349,10 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
         ex = make_executor(poll_period_s=poll_period_s)
         ex.add_node(node)
 
-        def request_stop(signum, frame) -> None:
-            # runs once the executor's wait returns (at most STOP_POLL_S); the EventsExecutor has
-            # no guard conditions to wake it sooner
-            stop.set()
-        signal.signal(signal.SIGINT, request_stop)
-        signal.signal(signal.SIGTERM, request_stop)
+        # the loop sees it once the executor's wait returns (at most STOP_POLL_S); the
+        # EventsExecutor has no guard conditions to wake it sooner
+        signal.signal(signal.SIGINT, stop)
+        signal.signal(signal.SIGTERM, stop)
         node.declare_parameter("realtime_priority", 0, describe(
             "SCHED_FIFO priority of this node's process (1-99, as chrt -f); 0 = the normal scheduler",
             0, 99, integer=True))
@@ -364,7 +363,7 @@ def spin_node(factory, args=None, poll_period_s: float = 0.0) -> int:
         rt = set_realtime_priority(node.get_parameter("realtime_priority").value)
         if rt:
             node.get_logger().info(rt)
-        while not stop.is_set() and rclpy.ok():
+        while not stop.requested and rclpy.ok():
             ex.spin_once(timeout_sec=STOP_POLL_S)
     except ExternalShutdownException:
         pass   # the node shut the context down itself (the operator or player when done)

@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hydrodamp_common.cli import HelpFormatter, add_debug, refuse_existing, run
+from hydrodamp_common.cli import HelpFormatter, StopRequest, add_debug, refuse_existing, run
 from hydrodamp_common.config_files import read_yaml_extends, resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
@@ -187,18 +187,22 @@ def offline(args) -> int:
         motion = motion_tables(plan, held)
         for r in kept:
             r.stability = stability_record(plan, machine, r.episode, r.gains, motion)
-    # Python raises Ctrl-C's KeyboardInterrupt wherever the main thread is, and a destructor or a
-    # weakref callback (a garbage collection after the plots) swallows it ("Exception ignored in"):
-    # a fresh clone's tuner ran on to the end that way. The request is kept, and raised again at the
-    # next iteration or finished point, where nothing can swallow it.
-    stop_requested = threading.Event()
+    # Ctrl-C is noted, and raised as KeyboardInterrupt at the next iteration or finished point. In a
+    # serial run that is all: raised wherever the main thread happened to be, it was swallowed by a
+    # destructor or weakref callback ("Exception ignored in") and the tuner ran on to the end, and
+    # once (CI, a fresh clone compiling its numba caches) the run ended on another error, exit 1
+    # without "interrupted". In a parallel run the main thread only waits on the workers, so the
+    # wait is stopped at once too.
+    interrupt = StopRequest()
+    parallel = bool(args.scheduler) or (args.jobs > 1 and len(eps) > 1)
 
     def on_sigint(signum, frame) -> None:
-        stop_requested.set()
-        raise KeyboardInterrupt
+        interrupt.requested = True
+        if parallel:
+            raise KeyboardInterrupt
 
     def check_stop() -> None:
-        if stop_requested.is_set():
+        if interrupt.requested:
             raise KeyboardInterrupt
 
     def progress(*a) -> None:
@@ -228,7 +232,7 @@ def offline(args) -> int:
         if args.scheduler:
             with dask_executor(args.scheduler) as ex:
                 results = tune_plan(plan, ex, None, on_result, eps, kept, incumbents)
-        elif args.jobs > 1 and len(eps) > 1:
+        elif parallel:
             with multiprocessing.Manager() as mgr:
                 q = mgr.Queue()
                 stop = threading.Event()
