@@ -36,7 +36,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
-from .cli import StopRequest
+from .stop_request import StopRequest
 from .dds import loopback_default
 from .errors import ConfigError
 

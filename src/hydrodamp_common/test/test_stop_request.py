@@ -1,9 +1,9 @@
-"""The command-line conventions' helpers."""
+"""StopRequest: a signal handler that only notes the stop."""
 import os
 import signal
 import threading
 
-from hydrodamp_common.cli import StopRequest
+from hydrodamp_common.stop_request import StopRequest
 
 
 def test_a_stop_request_notes_every_signal_and_none_ends_the_process():
