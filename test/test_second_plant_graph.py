@@ -95,6 +95,10 @@ def test_the_reset_service_puts_the_boom_back_at_rest_at_its_initial_angle(proce
         cmd.publish(Float64MultiArray(data=[1.0]))
         return np.degrees(truth[-1].position[0]) > 35.0
     assert spin_until(ros_node, raise_valve, 10.0), np.degrees(truth[-1].position[0])
+    # the valve centred before the reset: a raising command still in flight when the reset ran
+    # was obeyed after it, and the boom rose 0.7 deg from its initial angle (seen in a full run)
+    cmd.publish(Float64MultiArray(data=[0.0]))
+    spin_until(ros_node, lambda: False, 0.3)
     cli = ros_node.create_client(Trigger, "/hydrodamp/sim/reset")
     assert cli.wait_for_service(timeout_sec=5.0)
     fut = cli.call_async(Trigger.Request())
