@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from hydrodamp_common.stop_request import StopRequest
 from hydrodamp_common.config_files import read_yaml, resolve_config
 from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.stop_request import StopRequest
 from hydrodamp_common.strict_keys import VALUE, Each, Keys, ListOf, check_keys
 
 

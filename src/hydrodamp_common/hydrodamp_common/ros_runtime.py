@@ -36,9 +36,9 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
-from .stop_request import StopRequest
 from .dds import loopback_default
 from .errors import ConfigError
+from .stop_request import StopRequest
 
 __all__ = ["SENSOR_PUB_QOS", "SENSOR_QOS", "STOP_POLL_S", "declare_table", "describe", "loopback_default",
            "make_executor", "monotonic_or_sim_clock", "seconds_of", "set_realtime_priority", "spin_node", "stamp_of"]

@@ -38,10 +38,10 @@ from pathlib import Path
 import numpy as np
 
 from hydrodamp_common.cli import HelpFormatter, add_debug, refuse_existing, run
-from hydrodamp_common.stop_request import StopRequest
 from hydrodamp_common.config_files import read_yaml_extends, resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.errors import ConfigError
+from hydrodamp_common.stop_request import StopRequest
 from hydrodamp_common.topics import SIM_JOINT_STATES
 from hydrodamp_controller.gain_schedule import load_schedule
 
