@@ -39,6 +39,20 @@ def valve_test(processes, tmp_path, *extra):
                            f"valve_test_{len(processes.procs)}")
 
 
+def into_first_ramp(processes, ros_node, tmp_path, cmd, level: float, *extra):
+    """A valve test started and ramping beyond ``level``. A loaded host once held the plant's
+    pressures back longer than the test's 0.2 s watchdog before the first ramp, and the test ended
+    there, as it must ("no pressure sample"; seen in CI): such a start is made once more."""
+    for attempt in range(2):
+        vt = valve_test(processes, tmp_path, *extra, *(("--force",) if attempt else ()))
+        spin_until(ros_node, lambda: any(abs(m.data[0]) > level for m in cmd) or vt.poll() is not None, 60.0)
+        if any(abs(m.data[0]) > level for m in cmd):
+            return vt
+        if "no pressure sample for" not in processes.log(vt):
+            break
+    raise AssertionError(processes.log(vt))
+
+
 def wait_exit(p, timeout):
     try:
         return p.wait(timeout)
@@ -90,8 +104,7 @@ def test_the_lever_stops_it_and_another_commander_refuses_it(processes, ros_node
     ros_node.create_subscription(Float64MultiArray, "/hydrodamp/valve/command", cmd, 5000)
     # a controller started during the test (or one found late: discovery on a loaded host can take
     # longer than the check before the first ramp) ends it at once, as refused, the valve closed
-    vt = valve_test(processes, tmp_path)
-    assert spin_until(ros_node, lambda: any(abs(m.data[0]) > 0.15 for m in cmd), 60.0), processes.log(vt)
+    vt = into_first_ramp(processes, ros_node, tmp_path, cmd, 0.15)
     other = ros_node.create_publisher(Float64MultiArray, "/hydrodamp/valve/command", 10)
     end = time.monotonic() + 20.0
     while vt.poll() is None and time.monotonic() < end:
@@ -103,9 +116,8 @@ def test_the_lever_stops_it_and_another_commander_refuses_it(processes, ros_node
     ros_node.destroy_publisher(other)
     cmd.clear()
     joy = ros_node.create_publisher(Joy, "/hydrodamp/operator/joy", 10)
-    vt = valve_test(processes, tmp_path, "--force")
     # well into the first ramp, the operator touches the lever
-    assert spin_until(ros_node, lambda: any(abs(m.data[0]) > 0.2 for m in cmd), 60.0), processes.log(vt)
+    vt = into_first_ramp(processes, ros_node, tmp_path, cmd, 0.2, "--force")
     t_lever = time.monotonic()
     while vt.poll() is None and time.monotonic() - t_lever < 10.0:
         joy.publish(Joy(axes=[0.3]))
