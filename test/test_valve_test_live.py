@@ -43,10 +43,12 @@ def into_first_ramp(processes, ros_node, tmp_path, cmd, level: float, *extra):
     """A valve test started and ramping beyond ``level``. A loaded host once held the plant's
     pressures back longer than the test's 0.2 s watchdog before the first ramp, and the test ended
     there, as it must ("no pressure sample"; seen in CI): such a start is made once more."""
+    def ramping() -> bool:
+        return any(abs(m.data[0]) > level for m in cmd)
     for attempt in range(2):
         vt = valve_test(processes, tmp_path, *extra, *(("--force",) if attempt else ()))
-        spin_until(ros_node, lambda: any(abs(m.data[0]) > level for m in cmd) or vt.poll() is not None, 60.0)
-        if any(abs(m.data[0]) > level for m in cmd):
+        spin_until(ros_node, lambda: ramping() or vt.poll() is not None, 60.0)
+        if ramping():
             return vt
         if "no pressure sample for" not in processes.log(vt):
             break
