@@ -67,10 +67,13 @@ def test_the_overlaps_measured_live_go_into_the_description_and_the_metering_map
     truth = Inbox()
     ros_node.create_subscription(JointState, "/hydrodamp/sim/joint_states", truth, 5000)
     desc = tmp_path / "boom_valve_tested.yaml"
-    vt = valve_test(processes, tmp_path, "--write-description", str(desc))
-    end = time.monotonic() + 150.0
-    while vt.poll() is None and time.monotonic() < end:
-        rclpy.spin_once(ros_node, timeout_sec=0.05)
+    for attempt in range(2):      # a run the plant's stalled pressures stopped is made once more (into_first_ramp)
+        vt = valve_test(processes, tmp_path, "--write-description", str(desc), *(("--force",) if attempt else ()))
+        end = time.monotonic() + 150.0
+        while vt.poll() is None and time.monotonic() < end:
+            rclpy.spin_once(ros_node, timeout_sec=0.05)
+        if vt.poll() == 0 or "no pressure sample for" not in processes.log(vt):
+            break
     assert vt.poll() == 0, processes.log(vt) + processes.log(plant)
     data = yaml.safe_load((tmp_path / "vt" / "valve_test.yaml").read_text())
     assert (tmp_path / "vt" / "valve_test.png").stat().st_size > 10_000
@@ -193,9 +196,9 @@ class CanEcu(threading.Thread):
         return out
 
 
-def test_the_valve_test_through_the_can_bridge(tmp_path):
-    """The same test on a machine on CAN: the bridge turns the ECU's frames into the suite's topics
-    and the test's current into driver frames; the enable is the console's button."""
+def valve_test_on_can(channel: str):
+    """One valve test through the CAN bridge, the ECU, the bridge and the test in this process:
+    (the test's procedure, the ECU)."""
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.parameter import Parameter
 
@@ -203,7 +206,6 @@ def test_the_valve_test_through_the_can_bridge(tmp_path):
     from hydrodamp_can_bridge.can_mapping import load_mapping
     from hydrodamp_common.config_files import resolve_config
     from hydrodamp_tuner.valve_test_node import ValveTestNode
-    channel = f"hydrodamp_valve_test_{os.getpid()}"
     rclpy.init()
     ecu = CanEcu(channel, load_mapping(resolve_config("can_mapping_crane")).db, 3000.0)
     bridge = CanBridgeNode(parameter_overrides=[Parameter("interface", value="virtual"),
@@ -234,10 +236,23 @@ def test_the_valve_test_through_the_can_bridge(tmp_path):
         vt.destroy_node()
         rclpy.try_shutdown()
         ecu.bus.shutdown()
-    assert vt.proc.aborted is None and len(vt.proc.records) == 2
+    return vt.proc, ecu
+
+
+def test_the_valve_test_through_the_can_bridge(tmp_path):
+    """The same test on a machine on CAN: the bridge turns the ECU's frames into the suite's topics
+    and the test's current into driver frames; the enable is the console's button. The ECU's thread
+    shares the interpreter with the bridge and the test: on a loaded host it was once held back
+    longer than the test's 0.2 s pressure watchdog, which ended the test as it must (seen in CI);
+    such a run is made once more."""
+    for attempt in range(2):
+        proc, ecu = valve_test_on_can(f"hydrodamp_valve_test_{os.getpid()}_{attempt}")
+        if not (proc.aborted or "").startswith("no pressure sample for"):
+            break
+    assert proc.aborted is None and len(proc.records) == 2
     truths = ecu.ramps()
-    assert [d for d, _ in truths] == [r.direction for r in vt.proc.records]
-    for rec, (d, band) in zip(vt.proc.records, truths):
+    assert [d for d, _ in truths] == [r.direction for r in proc.records]
+    for rec, (d, band) in zip(proc.records, truths):
         r = analyse_ramp(rec, 0.12e5, math.radians(0.01))
         assert r.motion is not None and off_band(r.motion.current, band[LOAD_EDGE[d]]) <= 0.02, (r, band)
         assert r.first_flow is not None and off_band(r.first_flow.current, min(band.values())) <= 0.02, (r, band)
