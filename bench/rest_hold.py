@@ -12,12 +12,14 @@ performance.stop_fails), fails, whatever its vibration.
 
 Machines: the excavator and the crane with their shipped schedules; ``second_plant``, the boom of
 hydrodamp_second_plant (another structure than the description the controller knows,
-config/open_centre_boom.yaml, whose schedule the tuner wrote in-process on the description); and
+config/open_centre_boom.yaml, whose schedule the tuner wrote in-process on the description);
 ``second_plant_sinker``, the same boom with the open centre closing late and a large notch on the
 bore's meter-out edge, so that near the overlaps it lowers under load much faster than it raises,
-run with a schedule of moving tables only (the plan format without rest tables): what made a damped
-boom sink after every stop before the controller watched it at rest. ``--no-watch`` runs with the
-watch at its loosest bounds, to show what it holds.
+with the same schedule (the description knows neither); and ``second_plant_sinker_moving_only``,
+the sinker run with a hand-set schedule of moving tables only (the plan format without rest tables,
+the gains of the description's first raise point in both directions at every load): what made a
+damped boom sink after every stop before the controller watched it at rest, kept as the watch's
+stress case. ``--no-watch`` runs with the watch at its loosest bounds, to show what it holds.
 
 ``--live``: every machine as nodes in the live graph instead, in real time over ROS (DDS on
 loopback, its own domain) - the plant's node (the second plant's own, or the suite's on the
@@ -61,7 +63,8 @@ from hydrodamp_tuner.costs import integral_abs
 
 T_MOVE, T_RELEASE, AFTER_S, WINDOW_S = 0.3, 1.3, 5.0, 2.5
 # --live: the machines run as nodes, and the stops' start angle (deg) of the section the lever moves
-LIVE = {"excavator": 35.0, "second_plant": 35.0, "second_plant_sinker": 35.0, "crane": 100.0}
+LIVE = {"excavator": 35.0, "second_plant": 35.0, "second_plant_sinker": 35.0, "second_plant_sinker_moving_only": 35.0,
+        "crane": 100.0}
 LOOSEST = RestWatchConfig(**{k: hi for k, (lo, hi) in LIMITS.items() if k != "withdraw_s"}, one_way=False)
 
 
@@ -75,7 +78,9 @@ def machines():
         "excavator": ("excavator", "gain_schedule_excavator", None, "boom", (0, 125, 375, 500), (25, 35, 45), 1.0),
         "crane": ("crane", "gain_schedule_crane", None, "outer_boom", (0, 250, 750), (100, 115), 1.0),
         "second_plant": (ocb, "gain_schedule_open_centre_boom", loop_plant(), "boom", (150, 300, 450), (28, 35, 42), 1.0),
-        "second_plant_sinker": (ocb, moving_only, loop_plant(SINKER), "boom", (150, 300, 450), (30, 40), 1.0),
+        "second_plant_sinker": (ocb, "gain_schedule_open_centre_boom", loop_plant(SINKER), "boom", (150, 300, 450), (30, 40),
+                                1.0),
+        "second_plant_sinker_moving_only": (ocb, moving_only, loop_plant(SINKER), "boom", (150, 300, 450), (30, 40), 1.0),
     }
     return out
 
@@ -94,7 +99,7 @@ def live_graph(name: str, load: float, description: str, machine) -> tuple[str, 
     crane (the crane's other boom at its description's angle)."""
     start = LIVE[name]
     if name.startswith("second_plant"):
-        variant = "sinker" if name.endswith("sinker") else "nominal"
+        variant = "sinker" if name.startswith("second_plant_sinker") else "nominal"
         return ("hydrodamp_second_plant.boom_node", [f"variant:={variant}", f"load_kg:={load:g}", f"initial_deg:={start}"],
                 "open_centre_boom", "tip")
     section = machines()[name][3]
@@ -248,7 +253,8 @@ def stop_in_process(machine, schedule, plant, section: str, direction: float, lo
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--machines", nargs="+", default=["excavator", "second_plant", "second_plant_sinker", "crane"])
+    ap.add_argument("--machines", nargs="+", default=["excavator", "second_plant", "second_plant_sinker",
+                                                        "second_plant_sinker_moving_only", "crane"])
     ap.add_argument("--seconds", type=float, default=None, help="stop starting new stops after this long")
     ap.add_argument("--no-watch", action="store_true", help="the watch at rest at its loosest bounds")
     ap.add_argument("--live", action="store_true", help="the machines live over ROS in real time, as nodes")

@@ -14,7 +14,7 @@ import pytest
 from hydrodamp_common.config_files import resolve_config
 from hydrodamp_common.description import load_machine
 from hydrodamp_common.operator_profile import OperatorProfile
-from hydrodamp_controller.gain_schedule import constant_schedule
+from hydrodamp_controller.gain_schedule import constant_schedule, load_schedule
 from hydrodamp_controller.performance import DRIFT_BOUND_DEG, drift_after_stop
 from hydrodamp_controller.rest_watch import LIMITS, RestWatchConfig
 from hydrodamp_controller.supervisor import SupervisorConfig
@@ -26,10 +26,10 @@ RELEASE = 1.3
 LOOSEST = RestWatchConfig(**{k: hi for k, (lo, hi) in LIMITS.items() if k != "withdraw_s"}, one_way=False)
 
 
-def stop(lever, load, angle_deg, watch):
+def stop(lever, load, angle_deg, watch, sched=None):
     machine = load_machine(resolve_config("open_centre_boom"))
     g = (-0.17, 0.0, 0.0039)
-    sched = constant_schedule(machine.section_names, {"boom": {"raise": g, "lower": g}})
+    sched = sched or constant_schedule(machine.section_names, {"boom": {"raise": g, "lower": g}})
     prof = OperatorProfile("stop", RELEASE + 5.0, {"boom": np.array([[0.0, 0.0], [0.3, lever], [RELEASE, 0.0]])},
                            load, {"boom": math.radians(angle_deg)})
     sup = SupervisorConfig(authority=0.3, slew_rate=20.0, recovery_hold_s=0.0, recovery_ramp_s=0.0)
@@ -60,3 +60,16 @@ def test_without_the_watch_the_same_stop_sinks():
     assert s["drift"][1] < -0.3 and abs(s["drift"][0]) < 0.02          # the open loop holds
     assert s["from_release"][1] - s["from_release"][0] < -1.0
     assert s["late_commands"] > 500
+
+
+@pytest.mark.parametrize("lever, load, angle", [(1.0, 300.0, 40.0), (-1.0, 150.0, 30.0), (-1.0, 450.0, 35.0)])
+def test_the_schedule_tuned_on_the_data_sheet_damps_the_sinkers_stops_where_they_were_left(lever, load, angle):
+    """The schedule the tuner wrote on the data-sheet description (config/gain_schedule_open_centre_boom.yaml,
+    its rest tables with it), on the sinker it does not describe: its worst stops of bench/rest_hold.py
+    (61 % and 52 % less ringing) and one between them still ring at least 40 % less, and the boom stays."""
+    machine = load_machine(resolve_config("open_centre_boom"))
+    s = stop(lever, load, angle, None, load_schedule(resolve_config("gain_schedule_open_centre_boom"), machine.section_names))
+    assert s["vibration"][1] < 0.6 * s["vibration"][0]
+    assert abs(s["drift"][1]) < 0.5 * DRIFT_BOUND_DEG
+    assert abs(s["from_release"][1] - s["from_release"][0]) < 0.5
+    assert s["late_commands"] == 0
