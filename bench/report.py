@@ -5,7 +5,8 @@ the date, the seed's figure beside each where there is one.
 Each benchmark prints ``name: value`` lines, its headline last; this script runs them one after the
 other (as ``make bench`` does), keeps what they print, and writes one section per benchmark. With
 ``--only NAME ...`` only those run and the other sections of the existing page are kept as they
-were (each section says when and on what it ran).
+were (each section says when and on what it ran). A section may run another one's script with
+other arguments (``SCRIPTS``: ``rest_hold_live`` is ``rest_hold.py --live``).
 
 Each section also records a hash of what its figures depend on (:func:`inputs_of`: the benchmark
 script, every suite module it imports or starts as a node, transitively, and the config files it
@@ -45,6 +46,7 @@ BENCHMARKS = [
     ("schedule_quality", [], {}),
     ("stop_damping", [], {"stop_reduction_pct_crane_rest_after_raise": "about 30 % on the sudden stop after a raise (7.4, test condition 2)"}),
     ("rest_hold", [], {}),
+    ("rest_hold_live", ["--live"], {}),
     ("seed_conditions", [], {"condition_1_raise_step_J_reduction_pct": "about 30 % (7.4, test condition 1)",
                              "condition_2_stop_after_raise_overshoot_reduction_pct": "about 30 % (7.4, test condition 2)",
                              "condition_2_stop_after_raise_settling_reduction_pct": "about 30 % (7.4, test condition 2)",
@@ -62,6 +64,12 @@ BENCHMARKS = [
     ("crane_configurations", [], {"energy_saving_4_vs_1_pct": "42.7 % (7.4, Fig. 56-57)"}),
     ("fault_matrix", [], {}),
 ]
+# a section that runs another section's script with other arguments: section -> script
+SCRIPTS = {"rest_hold_live": "rest_hold"}
+
+
+def script_of(name: str) -> Path:
+    return BENCH / f"{SCRIPTS.get(name, name)}.py"
 
 
 SRC = REPO / "src"
@@ -118,7 +126,7 @@ def inputs_of(name: str) -> list[Path]:
     for p in sorted(CONFIG.iterdir()):
         if p.is_file():
             stems.setdefault(p.stem, []).append(p)       # crane.yaml and crane.dbc
-    script = BENCH / f"{name}.py"
+    script = script_of(name)
     words = {w for text in _references(script)[1] for w in re.findall(r"[A-Za-z_]\w*", text)}
     todo = [script] + [f for w in words for f in stems.get(w, [])]
     seen: set[Path] = set()
@@ -174,7 +182,7 @@ def first_line(script: Path) -> str:
 
 
 def run(name: str, args: list[str], seed: dict[str, str]) -> str:
-    script = BENCH / f"{name}.py"
+    script = script_of(name)
     t0 = time.monotonic()
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST"))
     print(f"[{time.strftime('%H:%M:%S')}] {name} {' '.join(args)}", file=sys.stderr, flush=True)
@@ -183,7 +191,7 @@ def run(name: str, args: list[str], seed: dict[str, str]) -> str:
     figures = [(m.group(1), m.group(2)) for m in map(LINE.match, r.stdout.splitlines()) if m]
     head = [f"<!-- bench: {name} -->", f"<!-- inputs: {inputs_hash(name)} ({len(inputs_of(name))} files) -->",
             f"## {name}", "", first_line(script), "",
-            f"`python bench/{name}.py{' ' + ' '.join(args) if args else ''}`: {time.strftime('%Y-%m-%d %H:%M')}, "
+            f"`python bench/{script.name}{' ' + ' '.join(args) if args else ''}`: {time.strftime('%Y-%m-%d %H:%M')}, "
             f"{took:.0f} s, on {machine_text()}.", ""]
     if r.returncode != 0 or not figures:
         tail = (r.stderr or r.stdout)[-1500:]

@@ -198,6 +198,10 @@ def test_a_results_section_knows_what_it_depends_on_and_when_it_is_stale(tmp_pat
             "config/can_mapping_excavator.yaml", "config/excavator.dbc", "config/excavator.yaml",
             "config/gain_schedule_excavator.yaml"} <= deps, sorted(deps)
     assert not any("hydrodamp_tuner" in d or d.startswith("config/wheel_loader") for d in deps), sorted(deps)
+    # a section that runs another's script with other arguments depends on what that script does
+    assert report.inputs_of("rest_hold_live") == report.inputs_of("rest_hold")
+    assert "src/hydrodamp_second_plant/hydrodamp_second_plant/boom_node.py" in {
+        str(p.relative_to(REPO)) for p in report.inputs_of("rest_hold_live")}
     page = tmp_path / "results.md"
     current = report.inputs_hash("controller_step")
     page.write_text(f"<!-- bench: controller_step -->\n<!-- inputs: {current} (n files) -->\n## controller_step\n"
