@@ -6,7 +6,8 @@ Each benchmark prints ``name: value`` lines, its headline last; this script runs
 other (as ``make bench`` does), keeps what they print, and writes one section per benchmark. With
 ``--only NAME ...`` only those run and the other sections of the existing page are kept as they
 were (each section says when and on what it ran). A section may run another one's script with
-other arguments (``SCRIPTS``: ``rest_hold_live`` is ``rest_hold.py --live``).
+other arguments (``SCRIPTS``: ``rest_hold_live`` is ``rest_hold.py --live``). Each run's whole
+output, its progress and per-run lines on stderr included, is kept in ``out/bench/<section>.log``.
 
 Each section also records a hash of what its figures depend on (:func:`inputs_of`: the benchmark
 script, every suite module it imports or starts as a node, transitively, and the config files it
@@ -31,6 +32,7 @@ from pathlib import Path
 
 BENCH = Path(__file__).resolve().parent
 REPO = BENCH.parent
+LOGS = REPO / "out" / "bench"     # each run's full output (the page keeps only the figures)
 LINE = re.compile(r"^([A-Za-z_][\w.\-]*): (\S.*)$")
 
 # script, arguments, the seed's figures (figure name -> what the seed reports, where)
@@ -181,13 +183,18 @@ def first_line(script: Path) -> str:
     return " ".join(m.group(1).split()) if m else ""
 
 
-def run(name: str, args: list[str], seed: dict[str, str]) -> str:
+def run(name: str, args: list[str], seed: dict[str, str], logs: Path = LOGS) -> str:
+    """One benchmark's section; what it printed, stderr too, is kept in ``logs/<name>.log`` (a live
+    run's per-graph lines are what tells a lost stream from a stop that rang)."""
     script = script_of(name)
     t0 = time.monotonic()
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE=os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST"))
     print(f"[{time.strftime('%H:%M:%S')}] {name} {' '.join(args)}", file=sys.stderr, flush=True)
     r = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=REPO, env=env)
     took = time.monotonic() - t0
+    logs.mkdir(parents=True, exist_ok=True)
+    (logs / f"{name}.log").write_text(f"$ python bench/{script.name}{' ' + ' '.join(args) if args else ''}\n"
+                                      f"# exit {r.returncode}, {took:.0f} s\n## stdout\n{r.stdout}## stderr\n{r.stderr}")
     figures = [(m.group(1), m.group(2)) for m in map(LINE.match, r.stdout.splitlines()) if m]
     head = [f"<!-- bench: {name} -->", f"<!-- inputs: {inputs_hash(name)} ({len(inputs_of(name))} files) -->",
             f"## {name}", "", first_line(script), "",

@@ -212,3 +212,18 @@ def test_a_results_section_knows_what_it_depends_on_and_when_it_is_stale(tmp_pat
     out = capsys.readouterr().out
     assert "sim_speed: inputs changed since it ran" in out and "estimator_step: no inputs hash" in out
     assert "controller_step" not in out
+
+
+def test_a_benchmark_runs_whole_output_is_kept_beside_its_figures(tmp_path):
+    """The page keeps the figures; the log keeps what the run said on the way (a live bench's per-graph
+    sample counts), so a figure that looks wrong can be checked against its run afterwards."""
+    report = _report_module()
+    report.BENCH = report.REPO = tmp_path
+    (tmp_path / "fake.py").write_text('"""A fake benchmark."""\nimport sys\n'
+                                      'print("[graph 1] 6081 samples in 12.6 s", file=sys.stderr)\n'
+                                      'print("stop_pct: 12.8")\nprint("headline_deg: 0.018")\n')
+    section = report.run("fake", ["--live"], {}, logs=tmp_path / "logs")
+    assert "| stop_pct | 12.8 |" in section and "| **headline_deg** (headline) | 0.018 |" in section
+    log = (tmp_path / "logs" / "fake.log").read_text()
+    assert "--live" in log and "# exit 0" in log
+    assert "stop_pct: 12.8" in log and "[graph 1] 6081 samples in 12.6 s" in log
