@@ -3,6 +3,7 @@ measures go into a description and the controller's metering maps; the lever sto
 refuses to start beside another node that commands the valve."""
 import math
 import os
+import shutil
 import subprocess
 import sys
 import threading
@@ -31,6 +32,9 @@ LOAD = 300.0
 # the fastest rate the test accepts; the trend before the first edge still has its 2 s
 FAST = ["--repeats", "1", "--start-current", "0.12", "--ramp-rate", "0.03", "--settle-s", "2"]
 SETTINGS = RampSettings(repeats=1, start_current=0.12, ramp_rate=0.03, settle_s=2.0)
+# how the valve test's 0.2 s pressure watchdog ends a run (valve_test_node): on a loaded host the
+# plant's pressures were once held back that long (seen in CI), and such a run is made once more
+STALLED = "no pressure sample for"
 
 
 def valve_test(processes, tmp_path, *extra):
@@ -50,8 +54,9 @@ def into_first_ramp(processes, ros_node, tmp_path, cmd, level: float, *extra):
         spin_until(ros_node, lambda: ramping() or vt.poll() is not None, 60.0)
         if ramping():
             return vt
-        if "no pressure sample for" not in processes.log(vt):
+        if STALLED not in processes.log(vt):
             break
+        shutil.rmtree(tmp_path / "vt", ignore_errors=True)      # what the stopped run wrote (0 ramps) is not the test's
     raise AssertionError(processes.log(vt))
 
 
@@ -72,8 +77,9 @@ def test_the_overlaps_measured_live_go_into_the_description_and_the_metering_map
         end = time.monotonic() + 150.0
         while vt.poll() is None and time.monotonic() < end:
             rclpy.spin_once(ros_node, timeout_sec=0.05)
-        if vt.poll() == 0 or "no pressure sample for" not in processes.log(vt):
+        if vt.poll() == 0 or STALLED not in processes.log(vt):
             break
+        shutil.rmtree(tmp_path / "vt", ignore_errors=True)
     assert vt.poll() == 0, processes.log(vt) + processes.log(plant)
     data = yaml.safe_load((tmp_path / "vt" / "valve_test.yaml").read_text())
     assert (tmp_path / "vt" / "valve_test.png").stat().st_size > 10_000
@@ -132,6 +138,9 @@ def test_the_lever_stops_it_and_another_commander_refuses_it(processes, ros_node
     assert [m.data[0] for m in cmd[-3:]] == [0.0] * 3          # the valve left closed
 
 
+GAP_STEPS = 50      # 0.1 s of the ECU's 2 ms steps
+
+
 class CanEcu(threading.Thread):
     """The second plant as the main boom of a machine on a CAN bus (python-can's virtual bus, shared
     by the threads of this process): its sensors in the crane's DBC frames at 500 Hz, the operator's
@@ -183,10 +192,14 @@ class CanEcu(threading.Thread):
                     self.current = (c["i_raise"] - c["i_lower"]) / self.i_max
 
     def ramps(self) -> list[tuple[int, dict]]:
-        """Per ramp (a run of one sign's current over a second long): its direction and each edge's band."""
-        out, run = [], []
-        for i, flows in self.log + [(0.0, {})]:
-            if run and (i == 0.0 or np.sign(i) != np.sign(run[0][0])):
+        """Per ramp (a run of one sign's current over a second long): its direction and each edge's band.
+        A zero current shorter than ``GAP_STEPS`` inside a ramp does not end it: the bridge zeroes the
+        driver when the test's command goes stale, and this thread shares the interpreter with both
+        (seen once: a lowering ramp logged as two)."""
+        out, run, zeros = [], [], 0
+        for i, flows in self.log + [(0.0, {})] * (GAP_STEPS + 1):
+            zeros = zeros + 1 if i == 0.0 else 0
+            if run and (zeros > GAP_STEPS or (i != 0.0 and np.sign(i) != np.sign(run[0][0]))):
                 if len(run) > 500:
                     d = int(np.sign(run[0][0]))
                     out.append((d, onset_bands(run, d)))
@@ -247,7 +260,7 @@ def test_the_valve_test_through_the_can_bridge(tmp_path):
     such a run is made once more."""
     for attempt in range(2):
         proc, ecu = valve_test_on_can(f"hydrodamp_valve_test_{os.getpid()}_{attempt}")
-        if not (proc.aborted or "").startswith("no pressure sample for"):
+        if not (proc.aborted or "").startswith(STALLED):
             break
     assert proc.aborted is None and len(proc.records) == 2
     truths = ecu.ramps()
